@@ -1,0 +1,66 @@
+# GrainFrac: cohesive fracture of grain assemblies with explicit dynamics.
+#
+# The library (libgrainfrac) holds all logic; the executables `grainfrac` and
+# `grainfrac-benchmark` and the unit-test driver are thin programs that link it.
+# The library is shared so that plugins register themselves at load time and
+# user plugins (loaded with dlopen) see the same registries.
+cmake_minimum_required(VERSION 3.13.4)
+
+find_package(deal.II 9.4 REQUIRED
+  HINTS ${DEAL_II_DIR} ../ ../../ $ENV{DEAL_II_DIR})
+
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE "Release" CACHE STRING "Debug or Release" FORCE)
+endif()
+deal_ii_initialize_cached_variables()
+project(grainfrac CXX)
+
+foreach(_feature MPI P4EST TRILINOS)
+  if(NOT DEAL_II_WITH_${_feature})
+    message(FATAL_ERROR "GrainFrac needs deal.II configured with ${_feature}.")
+  endif()
+endforeach()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# The hot kernels get their SIMD from GCC vector types of a fixed width, not
+# from deal.II (Debian's build has no vectorisation). The default target is
+# x86-64-v3 (AVX2 + FMA, every x86 CPU since 2013); set GRAINFRAC_CPU_TARGET to
+# "native" or "x86-64-v4" (AVX-512) for a faster local build, or "x86-64" for
+# the most portable one.
+set(GRAINFRAC_CPU_TARGET "x86-64-v3" CACHE STRING "Value of -march for GrainFrac's own code")
+set(GRAINFRAC_SIMD_WIDTH "4" CACHE STRING "Doubles per SIMD batch in the kernels (4 or 8)")
+
+file(GLOB_RECURSE GRAINFRAC_LIBRARY_SOURCES CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/source/*.cc)
+
+# The default case is built into the program, so that `grainfrac` with no
+# argument runs it from any folder.
+file(READ ${CMAKE_SOURCE_DIR}/parameter_files/default.prm GRAINFRAC_DEFAULT_CASE)
+configure_file(${CMAKE_SOURCE_DIR}/source/core/default_case.cc.in
+  ${CMAKE_BINARY_DIR}/generated/default_case.cc @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+  ${CMAKE_SOURCE_DIR}/parameter_files/default.prm)
+
+add_library(grainfrac_library SHARED ${GRAINFRAC_LIBRARY_SOURCES}
+  ${CMAKE_BINARY_DIR}/generated/default_case.cc)
+set_target_properties(grainfrac_library PROPERTIES OUTPUT_NAME grainfrac)
+target_include_directories(grainfrac_library PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_compile_definitions(grainfrac_library PUBLIC GRAINFRAC_SIMD_WIDTH=${GRAINFRAC_SIMD_WIDTH})
+target_compile_options(grainfrac_library PUBLIC -march=${GRAINFRAC_CPU_TARGET} -Wall -Wextra)
+target_link_libraries(grainfrac_library ${CMAKE_DL_LIBS})
+deal_ii_setup_target(grainfrac_library)
+
+add_executable(grainfrac applications/grainfrac.cc)
+target_link_libraries(grainfrac grainfrac_library)
+deal_ii_setup_target(grainfrac)
+
+add_executable(grainfrac-benchmark benchmarks/operator_benchmark.cc)
+target_link_libraries(grainfrac-benchmark grainfrac_library)
+deal_ii_setup_target(grainfrac-benchmark)
+
+enable_testing()
+add_subdirectory(tests)

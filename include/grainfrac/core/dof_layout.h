@@ -1,0 +1,202 @@
+#ifndef grainfrac_core_dof_layout_h
+#define grainfrac_core_dof_layout_h
+
+#include <deal.II/base/index_set.h>
+
+#include <deal.II/dofs/dof_handler.h>
+
+#include <deal.II/lac/la_parallel_vector.h>
+
+#include <grainfrac/core/simd.h>
+
+#include <array>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace GrainFrac
+{
+  /**
+   * The memory layout of every nodal field (displacement, velocity, force,
+   * mass) in GrainFrac's kernels.
+   *
+   * Each cell carries 8 nodes x 3 components of the discontinuous FE_DGQ(1)
+   * displacement. Cells are placed in "slots", and simd_width consecutive
+   * slots form a batch stored as [batch][component][node][lane], so that one
+   * SIMD load reads the same degree of freedom of simd_width cells. Locally
+   * owned cells come first, grouped by a category the grain operator chooses
+   * (affine or general geometry), each group padded to whole batches; after
+   * them come the ghost cells that share a face with an owned cell, whose
+   * values arrive by exchange_ghosts_start()/finish().
+   *
+   * The class also translates between this layout and deal.II's DoF
+   * numbering, which output, the reference operators and tests use.
+   */
+  class DofLayout
+  {
+  public:
+    static constexpr unsigned int nodes_per_cell = 8;
+    static constexpr unsigned int n_components   = 3;
+    static constexpr unsigned int dofs_per_cell  = nodes_per_cell * n_components;
+    static constexpr unsigned int dofs_per_batch = dofs_per_cell * simd_width;
+    static constexpr unsigned int invalid_slot   = static_cast<unsigned int>(-1);
+
+    using CellIterator = dealii::DoFHandler<3>::active_cell_iterator;
+
+    /**
+     * @p category_of_cell is indexed by active_cell_index() and read for the
+     * locally owned cells; categories 0 .. @p n_categories-1 are laid out in
+     * that order.
+     */
+    void
+    reinit(const dealii::DoFHandler<3> &     dof_handler,
+           const std::vector<unsigned int> &category_of_cell,
+           const unsigned int               n_categories);
+
+    /** Index of a component of a node of the cell in @p slot. */
+    std::size_t
+    offset(const unsigned int slot,
+           const unsigned int component,
+           const unsigned int node) const
+    {
+      return std::size_t(slot / simd_width) * dofs_per_batch +
+             (component * nodes_per_cell + node) * simd_width +
+             slot % simd_width;
+    }
+
+    /** Distance between the components of one node in the arrays. */
+    static constexpr std::size_t component_stride =
+      nodes_per_cell * simd_width;
+
+    /** Length of every nodal array, ghost slots included. */
+    std::size_t
+    vector_size() const
+    {
+      return std::size_t(n_slots() / simd_width) * dofs_per_batch;
+    }
+
+    unsigned int
+    n_slots() const
+    {
+      return slot_cells.size();
+    }
+
+    unsigned int
+    n_owned_slots() const
+    {
+      return owned_slot_count;
+    }
+
+    unsigned int
+    n_owned_batches() const
+    {
+      return owned_slot_count / simd_width;
+    }
+
+    /** Number of locally owned cells (without padding). */
+    unsigned int
+    n_owned_cells() const
+    {
+      return owned_cell_count;
+    }
+
+    /** The batches [first, second) of the cells of one category. */
+    std::pair<unsigned int, unsigned int>
+    batch_range(const unsigned int category) const
+    {
+      return category_batches[category];
+    }
+
+    /** Slot of a locally owned or ghost cell, invalid_slot otherwise. */
+    unsigned int
+    slot(const CellIterator &cell) const
+    {
+      return slot_of_active_cell[cell->active_cell_index()];
+    }
+
+    /** The cell in @p slot; an end iterator for padding slots. */
+    const CellIterator &
+    cell(const unsigned int slot) const
+    {
+      return slot_cells[slot];
+    }
+
+    bool
+    is_padding(const unsigned int slot) const
+    {
+      return slot_cells[slot] == end_iterator;
+    }
+
+    bool
+    is_ghost(const unsigned int slot) const
+    {
+      return slot >= owned_slot_count;
+    }
+
+    /** A nodal array of this layout, set to zero. */
+    AlignedDoubles
+    make_vector() const
+    {
+      return AlignedDoubles(vector_size(), 0.);
+    }
+
+    /** The locally owned deal.II DoFs. */
+    const dealii::IndexSet &
+    locally_owned_dofs() const
+    {
+      return owned_dofs;
+    }
+
+    /** deal.II DoF index of (component, node) of the cell in @p slot. */
+    dealii::types::global_dof_index
+    dof_index(const unsigned int slot,
+              const unsigned int component,
+              const unsigned int node) const
+    {
+      return slot_dof_indices[std::size_t(slot) * dofs_per_cell +
+                              component * nodes_per_cell + node];
+    }
+
+    /** Copies the owned entries into a deal.II vector of locally owned DoFs. */
+    void
+    copy_to_dealii(const AlignedDoubles &                      values,
+                   dealii::LinearAlgebra::distributed::Vector<double> &target) const;
+
+    /** The reverse of copy_to_dealii(); ghost slots are left untouched. */
+    void
+    copy_from_dealii(const dealii::LinearAlgebra::distributed::Vector<double> &source,
+                     AlignedDoubles &values) const;
+
+    /** Starts sending the owned values that neighbouring ranks need. */
+    void
+    exchange_ghosts_start(const AlignedDoubles &values) const;
+
+    /** Completes the exchange: ghost slots hold the owners' values. */
+    void
+    exchange_ghosts_finish(AlignedDoubles &values) const;
+
+    /** Whether this rank has ghost cells (and so needs exchanges at all). */
+    bool
+    has_ghosts() const
+    {
+      return !receive_map.empty() || !send_map.empty();
+    }
+
+  private:
+    std::vector<CellIterator>                       slot_cells;
+    CellIterator                                    end_iterator;
+    std::vector<unsigned int>                       slot_of_active_cell;
+    std::vector<std::pair<unsigned int, unsigned int>> category_batches;
+    std::vector<dealii::types::global_dof_index>    slot_dof_indices;
+    unsigned int                                    owned_slot_count = 0;
+    unsigned int                                    owned_cell_count = 0;
+    dealii::IndexSet                                owned_dofs;
+
+    // Pairs (index in the layout, local index in the exchange buffer).
+    std::vector<std::pair<std::size_t, unsigned int>> send_map;
+    std::vector<std::pair<std::size_t, unsigned int>> receive_map;
+    mutable dealii::LinearAlgebra::distributed::Vector<double> exchange_buffer;
+  };
+} // namespace GrainFrac
+
+#endif

@@ -1,0 +1,137 @@
+#ifndef grainfrac_core_plugin_registry_h
+#define grainfrac_core_plugin_registry_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <grainfrac/core/error.h>
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+
+namespace GrainFrac
+{
+  /**
+   * A table of the implementations of one plugin system (geometries, boundary
+   * loads, interface laws, postprocessors), filled by static registration
+   * objects in each plugin's .cc file, as ASPECT does. Every registered plugin
+   * declares its parameters in its own subsection (named after the plugin), so
+   * that `--print-parameters` documents all of them; its description becomes
+   * the documentation of the selection parameter.
+   */
+  template <typename InterfaceType>
+  class PluginRegistry
+  {
+  public:
+    using Factory = std::function<std::unique_ptr<InterfaceType>()>;
+    using Declarer = std::function<void(dealii::ParameterHandler &)>;
+
+    struct Entry
+    {
+      std::string description;
+      Declarer    declare_parameters;
+      Factory     create;
+    };
+
+    static PluginRegistry &
+    instance()
+    {
+      static PluginRegistry registry;
+      return registry;
+    }
+
+    void
+    add(const std::string &name,
+        const std::string &description,
+        const Declarer &   declare_parameters,
+        const Factory &    create)
+    {
+      entries[name] = Entry{description, declare_parameters, create};
+    }
+
+    /** Names separated by '|', for a Patterns::Selection or MultipleSelection. */
+    std::string
+    pattern_string() const
+    {
+      std::string names;
+      for (const auto &entry : entries)
+        names += (names.empty() ? "" : "|") + entry.first;
+      return names;
+    }
+
+    /** A paragraph per plugin, for the help text of the selection entry. */
+    std::string
+    documentation() const
+    {
+      std::string text;
+      for (const auto &entry : entries)
+        text += "\n`" + entry.first + "': " + entry.second.description;
+      return text;
+    }
+
+    /** Lets each plugin declare its entries in a subsection of its own name. */
+    void
+    declare_all_parameters(dealii::ParameterHandler &prm) const
+    {
+      for (const auto &entry : entries)
+        if (entry.second.declare_parameters)
+          {
+            prm.enter_subsection(entry.first);
+            entry.second.declare_parameters(prm);
+            prm.leave_subsection();
+          }
+    }
+
+    std::unique_ptr<InterfaceType>
+    create(const std::string &name, const std::string &what) const
+    {
+      const auto entry = entries.find(name);
+      require(entry != entries.end(),
+              "Unknown " + what + " `" + name + "'. Known: " + pattern_string());
+      return entry->second.create();
+    }
+
+    const std::map<std::string, Entry> &
+    all() const
+    {
+      return entries;
+    }
+
+  private:
+    std::map<std::string, Entry> entries;
+  };
+
+  /**
+   * Registers a plugin class at library load time. Used through the
+   * GRAINFRAC_REGISTER_* macros at the end of each plugin's .cc file.
+   */
+  template <typename InterfaceType, typename PluginType>
+  struct PluginRegistration
+  {
+    PluginRegistration(const std::string &name, const std::string &description)
+    {
+      PluginRegistry<InterfaceType>::instance().add(
+        name,
+        description,
+        [](dealii::ParameterHandler &prm) {
+          PluginType::declare_parameters(prm);
+        },
+        []() { return std::make_unique<PluginType>(); });
+    }
+  };
+} // namespace GrainFrac
+
+#define GRAINFRAC_PLUGIN_CONCAT_(a, b) a##b
+#define GRAINFRAC_PLUGIN_CONCAT(a, b) GRAINFRAC_PLUGIN_CONCAT_(a, b)
+
+/** Registers @p classname as an implementation of @p interface under @p name. */
+#define GRAINFRAC_REGISTER_PLUGIN(interface, classname, name, description)   \
+  namespace                                                                  \
+  {                                                                          \
+    const ::GrainFrac::PluginRegistration<interface, classname>              \
+      GRAINFRAC_PLUGIN_CONCAT(grainfrac_registration_, __LINE__)(name,       \
+                                                                 description); \
+  }
+
+#endif

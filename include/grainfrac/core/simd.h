@@ -1,0 +1,123 @@
+#ifndef grainfrac_core_simd_h
+#define grainfrac_core_simd_h
+
+#include <cstddef>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#ifndef GRAINFRAC_SIMD_WIDTH
+#  define GRAINFRAC_SIMD_WIDTH 4
+#endif
+
+namespace GrainFrac
+{
+  /**
+   * Number of cells (or faces) that the hot kernels process at once, one per
+   * SIMD lane. Debian's deal.II is built without vectorisation, so the width
+   * is ours: GCC/Clang vector types of this many doubles, which the compiler
+   * maps onto AVX2 (4) or AVX-512 (8) registers, or splits on narrower
+   * targets.
+   */
+  constexpr unsigned int simd_width = GRAINFRAC_SIMD_WIDTH;
+
+  static_assert(simd_width == 1 || simd_width == 2 || simd_width == 4 ||
+                  simd_width == 8,
+                "GRAINFRAC_SIMD_WIDTH must be 1, 2, 4 or 8");
+
+  /** A batch of doubles, one per lane, with element-wise arithmetic. */
+  using VectorizedDouble =
+    double __attribute__((vector_size(sizeof(double) * simd_width)));
+
+  inline VectorizedDouble
+  broadcast(const double value)
+  {
+    VectorizedDouble result;
+    for (unsigned int l = 0; l < simd_width; ++l)
+      result[l] = value;
+    return result;
+  }
+
+  inline VectorizedDouble
+  load(const double *aligned_pointer)
+  {
+    return *reinterpret_cast<const VectorizedDouble *>(aligned_pointer);
+  }
+
+  inline void
+  store(double *aligned_pointer, const VectorizedDouble value)
+  {
+    *reinterpret_cast<VectorizedDouble *>(aligned_pointer) = value;
+  }
+
+  inline VectorizedDouble
+  select_non_negative(const VectorizedDouble condition,
+                      const VectorizedDouble if_true,
+                      const VectorizedDouble if_false)
+  {
+    return condition >= 0. ? if_true : if_false;
+  }
+
+  inline VectorizedDouble
+  max(const VectorizedDouble a, const VectorizedDouble b)
+  {
+    return a > b ? a : b;
+  }
+
+  inline VectorizedDouble
+  min(const VectorizedDouble a, const VectorizedDouble b)
+  {
+    return a < b ? a : b;
+  }
+
+  /**
+   * Allocator that aligns to a cache line, so that every batch of
+   * simd_width doubles in the state arrays can be loaded as one vector.
+   */
+  template <typename T>
+  struct CacheLineAllocator
+  {
+    using value_type = T;
+    static constexpr std::size_t alignment = 64;
+
+    CacheLineAllocator() = default;
+    template <typename U>
+    CacheLineAllocator(const CacheLineAllocator<U> &)
+    {}
+
+    T *
+    allocate(const std::size_t n)
+    {
+      const std::size_t bytes =
+        ((n * sizeof(T) + alignment - 1) / alignment) * alignment;
+      void *pointer = std::aligned_alloc(alignment, bytes == 0 ? alignment : bytes);
+      if (pointer == nullptr)
+        throw std::bad_alloc();
+      return static_cast<T *>(pointer);
+    }
+
+    void
+    deallocate(T *pointer, std::size_t)
+    {
+      std::free(pointer);
+    }
+
+    template <typename U>
+    bool
+    operator==(const CacheLineAllocator<U> &) const
+    {
+      return true;
+    }
+    template <typename U>
+    bool
+    operator!=(const CacheLineAllocator<U> &) const
+    {
+      return false;
+    }
+  };
+
+  /** Contiguous, cache-line aligned storage of doubles. */
+  using AlignedDoubles = std::vector<double, CacheLineAllocator<double>>;
+} // namespace GrainFrac
+
+#endif

@@ -1,0 +1,222 @@
+#ifndef grainfrac_core_simulator_h
+#define grainfrac_core_simulator_h
+
+#include <deal.II/base/conditional_ostream.h>
+#include <deal.II/base/parameter_handler.h>
+
+#include <deal.II/distributed/tria.h>
+
+#include <deal.II/dofs/dof_handler.h>
+
+#include <deal.II/fe/fe_system.h>
+
+#include <grainfrac/core/dof_layout.h>
+#include <grainfrac/geometry/geometry_model.h>
+#include <grainfrac/grains/elastic_grain_operator.h>
+#include <grainfrac/grains/grain_map.h>
+#include <grainfrac/grains/grain_materials.h>
+#include <grainfrac/interfaces/interface_law.h>
+#include <grainfrac/interfaces/interface_set.h>
+#include <grainfrac/loading/boundary_conditions.h>
+#include <grainfrac/output/history_file.h>
+#include <grainfrac/output/solution_output.h>
+#include <grainfrac/postprocess/postprocessor.h>
+#include <grainfrac/time_integration/central_difference.h>
+#include <grainfrac/time_integration/stable_time_step.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace GrainFrac
+{
+  /**
+   * One GrainFrac run: builds the grain assembly from the parameters, finds
+   * a stable time step, and integrates the equations of motion
+   *
+   *   M a = f_grains(d) + f_interfaces(d) + f_loads(t)
+   *
+   * with the central difference scheme, writing ParaView output, a history
+   * table and a summary.
+   *
+   * Every step: the grain forces (owned cells) run while the displacement of
+   * the cells at partition boundaries travels to the neighbouring ranks; the
+   * interface forces follow, then the loads, then the update. Postprocessors
+   * see the state at whole steps t_n through the accessors below.
+   */
+  class Simulator
+  {
+  public:
+    /** Declares every parameter, those of all registered plugins included. */
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+
+    /** Reads and checks the parameters; throws InputError naming an entry. */
+    Simulator(dealii::ParameterHandler &prm, MPI_Comm communicator);
+
+    ~Simulator();
+
+    /** Sets up the run, writes parameters.prm (given as text), and runs. */
+    void
+    run(const std::string &used_parameters);
+
+    // --- state at the current whole step, for postprocessors ---------------
+    double
+    time() const
+    {
+      return current_time;
+    }
+    unsigned int
+    step() const
+    {
+      return step_number;
+    }
+    double
+    time_step() const
+    {
+      return dt;
+    }
+    const DofLayout &
+    dof_layout() const
+    {
+      return layout;
+    }
+    const dealii::DoFHandler<3> &
+    dof_handler() const
+    {
+      return dofs;
+    }
+    const dealii::parallel::distributed::Triangulation<3> &
+    mesh() const
+    {
+      return triangulation;
+    }
+    const ElasticGrainOperator &
+    grains() const
+    {
+      return grain_operator;
+    }
+    const GrainMap &
+    grain_map() const
+    {
+      return grain_assignment;
+    }
+    const GrainMaterials &
+    materials() const
+    {
+      return grain_materials;
+    }
+    const InterfaceSet &
+    interfaces() const
+    {
+      return interface_set;
+    }
+    const InterfaceLaws::InterfaceLaw &
+    interface_law() const
+    {
+      return *law;
+    }
+    const BoundaryConditions &
+    boundary_conditions() const
+    {
+      return loads;
+    }
+    /** Displacement d_n (m), ghost slots up to date. */
+    const AlignedDoubles &
+    displacement() const
+    {
+      return d;
+    }
+    /** Velocity v_n at the whole step (m/s). */
+    const AlignedDoubles &
+    velocity() const
+    {
+      return velocity_at_step;
+    }
+    /** Lumped nodal mass (kg). */
+    const AlignedDoubles &
+    mass() const
+    {
+      return grain_operator.lumped_mass();
+    }
+    /** Energy dissipated by mass damping so far (J, all ranks). */
+    double
+    damping_dissipation() const;
+
+    const TimeStepLimits &
+    time_step_limits() const
+    {
+      return limits;
+    }
+    MPI_Comm
+    communicator() const
+    {
+      return mpi_communicator;
+    }
+    const std::string &
+    output_directory() const
+    {
+      return output_folder;
+    }
+
+  private:
+    void
+    setup();
+    void
+    compute_forces();
+    void
+    compute_velocity_at_step(double half_velocity_step);
+    void
+    check_stability(double kinetic_energy, double max_speed) const;
+    void
+    write_summary(double wall_time, double loop_time) const;
+
+    MPI_Comm                                        mpi_communicator;
+    dealii::ConditionalOStream                      pcout;
+    dealii::parallel::distributed::Triangulation<3> triangulation;
+    dealii::FESystem<3>                             fe;
+    dealii::DoFHandler<3>                           dofs;
+
+    std::unique_ptr<Geometry::GeometryModel>      geometry;
+    unsigned int                                  global_refinements;
+    GrainMaterials                                grain_materials;
+    GrainMap                                      grain_assignment;
+    InterfaceSet::StiffnessParameters             stiffness_parameters;
+    std::unique_ptr<InterfaceLaws::InterfaceLaw>  law;
+    BoundaryConditions                            loads;
+    std::vector<std::unique_ptr<Postprocessors::Postprocessor>> postprocessors;
+    std::string                                   initial_velocity_expression;
+
+    // Run control.
+    std::string  output_folder;
+    double       end_time;
+    double       time_step_scale;
+    double       fixed_time_step;
+    bool         allow_unstable_step;
+    unsigned int power_iterations;
+    double       output_interval;
+    double       history_interval;
+    double       progress_interval;
+    unsigned int stability_check_interval;
+
+    DofLayout            layout;
+    ElasticGrainOperator grain_operator;
+    InterfaceSet         interface_set;
+    CentralDifference    integrator;
+    TimeStepLimits       limits;
+
+    AlignedDoubles d, v, f, inverse_mass, velocity_at_step;
+    double         dt            = 0;
+    double         current_time  = 0;
+    unsigned int   step_number   = 0;
+    double         local_damping = 0;
+    double         reference_energy = 0;
+    double         max_wave_speed   = 0;
+
+    std::unique_ptr<SolutionOutput> solution_output;
+    std::unique_ptr<HistoryFile>    history;
+    std::vector<std::pair<std::string, double>> peak_values;
+  };
+} // namespace GrainFrac
+
+#endif

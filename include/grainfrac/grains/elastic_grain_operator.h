@@ -1,0 +1,105 @@
+#ifndef grainfrac_grains_elastic_grain_operator_h
+#define grainfrac_grains_elastic_grain_operator_h
+
+#include <deal.II/base/symmetric_tensor.h>
+
+#include <grainfrac/core/dof_layout.h>
+#include <grainfrac/grains/grain_materials.h>
+
+#include <vector>
+
+namespace GrainFrac
+{
+  /**
+   * The grain interiors: isotropic linear elastic FE_DGQ(1) hexahedra with
+   * 2x2x2 Gauss points, and their lumped (vertex-quadrature) mass.
+   *
+   * The operator precomputes the geometry once: for affine cells
+   * (parallelepipeds, the structured meshes) one inverse Jacobian and JxW per
+   * cell, for general hexahedra one per quadrature point. The layout groups
+   * the two kinds in separate batches so that each runs its own kernel.
+   */
+  class ElasticGrainOperator
+  {
+  public:
+    enum Category : unsigned int
+    {
+      affine_cells  = 0,
+      general_cells = 1,
+      n_categories  = 2
+    };
+
+    /** The category of each active cell (indexed by active_cell_index). */
+    static std::vector<unsigned int>
+    classify_cells(const dealii::DoFHandler<3> &dof_handler);
+
+    void
+    reinit(const DofLayout &layout, const GrainMaterials &materials);
+
+    /** force = -K u on the owned cells (ghost slots are not written). */
+    void
+    apply(const AlignedDoubles &u, AlignedDoubles &force) const;
+
+    /** Elastic strain energy of the owned grains (J), a local sum. */
+    double
+    strain_energy(const AlignedDoubles &u) const;
+
+    /** Volume average of the stress in each owned slot (Pa). */
+    std::vector<dealii::SymmetricTensor<2, 3>>
+    cell_stresses(const AlignedDoubles &u) const;
+
+    /** Lumped nodal mass in the layout (kg); zero in padding and ghosts. */
+    const AlignedDoubles &
+    lumped_mass() const
+    {
+      return mass;
+    }
+
+    /** The paper's bulk stable step, min over owned cells of h_e / c_p (s). */
+    double
+    local_bulk_time_step_limit() const
+    {
+      return bulk_time_step_limit;
+    }
+
+    /** Volume of the cell in @p slot (m^3). */
+    double
+    cell_volume(const unsigned int slot) const
+    {
+      return volumes[slot];
+    }
+
+    /** Lumped mass of one node (kg), also for ghost slots. */
+    double
+    node_mass(const unsigned int slot, const unsigned int node) const
+    {
+      return node_masses[std::size_t(slot) * 8 + node];
+    }
+
+    const DofLayout &
+    dof_layout() const
+    {
+      return *layout;
+    }
+
+  private:
+    template <bool affine, bool with_stress, bool with_energy>
+    void
+    loop(const AlignedDoubles &u,
+         AlignedDoubles *      force,
+         VectorizedDouble *    stresses,
+         double *              energy) const;
+
+    const DofLayout *        layout = nullptr;
+    AlignedDoubles           geometry;
+    std::vector<std::size_t> geometry_offset;
+    AlignedDoubles           lambda;
+    AlignedDoubles           mu;
+    AlignedDoubles           mass;
+    std::vector<double>      node_masses;
+    std::vector<double>      volumes;
+    double                   bulk_time_step_limit = 0;
+  };
+} // namespace GrainFrac
+
+#endif

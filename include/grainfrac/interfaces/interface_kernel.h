@@ -1,0 +1,132 @@
+#ifndef grainfrac_interfaces_interface_kernel_h
+#define grainfrac_interfaces_interface_kernel_h
+
+#include <grainfrac/core/dof_layout.h>
+#include <grainfrac/core/simd.h>
+#include <grainfrac/interfaces/interface_set.h>
+
+namespace GrainFrac
+{
+  /**
+   * The loop shared by every interface law: gather the displacement jump at
+   * the four face nodes of a batch of faces, interpolate it to the four
+   * integration points, let the law turn each jump into a traction, and
+   * scatter the nodal forces back, +F on the minus side and -F on the plus
+   * side (the traction pulls the two faces together).
+   */
+  namespace InterfaceKernel
+  {
+    using V = VectorizedDouble;
+
+    /** What a law sees at one batch of integration points. */
+    struct PointKinematics
+    {
+      V jump[3];    // [[u]] = u_plus - u_minus (m)
+      V normal[3];  // unit normal from minus to plus
+      V k_t, k_s, k_penalty;  // initial stiffnesses (Pa/m)
+    };
+
+    /** psi[q][v]: weight of face node v at integration point q. */
+    template <bool nodal>
+    struct FaceShape
+    {
+      static constexpr double b0 = 0.78867513459481288225;
+      static constexpr double b1 = 0.21132486540518711775;
+      static constexpr double gauss[4][4] = {
+        {b0 * b0, b1 * b0, b0 * b1, b1 * b1},
+        {b1 * b0, b0 * b0, b1 * b1, b0 * b1},
+        {b0 * b1, b1 * b1, b0 * b0, b1 * b0},
+        {b1 * b1, b0 * b1, b1 * b0, b0 * b0}};
+      static constexpr double identity[4][4] = {
+        {1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+      static constexpr const double (&psi)[4][4] = nodal ? identity : gauss;
+    };
+
+    /**
+     * Runs @p traction_at(batch, q, kinematics, traction) for the batches
+     * [begin, end); when @p force is not null, adds the nodal forces to it.
+     */
+    template <bool nodal, typename TractionFunction>
+    inline void
+    loop(const InterfaceSet &  interfaces,
+         const AlignedDoubles &u,
+         AlignedDoubles *      force,
+         const unsigned int    begin,
+         const unsigned int    end,
+         TractionFunction &&   traction_at)
+    {
+      constexpr auto &psi    = FaceShape<nodal>::psi;
+      constexpr auto  stride = DofLayout::component_stride;
+      const double   *ud     = u.data();
+      for (unsigned int b = begin; b < end; ++b)
+        {
+          const std::uint32_t *minus = interfaces.minus_offsets(b);
+          const std::uint32_t *plus  = interfaces.plus_offsets(b);
+
+          V node_jump[4][3];
+          for (unsigned int v = 0; v < 4; ++v)
+            for (unsigned int c = 0; c < 3; ++c)
+              for (unsigned int l = 0; l < simd_width; ++l)
+                node_jump[v][c][l] = ud[plus[v * simd_width + l] + c * stride] -
+                                     ud[minus[v * simd_width + l] + c * stride];
+
+          PointKinematics point;
+          point.k_t       = load(interfaces.stiffness(b, 0));
+          point.k_s       = load(interfaces.stiffness(b, 1));
+          point.k_penalty = load(interfaces.stiffness(b, 2));
+
+          V node_force[4][3] = {};
+          for (unsigned int q = 0; q < 4; ++q)
+            {
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  point.jump[c] = psi[q][0] * node_jump[0][c] +
+                                  psi[q][1] * node_jump[1][c] +
+                                  psi[q][2] * node_jump[2][c] +
+                                  psi[q][3] * node_jump[3][c];
+                  point.normal[c] = load(interfaces.normal(b, q) + c * simd_width);
+                }
+              V traction[3];
+              traction_at(b, q, point, traction);
+              const V jxw = load(interfaces.jxw(b, q));
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  const V weighted = jxw * traction[c];
+                  for (unsigned int v = 0; v < 4; ++v)
+                    node_force[v][c] += psi[q][v] * weighted;
+                }
+            }
+
+          if (force != nullptr)
+            {
+              double *fd = force->data();
+              for (unsigned int v = 0; v < 4; ++v)
+                for (unsigned int c = 0; c < 3; ++c)
+                  for (unsigned int l = 0; l < simd_width; ++l)
+                    {
+                      fd[minus[v * simd_width + l] + c * stride] += node_force[v][c][l];
+                      fd[plus[v * simd_width + l] + c * stride] -= node_force[v][c][l];
+                    }
+            }
+        }
+    }
+
+    /** loop() with the integration rule chosen at run time. */
+    template <typename TractionFunction>
+    inline void
+    dispatch(const InterfaceSet &  interfaces,
+             const AlignedDoubles &u,
+             AlignedDoubles *      force,
+             const unsigned int    begin,
+             const unsigned int    end,
+             TractionFunction &&   traction_at)
+    {
+      if (interfaces.nodal_integration())
+        loop<true>(interfaces, u, force, begin, end, traction_at);
+      else
+        loop<false>(interfaces, u, force, begin, end, traction_at);
+    }
+  } // namespace InterfaceKernel
+} // namespace GrainFrac
+
+#endif

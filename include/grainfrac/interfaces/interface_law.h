@@ -1,0 +1,104 @@
+#ifndef grainfrac_interfaces_interface_law_h
+#define grainfrac_interfaces_interface_law_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <grainfrac/core/plugin_registry.h>
+#include <grainfrac/core/simd.h>
+#include <grainfrac/interfaces/interface_kernel.h>
+#include <grainfrac/interfaces/interface_set.h>
+
+#include <map>
+#include <string>
+
+namespace GrainFrac
+{
+  namespace InterfaceLaws
+  {
+    /**
+     * The traction-separation law of the cohesive interfaces. A law turns the
+     * displacement jump at each integration point into a traction and keeps
+     * whatever history it needs (damage, slip) per point.
+     *
+     * Laws are plugins. Derive from LawWithKernel<YourLaw> and write an
+     * inline `traction()`: the shared vectorised face loop then calls it for
+     * simd_width faces at a time, with no virtual call per point.
+     */
+    class InterfaceLaw
+    {
+    public:
+      virtual ~InterfaceLaw() = default;
+
+      /** Reads the law's entries; the caller has entered its subsection. */
+      virtual void
+      parse_parameters(dealii::ParameterHandler &prm);
+
+      /** Allocates per-point state for @p interfaces. */
+      virtual void
+      initialize(const InterfaceSet &interfaces);
+
+      /**
+       * Adds the interface forces of the batches [begin, end) of
+       * @p interfaces at displacement @p u to @p force, and advances the
+       * law's history to @p u.
+       */
+      virtual void
+      add_forces(const InterfaceSet &  interfaces,
+                 const AlignedDoubles &u,
+                 AlignedDoubles &      force,
+                 unsigned int          begin,
+                 unsigned int          end) = 0;
+
+      /**
+       * Energies per unit of the law at @p u: named values (J), summed over
+       * the faces this rank counts. Every law reports "interface_energy", the
+       * recoverable elastic energy; laws that dissipate add their own names.
+       */
+      virtual std::map<std::string, double>
+      energies(const InterfaceSet &interfaces, const AlignedDoubles &u) const = 0;
+    };
+
+    /**
+     * Implements add_forces() with the shared face loop for a law @p Derived
+     * that provides
+     *   void traction(unsigned int batch, unsigned int q,
+     *                 const InterfaceKernel::PointKinematics &, V traction[3]);
+     */
+    template <typename Derived>
+    class LawWithKernel : public InterfaceLaw
+    {
+    public:
+      void
+      add_forces(const InterfaceSet &  interfaces,
+                 const AlignedDoubles &u,
+                 AlignedDoubles &      force,
+                 const unsigned int    begin,
+                 const unsigned int    end) override
+      {
+        auto &law = static_cast<Derived &>(*this);
+        InterfaceKernel::dispatch(
+          interfaces,
+          u,
+          &force,
+          begin,
+          end,
+          [&law](const unsigned int                      batch,
+                 const unsigned int                      q,
+                 const InterfaceKernel::PointKinematics &point,
+                 VectorizedDouble                        traction[3]) {
+            law.traction(batch, q, point, traction);
+          });
+      }
+    };
+
+    using Registry = PluginRegistry<InterfaceLaw>;
+  } // namespace InterfaceLaws
+} // namespace GrainFrac
+
+#define GRAINFRAC_REGISTER_INTERFACE_LAW(classname, name, description) \
+  GRAINFRAC_REGISTER_PLUGIN(::GrainFrac::InterfaceLaws::InterfaceLaw,  \
+                            classname,                                 \
+                            name,                                      \
+                            description)
+
+#endif

@@ -1,0 +1,178 @@
+#ifndef grainfrac_interfaces_interface_set_h
+#define grainfrac_interfaces_interface_set_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+
+#include <grainfrac/core/dof_layout.h>
+#include <grainfrac/grains/elastic_grain_operator.h>
+#include <grainfrac/grains/grain_map.h>
+
+#include <cstdint>
+#include <vector>
+
+namespace GrainFrac
+{
+  /**
+   * The zero-thickness cohesive interfaces: one on every interior face between
+   * two different grains, with four integration points (2x2 Gauss, or the
+   * face vertices for nodal integration), in batches of simd_width faces.
+   *
+   * Orientation does not depend on the partition: the "minus" side is the
+   * cell with the smaller global active cell index, and the normal points
+   * from minus to plus. A face between an owned and a ghost cell is evaluated
+   * on both ranks with the same data, so both get the same tractions.
+   *
+   * The set holds what every interface law needs: geometry per point, the
+   * nodes of both sides, and the initial elastic stiffnesses k_t, k_s and
+   * k_penalty per face; laws add their own parameters and state.
+   */
+  class InterfaceSet
+  {
+  public:
+    static constexpr unsigned int points_per_face = 4;
+
+    /** Where the stiffnesses come from: explicit values or E/h, mu/h. */
+    struct StiffnessParameters
+    {
+      double normal_stiffness_factor;
+      double shear_stiffness_factor;
+      double penalty_factor;
+      double normal_stiffness;
+      double shear_stiffness;
+      bool   nodal_integration;
+
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /** Per real face: what output and postprocessors need. */
+    struct FaceInfo
+    {
+      unsigned int      minus_slot;
+      unsigned int      plus_slot;
+      unsigned int      minus_face_no;
+      dealii::Point<3>  centre;
+      dealii::Tensor<1, 3> normal;
+      double            area;
+      bool              counted_here;
+    };
+
+    void
+    reinit(const DofLayout &           layout,
+           const ElasticGrainOperator &grains,
+           const GrainMaterials &      materials,
+           const GrainMap &            grain_map,
+           const StiffnessParameters & parameters);
+
+    unsigned int
+    n_batches() const
+    {
+      return batch_count;
+    }
+
+    /** Batches [0, n_inner_batches) have both sides owned by this rank. */
+    unsigned int
+    n_inner_batches() const
+    {
+      return inner_batch_count;
+    }
+
+    /** Real faces on this rank (both sides owned or one side ghost). */
+    unsigned int
+    n_faces() const
+    {
+      return face_count;
+    }
+
+    bool
+    nodal_integration() const
+    {
+      return nodal;
+    }
+
+    /** Layout offsets of the 4 face nodes per lane: [v * W + lane]. */
+    const std::uint32_t *
+    minus_offsets(const unsigned int batch) const
+    {
+      return minus_nodes.data() + std::size_t(batch) * 4 * simd_width;
+    }
+    const std::uint32_t *
+    plus_offsets(const unsigned int batch) const
+    {
+      return plus_nodes.data() + std::size_t(batch) * 4 * simd_width;
+    }
+
+    /** Unit normal at point q: 3 batches of W values. */
+    const double *
+    normal(const unsigned int batch, const unsigned int q) const
+    {
+      return normals.data() + (std::size_t(batch) * 4 + q) * 3 * simd_width;
+    }
+
+    /** Area weight of point q. */
+    const double *
+    jxw(const unsigned int batch, const unsigned int q) const
+    {
+      return weights.data() + (std::size_t(batch) * 4 + q) * simd_width;
+    }
+
+    /** Initial stiffness k_t, k_s, k_penalty (Pa/m): index 0, 1, 2. */
+    const double *
+    stiffness(const unsigned int batch, const unsigned int which) const
+    {
+      return stiffnesses.data() + (std::size_t(batch) * 3 + which) * simd_width;
+    }
+
+    /** 1 where this rank counts the face in global sums, else 0. */
+    const double *
+    count_weight(const unsigned int batch) const
+    {
+      return counted.data() + std::size_t(batch) * simd_width;
+    }
+
+    /** Information per lane; padding lanes have area 0. */
+    const FaceInfo &
+    face(const unsigned int batch, const unsigned int lane) const
+    {
+      return faces[std::size_t(batch) * simd_width + lane];
+    }
+
+    /**
+     * Adds the forces of linear springs with the initial stiffness (the
+     * larger of k_t and k_penalty normal, k_s tangential): the interface part
+     * of the operator whose largest eigenvalue bounds the time step.
+     */
+    void
+    add_initial_stiffness_forces(const AlignedDoubles &u, AlignedDoubles &force) const;
+
+    /**
+     * The interface stable-step estimate of METHOD 2 on this rank: min over
+     * face node pairs of 2 / sqrt(k A (1/m_minus + 1/m_plus)) (s).
+     */
+    double
+    local_time_step_limit() const
+    {
+      return time_step_limit;
+    }
+
+  private:
+    unsigned int               batch_count       = 0;
+    unsigned int               inner_batch_count = 0;
+    unsigned int               face_count        = 0;
+    bool                       nodal             = false;
+    std::vector<std::uint32_t> minus_nodes;
+    std::vector<std::uint32_t> plus_nodes;
+    AlignedDoubles             normals;
+    AlignedDoubles             weights;
+    AlignedDoubles             stiffnesses;
+    AlignedDoubles             counted;
+    std::vector<FaceInfo>      faces;
+    double                     time_step_limit = 0;
+  };
+} // namespace GrainFrac
+
+#endif

@@ -1,0 +1,42 @@
+#ifndef grainfrac_interfaces_linear_elastic_law_h
+#define grainfrac_interfaces_linear_elastic_law_h
+
+#include <grainfrac/interfaces/interface_law.h>
+
+namespace GrainFrac
+{
+  namespace InterfaceLaws
+  {
+    /**
+     * Unbreakable elastic interfaces: T = k_s [[u]]_s + k_n [[u]]_n n with
+     * k_n = k_t in opening and k_penalty in compression. It has no state.
+     */
+    class LinearElasticLaw : public LawWithKernel<LinearElasticLaw>
+    {
+    public:
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+
+      void
+      traction(const unsigned int,
+               const unsigned int,
+               const InterfaceKernel::PointKinematics &point,
+               VectorizedDouble                        traction[3]) const
+      {
+        const VectorizedDouble normal_jump = point.jump[0] * point.normal[0] +
+                                             point.jump[1] * point.normal[1] +
+                                             point.jump[2] * point.normal[2];
+        const VectorizedDouble k_n =
+          select_non_negative(normal_jump, point.k_t, point.k_penalty);
+        const VectorizedDouble normal_part = (k_n - point.k_s) * normal_jump;
+        for (unsigned int c = 0; c < 3; ++c)
+          traction[c] = point.k_s * point.jump[c] + normal_part * point.normal[c];
+      }
+
+      std::map<std::string, double>
+      energies(const InterfaceSet &interfaces, const AlignedDoubles &u) const override;
+    };
+  } // namespace InterfaceLaws
+} // namespace GrainFrac
+
+#endif

@@ -1,0 +1,130 @@
+#ifndef grainfrac_loading_boundary_conditions_h
+#define grainfrac_loading_boundary_conditions_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/tensor.h>
+
+#include <deal.II/grid/tria.h>
+
+#include <grainfrac/core/dof_layout.h>
+#include <grainfrac/grains/elastic_grain_operator.h>
+#include <grainfrac/loading/boundary_load.h>
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace GrainFrac
+{
+  /**
+   * The active boundary loads and what it takes to apply and measure them in
+   * the explicit update.
+   *
+   * Kinematic loads set the inverse mass of their components to zero, so the
+   * update leaves the prescribed velocity untouched, and write the velocity
+   * at each half step. Their reaction is what the node needs beyond the
+   * computed force, R = m (v_{n+1/2} - v_{n-1/2}) / dt - f_n. Traction loads
+   * add their nodal forces by 2x2 Gauss points on each face. For both, the
+   * work W = sum (d_n - d_{n-1}) (F_{n-1} + F_n) / 2 is accumulated per
+   * loaded component, which closes the energy balance of the central
+   * difference scheme.
+   *
+   * A component that several loads constrain belongs to the first of them in
+   * "Active loads".
+   */
+  class BoundaryConditions
+  {
+  public:
+    static void
+    declare_parameters(dealii::ParameterHandler &prm);
+
+    void
+    parse_parameters(dealii::ParameterHandler &prm);
+
+    /** Finds the loaded nodes; checks that the boundary ids exist. */
+    void
+    setup(const DofLayout &             layout,
+          const ElasticGrainOperator &  grains,
+          const dealii::Triangulation<3> &mesh,
+          const AlignedDoubles &        initial_velocity);
+
+    /** Zeroes the inverse mass of every prescribed component. */
+    void
+    constrain_inverse_mass(AlignedDoubles &inverse_mass) const;
+
+    /** Adds the traction forces at @p time to @p force. */
+    void
+    add_tractions(double time, AlignedDoubles &force);
+
+    /**
+     * Writes the prescribed velocities at @p half_step_time into @p velocity,
+     * then records reactions and work from @p force (the complete nodal
+     * force at the current step), @p displacement (at the current step) and
+     * the velocity step @p velocity_time_step.
+     */
+    void
+    advance(double                half_step_time,
+            double                velocity_time_step,
+            const AlignedDoubles &force,
+            const AlignedDoubles &displacement,
+            AlignedDoubles &      velocity);
+
+    /**
+     * Restores the prescribed components after an update that scaled them
+     * (mass-proportional damping): v back to its prescribed value, d moved
+     * by the difference times @p time_step.
+     */
+    void
+    restore_prescribed(double time_step,
+                       AlignedDoubles &displacement,
+                       AlignedDoubles &velocity) const;
+
+    /** Work done by all loads so far, summed over this rank's nodes (J). */
+    double
+    local_external_work() const;
+
+    /** Names of the active loads, in order. */
+    std::vector<std::string>
+    load_names() const;
+
+    /** Resultant force of each load on this rank's nodes (N). */
+    std::vector<dealii::Tensor<1, 3>>
+    local_resultant_forces() const;
+
+  private:
+    struct LoadedDof
+    {
+      std::size_t      offset;
+      unsigned int     component;
+      dealii::Point<3> position;
+      double           mass;
+      double           spatial_value = 0;  // velocity for kinematic loads
+      double           previous_velocity = 0;
+      double           previous_displacement = 0;
+      double           previous_force = 0;
+      double           force = 0;
+    };
+
+    struct TractionPoint
+    {
+      std::array<unsigned int, 4> node;  // index of the node's x dof in dofs
+      std::array<double, 4>       weight;
+      dealii::Point<3>            position;
+      dealii::Tensor<1, 3>        outward_normal;
+      dealii::Tensor<1, 3>        spatial_traction;
+    };
+
+    struct ActiveLoad
+    {
+      std::unique_ptr<BoundaryLoads::BoundaryLoad> plugin;
+      std::vector<LoadedDof>                       dofs;
+      std::vector<TractionPoint>                   points;
+      double                                       work = 0;
+    };
+
+    std::vector<ActiveLoad> loads;
+  };
+} // namespace GrainFrac
+
+#endif

@@ -1,0 +1,102 @@
+#ifndef grainfrac_loading_boundary_load_h
+#define grainfrac_loading_boundary_load_h
+
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
+#include <deal.II/base/tensor.h>
+#include <deal.II/base/types.h>
+
+#include <grainfrac/core/plugin_registry.h>
+
+#include <array>
+#include <set>
+#include <string>
+
+namespace GrainFrac
+{
+  namespace BoundaryLoads
+  {
+    /**
+     * A load on the surfaces with given boundary ids: either kinematic (it
+     * prescribes velocity components of the boundary nodes) or a traction
+     * (it applies a force per area). The plugins say only what is imposed;
+     * BoundaryConditions finds the nodes, applies it each step, and measures
+     * the resultant force and the work done.
+     */
+    class BoundaryLoad
+    {
+    public:
+      enum class Kind
+      {
+        kinematic,
+        traction
+      };
+
+      virtual ~BoundaryLoad() = default;
+
+      /** Reads "Boundary ids" and the plugin's entries (subsection entered). */
+      virtual void
+      parse_parameters(dealii::ParameterHandler &prm);
+
+      virtual Kind
+      kind() const = 0;
+
+      /**
+       * For kinematic loads: which velocity components are prescribed at a
+       * boundary node with outward unit @p normal.
+       */
+      virtual std::array<bool, 3>
+      constrained_components(const dealii::Tensor<1, 3> &normal) const;
+
+      /** For kinematic loads: the prescribed velocity component (m/s). */
+      virtual double
+      velocity(const dealii::Point<3> &position,
+               unsigned int            component,
+               double                  time) const;
+
+      /** For traction loads: the traction at a point of the surface (Pa). */
+      virtual dealii::Tensor<1, 3>
+      traction(const dealii::Point<3> &    position,
+               const dealii::Tensor<1, 3> &outward_normal,
+               double                      time) const;
+
+      /**
+       * Whether the value at a point changes in time other than by a common
+       * factor time_factor(t); when not, BoundaryConditions evaluates the
+       * spatial part once and scales it each step.
+       */
+      virtual bool
+      depends_on_time_pointwise() const;
+
+      /** The common time factor of the load (1 by default). */
+      virtual double
+      time_factor(double time) const;
+
+      const std::set<dealii::types::boundary_id> &
+      boundary_ids() const
+      {
+        return ids;
+      }
+
+      /** The registered name, used in history column names and messages. */
+      std::string name;
+
+      /** Declares "Boundary ids" for a plugin's subsection. */
+      static void
+      declare_boundary_ids(dealii::ParameterHandler &prm);
+
+    private:
+      std::set<dealii::types::boundary_id> ids;
+    };
+
+    using Registry = PluginRegistry<BoundaryLoad>;
+  } // namespace BoundaryLoads
+} // namespace GrainFrac
+
+#define GRAINFRAC_REGISTER_BOUNDARY_LOAD(classname, name, description) \
+  GRAINFRAC_REGISTER_PLUGIN(::GrainFrac::BoundaryLoads::BoundaryLoad,  \
+                            classname,                                 \
+                            name,                                      \
+                            description)
+
+#endif

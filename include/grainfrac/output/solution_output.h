@@ -1,0 +1,36 @@
+#ifndef grainfrac_output_solution_output_h
+#define grainfrac_output_solution_output_h
+
+#include <mpi.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace GrainFrac
+{
+  class Simulator;
+
+  /**
+   * The ParaView time series solution.pvd: one .pvtu record per output time,
+   * with a .vtu piece per rank. Point fields (discontinuous across the
+   * interfaces, as the FE_DGQ(1) field is): displacement and velocity. Cell
+   * fields: the volume-averaged stress (six components) and its von Mises
+   * value, material id, grain id and MPI rank.
+   */
+  class SolutionOutput
+  {
+  public:
+    SolutionOutput(const std::string &directory, MPI_Comm communicator);
+
+    void
+    write(const Simulator &simulator);
+
+  private:
+    std::string                              directory;
+    MPI_Comm                                 communicator;
+    std::vector<std::pair<double, std::string>> records;
+  };
+} // namespace GrainFrac
+
+#endif

@@ -1,0 +1,50 @@
+#ifndef grainfrac_postprocess_gauges_h
+#define grainfrac_postprocess_gauges_h
+
+#include <deal.II/base/point.h>
+
+#include <grainfrac/postprocess/postprocessor.h>
+
+#include <string>
+#include <vector>
+
+namespace GrainFrac
+{
+  namespace Postprocessors
+  {
+    /**
+     * Displacement (m), velocity (m/s) and stress (Pa) at named points, read
+     * from the cell that contains the point (the one with the smallest global
+     * index if the point lies on a face, so that the result does not depend
+     * on the partition). Columns <name>_ux ... <name>_vx ... <name>_sxx ...
+     */
+    class Gauges : public Postprocessor
+    {
+    public:
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+
+      void
+      parse_parameters(dealii::ParameterHandler &prm) override;
+
+      void
+      initialize(const Simulator &simulator) override;
+
+      void
+      evaluate(const Simulator &simulator, HistoryColumns &columns) override;
+
+    private:
+      struct Gauge
+      {
+        std::string      name;
+        dealii::Point<3> position;
+        bool             owned_here = false;
+        unsigned int     slot       = 0;
+        dealii::Point<3> reference_point;
+      };
+      std::vector<Gauge> gauges;
+    };
+  } // namespace Postprocessors
+} // namespace GrainFrac
+
+#endif

@@ -1,0 +1,52 @@
+#ifndef grainfrac_postprocess_postprocessor_h
+#define grainfrac_postprocess_postprocessor_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <grainfrac/core/plugin_registry.h>
+#include <grainfrac/output/history_file.h>
+
+#include <string>
+
+namespace GrainFrac
+{
+  class Simulator;
+
+  namespace Postprocessors
+  {
+    /**
+     * Computes figures of the run at each history time and appends them as
+     * named columns of history.csv; summary.json reports the peak of every
+     * column. Values must be reduced over all MPI ranks (every rank returns
+     * the same numbers).
+     */
+    class Postprocessor
+    {
+    public:
+      virtual ~Postprocessor() = default;
+
+      /** Reads the plugin's entries; the caller has entered its subsection. */
+      virtual void
+      parse_parameters(dealii::ParameterHandler &prm);
+
+      /** Called once the simulator is set up, before the first step. */
+      virtual void
+      initialize(const Simulator &simulator);
+
+      virtual void
+      evaluate(const Simulator &simulator, HistoryColumns &columns) = 0;
+
+      std::string name;
+    };
+
+    using Registry = PluginRegistry<Postprocessor>;
+  } // namespace Postprocessors
+} // namespace GrainFrac
+
+#define GRAINFRAC_REGISTER_POSTPROCESSOR(classname, name, description) \
+  GRAINFRAC_REGISTER_PLUGIN(::GrainFrac::Postprocessors::Postprocessor, \
+                            classname,                                  \
+                            name,                                       \
+                            description)
+
+#endif

@@ -1,0 +1,65 @@
+#ifndef grainfrac_time_integration_central_difference_h
+#define grainfrac_time_integration_central_difference_h
+
+#include <grainfrac/core/dof_layout.h>
+#include <grainfrac/core/simd.h>
+
+namespace GrainFrac
+{
+  /**
+   * The explicit central difference scheme (Newmark beta = 0, gamma = 1/2)
+   * in its leapfrog form, which is velocity Verlet with the two half kicks
+   * merged:
+   *
+   *   v_{n+1/2} = v_{n-1/2} + dt M^{-1} f_n,    d_{n+1} = d_n + dt v_{n+1/2},
+   *
+   * with v_{-1/2} replaced by v_0 and dt by dt/2 in the first kick. Mass-
+   * proportional damping -alpha M v is taken at the midpoint, which keeps
+   * the scheme explicit and second order:
+   *
+   *   v_{n+1/2} = ((1 - alpha dt/2) v_{n-1/2} + dt M^{-1} f_n) / (1 + alpha dt/2).
+   *
+   * The paper's Eq. (3) writes beta = 1/4, the implicit average-acceleration
+   * rule, while calling the scheme explicit; doc/method.md explains why we
+   * use beta = 0.
+   */
+  class CentralDifference
+  {
+  public:
+    /** Result of one update pass. */
+    struct UpdateResult
+    {
+      double damping_dissipation = 0;  // J, this rank, this step
+    };
+
+    explicit CentralDifference(const double mass_damping_coefficient = 0)
+      : alpha(mass_damping_coefficient)
+    {}
+
+    /**
+     * Advances @p velocity by @p velocity_step (dt, or dt/2 in the first
+     * step) and @p displacement by @p displacement_step, for the owned
+     * batches of @p layout.
+     */
+    UpdateResult
+    update(const DofLayout &     layout,
+           const AlignedDoubles &force,
+           const AlignedDoubles &inverse_mass,
+           const AlignedDoubles &mass,
+           double                velocity_step,
+           double                displacement_step,
+           AlignedDoubles &      velocity,
+           AlignedDoubles &      displacement) const;
+
+    double
+    damping_coefficient() const
+    {
+      return alpha;
+    }
+
+  private:
+    double alpha;
+  };
+} // namespace GrainFrac
+
+#endif

@@ -1,0 +1,42 @@
+#ifndef grainfrac_time_integration_stable_time_step_h
+#define grainfrac_time_integration_stable_time_step_h
+
+#include <grainfrac/core/dof_layout.h>
+#include <grainfrac/grains/elastic_grain_operator.h>
+#include <grainfrac/interfaces/interface_set.h>
+
+#include <mpi.h>
+
+namespace GrainFrac
+{
+  /** The three limits on the explicit time step that a run reports (s). */
+  struct TimeStepLimits
+  {
+    /** The paper's Eq. (4): min over cells of h_e / c_p. */
+    double bulk = 0;
+    /** The node-pair spring estimate of METHOD 2 for the interfaces. */
+    double interface = 0;
+    /**
+     * 2 / sqrt(lambda_max) of M^{-1} K, grains and interfaces together,
+     * from a power iteration: the honest limit of the central difference.
+     */
+    double eigenvalue = 0;
+    double max_eigenvalue = 0;
+    unsigned int iterations = 0;
+  };
+
+  /**
+   * Estimates the stable step of the central difference scheme. The power
+   * iteration starts from a vector derived from the global cell indices, so
+   * that it does not depend on the partition, and stops when the Rayleigh
+   * quotient changes by less than 1e-4 or after @p max_iterations.
+   */
+  TimeStepLimits
+  estimate_stable_time_step(const DofLayout &           layout,
+                            const ElasticGrainOperator &grains,
+                            const InterfaceSet &        interfaces,
+                            MPI_Comm                    communicator,
+                            unsigned int                max_iterations);
+} // namespace GrainFrac
+
+#endif

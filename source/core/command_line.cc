@@ -1,0 +1,230 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/utilities.h>
+
+#include <grainfrac/core/command_line.h>
+#include <grainfrac/core/error.h>
+#include <grainfrac/core/input_path.h>
+#include <grainfrac/core/simulator.h>
+
+#include <dlfcn.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace GrainFrac
+{
+  namespace
+  {
+    const char *usage_text =
+      "Usage: grainfrac [options] [FILE]\n"
+      "\n"
+      "Runs the GrainFrac simulation described by the parameter file FILE\n"
+      "(.prm or .json); without FILE, runs the built-in default case (an\n"
+      "elastic wave in a bar of bonded grains).\n"
+      "\n"
+      "Options:\n"
+      "  --help                    print this text\n"
+      "  --print-parameters        print every parameter with its documentation\n"
+      "                            and default value, then exit\n"
+      "  --set \"Section/Entry=value\"\n"
+      "                            override one entry (repeatable); subsections\n"
+      "                            are separated by '/'\n"
+      "\n"
+      "Run in parallel with: mpirun -np N grainfrac FILE\n";
+
+    struct Override
+    {
+      std::vector<std::string> path;  // subsections, then the entry
+      std::string              value;
+    };
+
+    Override
+    parse_override(const std::string &text)
+    {
+      const auto equals = text.find('=');
+      require(equals != std::string::npos && equals > 0,
+              "--set `" + text + "': expected \"Subsection/Entry=value\".");
+      Override result;
+      result.value = dealii::Utilities::trim(text.substr(equals + 1));
+      std::stringstream path(text.substr(0, equals));
+      std::string       part;
+      while (std::getline(path, part, '/'))
+        result.path.push_back(dealii::Utilities::trim(part));
+      return result;
+    }
+
+    void
+    apply_override(dealii::ParameterHandler &prm, const Override &o, const bool tolerate_unknown)
+    {
+      unsigned int entered = 0;
+      try
+        {
+          for (std::size_t i = 0; i + 1 < o.path.size(); ++i, ++entered)
+            prm.enter_subsection(o.path[i]);
+          prm.set(o.path.back(), o.value);
+        }
+      catch (const dealii::ExceptionBase &error)
+        {
+          for (; entered > 0; --entered)
+            prm.leave_subsection();
+          if (tolerate_unknown)
+            return;
+          std::string joined;
+          for (const auto &p : o.path)
+            joined += (joined.empty() ? "" : "/") + p;
+          std::ostringstream reason;
+          error.print_info(reason);
+          throw InputError("--set " + joined + "=" + o.value + ": " +
+                           (reason.str().empty() ? std::string("no such entry") : reason.str()));
+        }
+      for (; entered > 0; --entered)
+        prm.leave_subsection();
+    }
+
+    /** Parses from a file or from the default-case text. */
+    void
+    parse(dealii::ParameterHandler &prm,
+          const std::string &       file_name,
+          const bool                skip_undefined)
+    {
+      try
+        {
+          if (file_name.empty())
+            {
+              std::istringstream text(default_case_parameters());
+              prm.parse_input(text, "default case", "", skip_undefined);
+            }
+          else
+            prm.parse_input(file_name, "", skip_undefined, true);
+        }
+      catch (const dealii::ExceptionBase &error)
+        {
+          std::ostringstream reason;
+          error.print_info(reason);
+          std::string text = reason.str();
+          while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
+            text.pop_back();
+          throw InputError((file_name.empty() ? std::string("default case") : file_name) +
+                           ": " + text);
+        }
+    }
+
+    void
+    load_plugin_libraries(const std::string &file_name,
+                          const std::vector<Override> &overrides)
+    {
+      dealii::ParameterHandler prm;
+      prm.declare_entry("Additional shared libraries", "",
+                        dealii::Patterns::List(dealii::Patterns::FileName()));
+      parse(prm, file_name, true);
+      for (const auto &o : overrides)
+        if (o.path.size() == 1 && o.path[0] == "Additional shared libraries")
+          apply_override(prm, o, true);
+      for (const auto &library :
+           dealii::Utilities::split_string_list(prm.get("Additional shared libraries")))
+        {
+          const std::string path = resolve_input_path(library);
+          if (dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL) == nullptr)
+            throw InputError("Additional shared libraries: cannot load `" + path +
+                             "': " + dlerror());
+        }
+    }
+  } // namespace
+
+  int
+  run_command_line(int argc, char **argv)
+  {
+    dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+    const MPI_Comm communicator = MPI_COMM_WORLD;
+    const bool     is_root      = dealii::Utilities::MPI::this_mpi_process(communicator) == 0;
+
+    try
+      {
+        std::string           file_name;
+        std::vector<Override> overrides;
+        bool                  print_parameters = false;
+        for (int i = 1; i < argc; ++i)
+          {
+            const std::string argument = argv[i];
+            if (argument == "--help" || argument == "-h")
+              {
+                if (is_root)
+                  std::cout << usage_text;
+                return 0;
+              }
+            else if (argument == "--print-parameters")
+              print_parameters = true;
+            else if (argument == "--set")
+              {
+                require(i + 1 < argc, "--set needs an argument \"Subsection/Entry=value\".");
+                overrides.push_back(parse_override(argv[++i]));
+              }
+            else if (argument.rfind("--set=", 0) == 0)
+              overrides.push_back(parse_override(argument.substr(6)));
+            else if (!argument.empty() && argument[0] == '-')
+              throw InputError("unknown option `" + argument + "' (see grainfrac --help).");
+            else
+              {
+                require(file_name.empty(), "more than one parameter file given.");
+                file_name = argument;
+              }
+          }
+
+        if (!file_name.empty())
+          {
+            require(std::filesystem::exists(file_name),
+                    "parameter file `" + file_name + "' does not exist.");
+            set_input_directory(std::filesystem::path(file_name).parent_path().string());
+          }
+        if (!print_parameters)
+          load_plugin_libraries(file_name, overrides);
+
+        dealii::ParameterHandler prm;
+        Simulator::declare_parameters(prm);
+        if (print_parameters)
+          {
+            if (is_root)
+              prm.print_parameters(std::cout, dealii::ParameterHandler::Text);
+            return 0;
+          }
+
+        parse(prm, file_name, false);
+        for (const auto &o : overrides)
+          apply_override(prm, o, false);
+
+        std::ostringstream used;
+        prm.print_parameters(used, dealii::ParameterHandler::ShortPRM);
+
+        Simulator simulator(prm, communicator);
+        simulator.run(used.str());
+        return 0;
+      }
+    catch (const InputError &error)
+      {
+        if (is_root)
+          std::cerr << "grainfrac: error: " << error.what() << std::endl;
+        return 1;
+      }
+    catch (const dealii::ExceptionBase &error)
+      {
+        if (is_root)
+          {
+            std::cerr << "grainfrac: error: ";
+            error.print_info(std::cerr);
+            std::cerr << std::endl;
+          }
+        return 1;
+      }
+    catch (const std::exception &error)
+      {
+        if (is_root)
+          std::cerr << "grainfrac: error: " << error.what() << std::endl;
+        return 1;
+      }
+  }
+} // namespace GrainFrac

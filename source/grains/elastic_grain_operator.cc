@@ -1,0 +1,236 @@
+#include <deal.II/base/geometry_info.h>
+
+#include <grainfrac/core/error.h>
+#include <grainfrac/core/trilinear_geometry.h>
+#include <grainfrac/grains/elastic_grain_operator.h>
+#include <grainfrac/grains/elastic_kernel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace GrainFrac
+{
+  namespace
+  {
+    using TrilinearGeometry::Vertices;
+
+    constexpr double gauss_points[2] = {ElasticKernel::GaussTable::g0,
+                                        ElasticKernel::GaussTable::g1};
+
+    Vertices
+    cell_vertices(const DofLayout::CellIterator &cell)
+    {
+      Vertices x;
+      for (unsigned int v = 0; v < 8; ++v)
+        x[v] = cell->vertex(v);
+      return x;
+    }
+
+    dealii::Point<3>
+    gauss_point(const unsigned int q)
+    {
+      return dealii::Point<3>(gauss_points[q & 1],
+                              gauss_points[(q >> 1) & 1],
+                              gauss_points[(q >> 2) & 1]);
+    }
+
+    bool
+    is_affine(const Vertices &x)
+    {
+      const auto   J0    = TrilinearGeometry::jacobian(x, gauss_point(0));
+      const double scale = J0.norm();
+      for (unsigned int q = 1; q < 8; ++q)
+        if ((TrilinearGeometry::jacobian(x, gauss_point(q)) - J0).norm() >
+            1e-12 * scale)
+          return false;
+      return true;
+    }
+
+    /** LS-DYNA's characteristic length of a solid: volume over largest face. */
+    double
+    characteristic_length(const Vertices &x, const double volume)
+    {
+      double largest_face = 0;
+      for (unsigned int f = 0; f < 6; ++f)
+        {
+          TrilinearGeometry::FaceVertices face;
+          for (unsigned int v = 0; v < 4; ++v)
+            face[v] = x[dealii::GeometryInfo<3>::face_to_cell_vertices(f, v)];
+          largest_face = std::max(largest_face, TrilinearGeometry::face_area(face));
+        }
+      return volume / largest_face;
+    }
+  } // namespace
+
+  std::vector<unsigned int>
+  ElasticGrainOperator::classify_cells(const dealii::DoFHandler<3> &dof_handler)
+  {
+    std::vector<unsigned int> category(
+      dof_handler.get_triangulation().n_active_cells(), general_cells);
+    for (const auto &cell : dof_handler.active_cell_iterators())
+      if (cell->is_locally_owned())
+        category[cell->active_cell_index()] =
+          is_affine(cell_vertices(cell)) ? affine_cells : general_cells;
+    return category;
+  }
+
+  void
+  ElasticGrainOperator::reinit(const DofLayout &     dof_layout,
+                               const GrainMaterials &materials)
+  {
+    layout                 = &dof_layout;
+    const unsigned int W   = simd_width;
+    const auto [affine_begin, affine_end] = layout->batch_range(affine_cells);
+    const unsigned int n_batches          = layout->n_owned_batches();
+
+    geometry_offset.assign(n_batches + 1, 0);
+    for (unsigned int b = 0; b < n_batches; ++b)
+      {
+        const bool affine = (b >= affine_begin && b < affine_end);
+        geometry_offset[b + 1] = geometry_offset[b] + (affine ? 10 : 80) * W;
+      }
+    geometry.assign(geometry_offset[n_batches], 0.);
+    lambda.assign(n_batches * W, 0.);
+    mu.assign(n_batches * W, 0.);
+    mass = layout->make_vector();
+    node_masses.assign(std::size_t(layout->n_slots()) * 8, 0.);
+    volumes.assign(layout->n_slots(), 0.);
+    bulk_time_step_limit = std::numeric_limits<double>::max();
+
+    for (unsigned int s = 0; s < layout->n_slots(); ++s)
+      {
+        if (layout->is_padding(s))
+          continue;
+        const auto &   cell     = layout->cell(s);
+        const auto     x        = cell_vertices(cell);
+        const auto &   material = materials.material(cell->material_id());
+        const unsigned int b = s / W, lane = s % W;
+
+        double volume = 0;
+        for (unsigned int q = 0; q < 8; ++q)
+          {
+            const auto   J   = TrilinearGeometry::jacobian(x, gauss_point(q));
+            const double det = dealii::determinant(J);
+            require(det > 0,
+                    "A cell of the mesh is inverted or degenerate (negative "
+                    "Jacobian) near " +
+                      std::to_string(cell->center()[0]) + ", " +
+                      std::to_string(cell->center()[1]) + ", " +
+                      std::to_string(cell->center()[2]) + " m.");
+            volume += det / 8.;
+            if (s < layout->n_owned_slots())
+              {
+                const bool affine = (b >= affine_begin && b < affine_end);
+                if (affine && q > 0)
+                  continue;
+                const auto inverse = dealii::invert(J);
+                double    *target =
+                  geometry.data() + geometry_offset[b] + (affine ? 0 : 10 * W * q);
+                // Row k of J^{-1} is d xhat_k / d x.
+                for (unsigned int k = 0; k < 3; ++k)
+                  for (unsigned int d = 0; d < 3; ++d)
+                    target[(k * 3 + d) * W + lane] = inverse[k][d];
+                target[9 * W + lane] = det / 8.;
+              }
+          }
+        volumes[s] = volume;
+
+        // Vertex quadrature of the mass: node v gets rho det J(v) / 8.
+        for (unsigned int v = 0; v < 8; ++v)
+          {
+            const double m =
+              material.density *
+              dealii::determinant(TrilinearGeometry::jacobian(
+                x, dealii::GeometryInfo<3>::unit_cell_vertex(v))) /
+              8.;
+            require(m > 0, "A cell of the mesh has a non-positive nodal mass.");
+            node_masses[std::size_t(s) * 8 + v] = m;
+            if (s < layout->n_owned_slots())
+              for (unsigned int c = 0; c < 3; ++c)
+                mass[layout->offset(s, c, v)] = m;
+          }
+
+        if (s < layout->n_owned_slots())
+          {
+            lambda[b * W + lane] = material.lame_lambda();
+            mu[b * W + lane]     = material.shear_modulus();
+            bulk_time_step_limit =
+              std::min(bulk_time_step_limit,
+                       characteristic_length(x, volume) / material.p_wave_speed());
+          }
+      }
+  }
+
+  template <bool affine, bool with_stress, bool with_energy>
+  void
+  ElasticGrainOperator::loop(const AlignedDoubles &u,
+                             AlignedDoubles *      force,
+                             VectorizedDouble *    stresses,
+                             double *              energy) const
+  {
+    using V = VectorizedDouble;
+    const auto [begin, end] =
+      layout->batch_range(affine ? affine_cells : general_cells);
+    V energy_sum = {};
+    for (unsigned int b = begin; b < end; ++b)
+      {
+        const double *ub = u.data() + std::size_t(b) * DofLayout::dofs_per_batch;
+        V             u_batch[24], f_batch[24];
+        for (unsigned int i = 0; i < 24; ++i)
+          u_batch[i] = load(ub + i * simd_width);
+        const V *geometry_batch =
+          reinterpret_cast<const V *>(geometry.data() + geometry_offset[b]);
+        ElasticKernel::apply_batch<affine>(
+          u_batch,
+          geometry_batch,
+          load(lambda.data() + b * simd_width),
+          load(mu.data() + b * simd_width),
+          f_batch,
+          with_stress ? stresses + 6 * b : nullptr,
+          with_energy ? &energy_sum : nullptr);
+        if (force != nullptr)
+          {
+            double *fb = force->data() + std::size_t(b) * DofLayout::dofs_per_batch;
+            for (unsigned int i = 0; i < 24; ++i)
+              store(fb + i * simd_width, f_batch[i]);
+          }
+      }
+    if (with_energy)
+      for (unsigned int l = 0; l < simd_width; ++l)
+        *energy += energy_sum[l];
+  }
+
+  void
+  ElasticGrainOperator::apply(const AlignedDoubles &u, AlignedDoubles &force) const
+  {
+    loop<true, false, false>(u, &force, nullptr, nullptr);
+    loop<false, false, false>(u, &force, nullptr, nullptr);
+  }
+
+  double
+  ElasticGrainOperator::strain_energy(const AlignedDoubles &u) const
+  {
+    double energy = 0;
+    loop<true, false, true>(u, nullptr, nullptr, &energy);
+    loop<false, false, true>(u, nullptr, nullptr, &energy);
+    return energy;
+  }
+
+  std::vector<dealii::SymmetricTensor<2, 3>>
+  ElasticGrainOperator::cell_stresses(const AlignedDoubles &u) const
+  {
+    std::vector<VectorizedDouble> sums(6 * layout->n_owned_batches(),
+                                       VectorizedDouble{});
+    loop<true, true, false>(u, nullptr, sums.data(), nullptr);
+    loop<false, true, false>(u, nullptr, sums.data(), nullptr);
+    std::vector<dealii::SymmetricTensor<2, 3>> stresses(layout->n_owned_slots());
+    const unsigned int index[6][2] = {{0, 0}, {1, 1}, {2, 2}, {1, 2}, {0, 2}, {0, 1}};
+    for (unsigned int s = 0; s < layout->n_owned_slots(); ++s)
+      if (!layout->is_padding(s))
+        for (unsigned int i = 0; i < 6; ++i)
+          stresses[s][index[i][0]][index[i][1]] =
+            sums[6 * (s / simd_width) + i][s % simd_width] / volumes[s];
+    return stresses;
+  }
+} // namespace GrainFrac

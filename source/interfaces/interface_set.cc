@@ -1,0 +1,258 @@
+#include <deal.II/base/geometry_info.h>
+
+#include <grainfrac/core/error.h>
+#include <grainfrac/core/trilinear_geometry.h>
+#include <grainfrac/interfaces/interface_kernel.h>
+#include <grainfrac/interfaces/interface_set.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace GrainFrac
+{
+  void
+  InterfaceSet::StiffnessParameters::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    prm.declare_entry("Integration", "gauss",
+                      dealii::Patterns::Selection("gauss|nodal"),
+                      "Integration of the interface tractions: `gauss' uses "
+                      "2x2 Gauss points per face (the paper's four-point "
+                      "cohesive element); `nodal' uses the face vertices, "
+                      "which makes each interface a set of node-pair springs.");
+    prm.declare_entry("Normal stiffness factor", "20", dealii::Patterns::Double(0),
+                      "k_t = factor * E / h_e (dimensionless factor), with E "
+                      "the Young's modulus of the two grains (harmonic mean) "
+                      "and h_e the smaller of their volumes over the face area "
+                      "(m). Used unless Normal stiffness is positive.");
+    prm.declare_entry("Shear stiffness factor", "20", dealii::Patterns::Double(0),
+                      "k_s = factor * mu / h_e (dimensionless factor), mu the "
+                      "shear modulus of the grains. Used unless Shear stiffness "
+                      "is positive.");
+    prm.declare_entry("Penalty factor", "1", dealii::Patterns::Double(0),
+                      "k_penalty = factor * k_t (dimensionless): the normal "
+                      "stiffness in compression, which stops interpenetration.");
+    prm.declare_entry("Normal stiffness", "0", dealii::Patterns::Double(0),
+                      "Initial normal stiffness k_t in tension (Pa/m); 0 means "
+                      "use the Normal stiffness factor.");
+    prm.declare_entry("Shear stiffness", "0", dealii::Patterns::Double(0),
+                      "Initial shear stiffness k_s (Pa/m); 0 means use the "
+                      "Shear stiffness factor.");
+  }
+
+  void
+  InterfaceSet::StiffnessParameters::parse_parameters(dealii::ParameterHandler &prm)
+  {
+    nodal_integration       = prm.get("Integration") == "nodal";
+    normal_stiffness_factor = prm.get_double("Normal stiffness factor");
+    shear_stiffness_factor  = prm.get_double("Shear stiffness factor");
+    penalty_factor          = prm.get_double("Penalty factor");
+    normal_stiffness        = prm.get_double("Normal stiffness");
+    shear_stiffness         = prm.get_double("Shear stiffness");
+    require(normal_stiffness > 0 || normal_stiffness_factor > 0,
+            "Interfaces: Normal stiffness factor or Normal stiffness must be "
+            "positive.");
+    require(shear_stiffness > 0 || shear_stiffness_factor > 0,
+            "Interfaces: Shear stiffness factor or Shear stiffness must be "
+            "positive.");
+    require(penalty_factor > 0, "Interfaces/Penalty factor must be positive.");
+  }
+
+  void
+  InterfaceSet::reinit(const DofLayout &           layout,
+                       const ElasticGrainOperator &grains,
+                       const GrainMaterials &      materials,
+                       const GrainMap &            grain_map,
+                       const StiffnessParameters & parameters)
+  {
+    constexpr unsigned int W = simd_width;
+    nodal                    = parameters.nodal_integration;
+
+    // Collect the faces, those between two owned cells first, so that they
+    // can be computed while the ghost values are in flight.
+    struct Candidate
+    {
+      unsigned int minus_slot, plus_slot, minus_face;
+    };
+    std::vector<Candidate> inner, on_partition_boundary;
+    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+      {
+        if (layout.is_padding(s))
+          continue;
+        const auto &cell = layout.cell(s);
+        for (const unsigned int f : cell->face_indices())
+          {
+            if (cell->at_boundary(f))
+              continue;
+            const auto neighbor = cell->neighbor(f);
+            if (grain_map.same_grain(cell, neighbor))
+              continue;
+            const bool this_is_minus =
+              cell->global_active_cell_index() < neighbor->global_active_cell_index();
+            const unsigned int neighbor_slot = layout.slot(neighbor);
+            if (neighbor->is_locally_owned())
+              {
+                if (this_is_minus)
+                  inner.push_back({s, neighbor_slot, f});
+              }
+            else if (this_is_minus)
+              on_partition_boundary.push_back({s, neighbor_slot, f});
+            else
+              on_partition_boundary.push_back(
+                {neighbor_slot, s, cell->neighbor_of_neighbor(f)});
+          }
+      }
+
+    face_count = inner.size() + on_partition_boundary.size();
+    const auto batches_for = [](const std::size_t n) {
+      return static_cast<unsigned int>((n + W - 1) / W);
+    };
+    inner_batch_count = batches_for(inner.size());
+    batch_count       = inner_batch_count + batches_for(on_partition_boundary.size());
+
+    minus_nodes.assign(std::size_t(batch_count) * 4 * W, 0);
+    plus_nodes.assign(std::size_t(batch_count) * 4 * W, 0);
+    normals.assign(std::size_t(batch_count) * 4 * 3 * W, 0.);
+    weights.assign(std::size_t(batch_count) * 4 * W, 0.);
+    stiffnesses.assign(std::size_t(batch_count) * 3 * W, 0.);
+    counted.assign(std::size_t(batch_count) * W, 0.);
+    faces.assign(std::size_t(batch_count) * W,
+                 FaceInfo{0, 0, 0, dealii::Point<3>(), dealii::Tensor<1, 3>(), 0., false});
+    time_step_limit = std::numeric_limits<double>::max();
+
+    const double g[2] = {0.21132486540518711775, 0.78867513459481288225};
+
+    const auto place = [&](const Candidate &candidate, const std::size_t index) {
+      const unsigned int b = index / W, lane = index % W;
+      const auto &minus_cell = layout.cell(candidate.minus_slot);
+      const auto &plus_cell  = layout.cell(candidate.plus_slot);
+
+      TrilinearGeometry::FaceVertices x;
+      unsigned int                    minus_vertex[4], plus_vertex[4];
+      for (unsigned int v = 0; v < 4; ++v)
+        {
+          minus_vertex[v] =
+            dealii::GeometryInfo<3>::face_to_cell_vertices(candidate.minus_face, v);
+          x[v]                     = minus_cell->vertex(minus_vertex[v]);
+          const auto global_vertex = minus_cell->vertex_index(minus_vertex[v]);
+          plus_vertex[v]           = 8;
+          for (unsigned int k = 0; k < 8; ++k)
+            if (plus_cell->vertex_index(k) == global_vertex)
+              plus_vertex[v] = k;
+          require(plus_vertex[v] < 8,
+                  "InterfaceSet: the two cells of a face do not share its "
+                  "vertices (non-conforming mesh).");
+          minus_nodes[(std::size_t(b) * 4 + v) * W + lane] =
+            layout.offset(candidate.minus_slot, 0, minus_vertex[v]);
+          plus_nodes[(std::size_t(b) * 4 + v) * W + lane] =
+            layout.offset(candidate.plus_slot, 0, plus_vertex[v]);
+        }
+
+      const dealii::Tensor<1, 3> minus_to_plus =
+        plus_cell->center() - minus_cell->center();
+      double area = 0;
+      double nodal_area[4] = {0, 0, 0, 0};
+      for (unsigned int q = 0; q < 4; ++q)
+        {
+          const double s = nodal ? double(q & 1) : g[q & 1];
+          const double t = nodal ? double(q >> 1) : g[q >> 1];
+          dealii::Tensor<1, 3> area_vector = TrilinearGeometry::face_area_vector(x, s, t);
+          const double         jacobian    = area_vector.norm();
+          require(jacobian > 0, "InterfaceSet: a face has zero area.");
+          if (area_vector * minus_to_plus < 0)
+            area_vector *= -1.;
+          for (unsigned int c = 0; c < 3; ++c)
+            normals[((std::size_t(b) * 4 + q) * 3 + c) * W + lane] =
+              area_vector[c] / jacobian;
+          weights[(std::size_t(b) * 4 + q) * W + lane] = 0.25 * jacobian;
+          area += 0.25 * jacobian;
+          // Tributary area of each node, for the spring estimate of the step.
+          for (unsigned int v = 0; v < 4; ++v)
+            {
+              const double ps = (v & 1) ? s : 1 - s;
+              const double pt = (v >> 1) ? t : 1 - t;
+              nodal_area[v] += ps * pt * 0.25 * jacobian;
+            }
+        }
+
+      const auto &minus_material = materials.material(minus_cell->material_id());
+      const auto &plus_material  = materials.material(plus_cell->material_id());
+      const auto  harmonic_mean  = [](const double a, const double b) {
+        return 2 * a * b / (a + b);
+      };
+      const double youngs_modulus =
+        harmonic_mean(minus_material.youngs_modulus, plus_material.youngs_modulus);
+      const double shear_modulus =
+        harmonic_mean(minus_material.shear_modulus(), plus_material.shear_modulus());
+      const double h = std::min(grains.cell_volume(candidate.minus_slot),
+                                grains.cell_volume(candidate.plus_slot)) /
+                       area;
+      const double k_t = parameters.normal_stiffness > 0 ?
+                           parameters.normal_stiffness :
+                           parameters.normal_stiffness_factor * youngs_modulus / h;
+      const double k_s = parameters.shear_stiffness > 0 ?
+                           parameters.shear_stiffness :
+                           parameters.shear_stiffness_factor * shear_modulus / h;
+      const double k_p = parameters.penalty_factor * k_t;
+      stiffnesses[(std::size_t(b) * 3 + 0) * W + lane] = k_t;
+      stiffnesses[(std::size_t(b) * 3 + 1) * W + lane] = k_s;
+      stiffnesses[(std::size_t(b) * 3 + 2) * W + lane] = k_p;
+
+      const bool counts = !layout.is_ghost(candidate.minus_slot);
+      counted[std::size_t(b) * W + lane] = counts ? 1. : 0.;
+
+      const double k_max = std::max({k_t, k_p, k_s});
+      for (unsigned int v = 0; v < 4; ++v)
+        {
+          const double omega_squared =
+            k_max * nodal_area[v] *
+            (1. / grains.node_mass(candidate.minus_slot, minus_vertex[v]) +
+             1. / grains.node_mass(candidate.plus_slot, plus_vertex[v]));
+          time_step_limit = std::min(time_step_limit, 2. / std::sqrt(omega_squared));
+        }
+
+      dealii::Tensor<1, 3> centre_normal = TrilinearGeometry::face_area_vector(x, 0.5, 0.5);
+      centre_normal /= centre_normal.norm();
+      if (centre_normal * minus_to_plus < 0)
+        centre_normal *= -1.;
+      faces[index] = FaceInfo{candidate.minus_slot,
+                              candidate.plus_slot,
+                              candidate.minus_face,
+                              TrilinearGeometry::face_point(x, 0.5, 0.5),
+                              centre_normal,
+                              area,
+                              counts};
+    };
+
+    for (std::size_t i = 0; i < inner.size(); ++i)
+      place(inner[i], i);
+    for (std::size_t i = 0; i < on_partition_boundary.size(); ++i)
+      place(on_partition_boundary[i], std::size_t(inner_batch_count) * W + i);
+
+    // Padding lanes keep zero weight and stiffness: they read and add zeros
+    // at offset 0, which every rank has.
+  }
+
+  void
+  InterfaceSet::add_initial_stiffness_forces(const AlignedDoubles &u,
+                                             AlignedDoubles &      force) const
+  {
+    using V = VectorizedDouble;
+    InterfaceKernel::dispatch(
+      *this,
+      u,
+      &force,
+      0,
+      batch_count,
+      [](const unsigned int,
+         const unsigned int,
+         const InterfaceKernel::PointKinematics &p,
+         V                                       traction[3]) {
+        const V k_n = max(p.k_t, p.k_penalty);
+        const V normal_jump =
+          p.jump[0] * p.normal[0] + p.jump[1] * p.normal[1] + p.jump[2] * p.normal[2];
+        for (unsigned int c = 0; c < 3; ++c)
+          traction[c] = p.k_s * p.jump[c] + (k_n - p.k_s) * normal_jump * p.normal[c];
+      });
+  }
+} // namespace GrainFrac

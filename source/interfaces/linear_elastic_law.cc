@@ -1,0 +1,47 @@
+#include <grainfrac/interfaces/linear_elastic_law.h>
+
+namespace GrainFrac
+{
+  namespace InterfaceLaws
+  {
+    void
+    LinearElasticLaw::declare_parameters(dealii::ParameterHandler &)
+    {
+      // The stiffnesses are common to all laws (subsection Interfaces).
+    }
+
+    std::map<std::string, double>
+    LinearElasticLaw::energies(const InterfaceSet &  interfaces,
+                               const AlignedDoubles &u) const
+    {
+      using V  = VectorizedDouble;
+      V energy = {};
+      InterfaceKernel::dispatch(
+        interfaces,
+        u,
+        nullptr,
+        0,
+        interfaces.n_batches(),
+        [&](const unsigned int                      batch,
+            const unsigned int                      q,
+            const InterfaceKernel::PointKinematics &point,
+            V                                       t[3]) {
+          traction(batch, q, point, t);
+          const V work = t[0] * point.jump[0] + t[1] * point.jump[1] +
+                         t[2] * point.jump[2];
+          energy += 0.5 * work * load(interfaces.jxw(batch, q)) *
+                    load(interfaces.count_weight(batch));
+        });
+      double sum = 0;
+      for (unsigned int l = 0; l < simd_width; ++l)
+        sum += energy[l];
+      return {{"interface_energy", sum}};
+    }
+  } // namespace InterfaceLaws
+} // namespace GrainFrac
+
+GRAINFRAC_REGISTER_INTERFACE_LAW(
+  GrainFrac::InterfaceLaws::LinearElasticLaw,
+  "linear elastic",
+  "Unbreakable elastic interfaces with stiffness k_t in opening, k_penalty in "
+  "compression and k_s in shear (subsection Interfaces).")

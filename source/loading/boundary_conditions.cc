@@ -1,0 +1,293 @@
+#include <deal.II/base/geometry_info.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/utilities.h>
+
+#include <grainfrac/core/error.h>
+#include <grainfrac/core/trilinear_geometry.h>
+#include <grainfrac/loading/boundary_conditions.h>
+
+#include <map>
+
+namespace GrainFrac
+{
+  void
+  BoundaryConditions::declare_parameters(dealii::ParameterHandler &prm)
+  {
+    const auto &registry = BoundaryLoads::Registry::instance();
+    prm.enter_subsection("Boundary conditions");
+    prm.declare_entry("Active loads", "",
+                      dealii::Patterns::MultipleSelection(registry.pattern_string()),
+                      "The boundary loads that act, separated by commas; each "
+                      "reads its boundary ids and values from the subsection "
+                      "of its name. Boundaries without a load are free "
+                      "(traction-free). Available:" +
+                        registry.documentation());
+    registry.declare_all_parameters(prm);
+    prm.leave_subsection();
+  }
+
+  void
+  BoundaryConditions::parse_parameters(dealii::ParameterHandler &prm)
+  {
+    const auto &registry = BoundaryLoads::Registry::instance();
+    loads.clear();
+    prm.enter_subsection("Boundary conditions");
+    for (const auto &name :
+         dealii::Utilities::split_string_list(prm.get("Active loads")))
+      {
+        ActiveLoad load;
+        load.plugin       = registry.create(name, "boundary load");
+        load.plugin->name = name;
+        prm.enter_subsection(name);
+        load.plugin->parse_parameters(prm);
+        prm.leave_subsection();
+        loads.push_back(std::move(load));
+      }
+    prm.leave_subsection();
+  }
+
+  void
+  BoundaryConditions::setup(const DofLayout &               layout,
+                            const ElasticGrainOperator &    grains,
+                            const dealii::Triangulation<3> &mesh,
+                            const AlignedDoubles &          initial_velocity)
+  {
+    // Every named boundary id must exist somewhere in the mesh: a typo in an
+    // id would otherwise leave a surface silently free.
+    std::set<dealii::types::boundary_id> local_ids;
+    for (const auto &cell : mesh.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const auto &face : cell->face_iterators())
+          if (face->at_boundary())
+            local_ids.insert(face->boundary_id());
+    const auto mesh_ids = dealii::Utilities::MPI::compute_set_union(
+      std::vector<dealii::types::boundary_id>(local_ids.begin(), local_ids.end()),
+      mesh.get_communicator());
+    std::string available;
+    for (const auto id : mesh_ids)
+      available += (available.empty() ? "" : ", ") + std::to_string(id);
+    for (const auto &load : loads)
+      for (const auto id : load.plugin->boundary_ids())
+        require(std::find(mesh_ids.begin(), mesh_ids.end(), id) != mesh_ids.end(),
+                "Boundary conditions/" + load.plugin->name + "/Boundary ids: the "
+                "mesh has no boundary id " + std::to_string(id) +
+                  " (it has " + available + ").");
+
+    std::vector<bool> taken(layout.vector_size(), false);
+    const double      g[2] = {0.21132486540518711775, 0.78867513459481288225};
+
+    for (auto &load : loads)
+      {
+        auto &plugin = *load.plugin;
+        load.dofs.clear();
+        load.points.clear();
+        // (slot, node) -> index of the node's first dof in load.dofs
+        std::map<std::pair<unsigned int, unsigned int>, unsigned int> node_index;
+        std::map<std::pair<unsigned int, unsigned int>, std::array<bool, 3>>
+          constrained;
+
+        for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+          {
+            if (layout.is_padding(s))
+              continue;
+            const auto &cell = layout.cell(s);
+            for (const unsigned int f : cell->face_indices())
+              {
+                if (!cell->at_boundary(f) ||
+                    plugin.boundary_ids().count(cell->face(f)->boundary_id()) == 0)
+                  continue;
+                TrilinearGeometry::FaceVertices x;
+                unsigned int                    vertex[4];
+                for (unsigned int v = 0; v < 4; ++v)
+                  {
+                    vertex[v] = dealii::GeometryInfo<3>::face_to_cell_vertices(f, v);
+                    x[v]      = cell->vertex(vertex[v]);
+                  }
+                const dealii::Tensor<1, 3> outward = cell->face(f)->center() - cell->center();
+                const auto oriented = [&](dealii::Tensor<1, 3> n) {
+                  n /= n.norm();
+                  return n * outward < 0 ? -n : n;
+                };
+
+                if (plugin.kind() == BoundaryLoads::BoundaryLoad::Kind::kinematic)
+                  {
+                    const auto components = plugin.constrained_components(
+                      oriented(TrilinearGeometry::face_area_vector(x, 0.5, 0.5)));
+                    for (unsigned int v = 0; v < 4; ++v)
+                      {
+                        auto &node = constrained[{s, vertex[v]}];
+                        for (unsigned int c = 0; c < 3; ++c)
+                          node[c] = node[c] || components[c];
+                      }
+                  }
+                else
+                  {
+                    for (unsigned int v = 0; v < 4; ++v)
+                      if (node_index.count({s, vertex[v]}) == 0)
+                        {
+                          node_index[{s, vertex[v]}] = load.dofs.size();
+                          for (unsigned int c = 0; c < 3; ++c)
+                            load.dofs.push_back(LoadedDof{layout.offset(s, c, vertex[v]),
+                                                          c,
+                                                          cell->vertex(vertex[v]),
+                                                          grains.node_mass(s, vertex[v])});
+                        }
+                    for (unsigned int q = 0; q < 4; ++q)
+                      {
+                        const double  s_q  = g[q & 1], t_q = g[q >> 1];
+                        const auto    area = TrilinearGeometry::face_area_vector(x, s_q, t_q);
+                        TractionPoint point;
+                        point.position       = TrilinearGeometry::face_point(x, s_q, t_q);
+                        point.outward_normal = oriented(area);
+                        for (unsigned int v = 0; v < 4; ++v)
+                          {
+                            const double ps = (v & 1) ? s_q : 1 - s_q;
+                            const double pt = (v >> 1) ? t_q : 1 - t_q;
+                            point.node[v]   = node_index[{s, vertex[v]}];
+                            point.weight[v] = ps * pt * 0.25 * area.norm();
+                          }
+                        point.spatial_traction =
+                          plugin.traction(point.position, point.outward_normal, 0.);
+                        load.points.push_back(point);
+                      }
+                  }
+              }
+          }
+
+        for (const auto &[node, components] : constrained)
+          for (unsigned int c = 0; c < 3; ++c)
+            {
+              const std::size_t offset = layout.offset(node.first, c, node.second);
+              if (!components[c] || taken[offset])
+                continue;
+              taken[offset] = true;
+              LoadedDof dof{offset,
+                            c,
+                            layout.cell(node.first)->vertex(node.second),
+                            grains.node_mass(node.first, node.second)};
+              dof.spatial_value     = plugin.velocity(dof.position, c, 0.);
+              dof.previous_velocity = initial_velocity[offset];
+              load.dofs.push_back(dof);
+            }
+      }
+  }
+
+  void
+  BoundaryConditions::constrain_inverse_mass(AlignedDoubles &inverse_mass) const
+  {
+    for (const auto &load : loads)
+      if (load.plugin->kind() == BoundaryLoads::BoundaryLoad::Kind::kinematic)
+        for (const auto &dof : load.dofs)
+          inverse_mass[dof.offset] = 0.;
+  }
+
+  void
+  BoundaryConditions::add_tractions(const double time, AlignedDoubles &force)
+  {
+    for (auto &load : loads)
+      {
+        if (load.plugin->kind() != BoundaryLoads::BoundaryLoad::Kind::traction)
+          continue;
+        const bool   pointwise = load.plugin->depends_on_time_pointwise();
+        const double factor    = load.plugin->time_factor(time);
+        for (auto &dof : load.dofs)
+          dof.force = 0;
+        for (const auto &point : load.points)
+          {
+            const dealii::Tensor<1, 3> t =
+              factor * (pointwise ? load.plugin->traction(point.position,
+                                                          point.outward_normal,
+                                                          time) :
+                                    point.spatial_traction);
+            for (unsigned int v = 0; v < 4; ++v)
+              for (unsigned int c = 0; c < 3; ++c)
+                load.dofs[point.node[v] + c].force += point.weight[v] * t[c];
+          }
+        for (const auto &dof : load.dofs)
+          force[dof.offset] += dof.force;
+      }
+  }
+
+  void
+  BoundaryConditions::advance(const double          half_step_time,
+                              const double          velocity_time_step,
+                              const AlignedDoubles &force,
+                              const AlignedDoubles &displacement,
+                              AlignedDoubles &      velocity)
+  {
+    for (auto &load : loads)
+      {
+        const bool kinematic =
+          load.plugin->kind() == BoundaryLoads::BoundaryLoad::Kind::kinematic;
+        const bool   pointwise = load.plugin->depends_on_time_pointwise();
+        const double factor    = load.plugin->time_factor(half_step_time);
+        for (auto &dof : load.dofs)
+          {
+            if (kinematic)
+              {
+                const double v =
+                  factor * (pointwise ? load.plugin->velocity(dof.position,
+                                                              dof.component,
+                                                              half_step_time) :
+                                        dof.spatial_value);
+                velocity[dof.offset] = v;
+                dof.force = dof.mass * (v - dof.previous_velocity) / velocity_time_step -
+                            force[dof.offset];
+                dof.previous_velocity = v;
+              }
+            const double d = displacement[dof.offset];
+            load.work += (d - dof.previous_displacement) * 0.5 *
+                         (dof.previous_force + dof.force);
+            dof.previous_displacement = d;
+            dof.previous_force        = dof.force;
+          }
+      }
+  }
+
+  void
+  BoundaryConditions::restore_prescribed(const double    time_step,
+                                         AlignedDoubles &displacement,
+                                         AlignedDoubles &velocity) const
+  {
+    for (const auto &load : loads)
+      if (load.plugin->kind() == BoundaryLoads::BoundaryLoad::Kind::kinematic)
+        for (const auto &dof : load.dofs)
+          {
+            displacement[dof.offset] +=
+              time_step * (dof.previous_velocity - velocity[dof.offset]);
+            velocity[dof.offset] = dof.previous_velocity;
+          }
+  }
+
+  double
+  BoundaryConditions::local_external_work() const
+  {
+    double work = 0;
+    for (const auto &load : loads)
+      work += load.work;
+    return work;
+  }
+
+  std::vector<std::string>
+  BoundaryConditions::load_names() const
+  {
+    std::vector<std::string> names;
+    for (const auto &load : loads)
+      names.push_back(load.plugin->name);
+    return names;
+  }
+
+  std::vector<dealii::Tensor<1, 3>>
+  BoundaryConditions::local_resultant_forces() const
+  {
+    std::vector<dealii::Tensor<1, 3>> forces;
+    for (const auto &load : loads)
+      {
+        dealii::Tensor<1, 3> resultant;
+        for (const auto &dof : load.dofs)
+          resultant[dof.component] += dof.force;
+        forces.push_back(resultant);
+      }
+    return forces;
+  }
+} // namespace GrainFrac

@@ -1,0 +1,65 @@
+#include <deal.II/base/utilities.h>
+
+#include <grainfrac/core/error.h>
+#include <grainfrac/loading/boundary_load.h>
+
+namespace GrainFrac
+{
+  namespace BoundaryLoads
+  {
+    void
+    BoundaryLoad::declare_boundary_ids(dealii::ParameterHandler &prm)
+    {
+      prm.declare_entry("Boundary ids", "",
+                        dealii::Patterns::List(dealii::Patterns::Integer(0, 255)),
+                        "Boundary ids of the surfaces this load acts on, "
+                        "separated by commas (see the geometry model for the "
+                        "ids it sets).");
+    }
+
+    void
+    BoundaryLoad::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      ids.clear();
+      for (const int id : dealii::Utilities::string_to_int(
+             dealii::Utilities::split_string_list(prm.get("Boundary ids"))))
+        ids.insert(static_cast<dealii::types::boundary_id>(id));
+      require(!ids.empty(),
+              "Boundary conditions/" + name +
+                "/Boundary ids is empty, but the load `" + name +
+                "' is active: name the boundary ids it acts on.");
+    }
+
+    std::array<bool, 3>
+    BoundaryLoad::constrained_components(const dealii::Tensor<1, 3> &) const
+    {
+      return {{false, false, false}};
+    }
+
+    double
+    BoundaryLoad::velocity(const dealii::Point<3> &, unsigned int, double) const
+    {
+      return 0.;
+    }
+
+    dealii::Tensor<1, 3>
+    BoundaryLoad::traction(const dealii::Point<3> &,
+                           const dealii::Tensor<1, 3> &,
+                           double) const
+    {
+      return dealii::Tensor<1, 3>();
+    }
+
+    bool
+    BoundaryLoad::depends_on_time_pointwise() const
+    {
+      return false;
+    }
+
+    double
+    BoundaryLoad::time_factor(double) const
+    {
+      return 1.;
+    }
+  } // namespace BoundaryLoads
+} // namespace GrainFrac

@@ -1,0 +1,53 @@
+#include <deal.II/base/utilities.h>
+
+#include <grainfrac/core/error.h>
+#include <grainfrac/loading/prescribed_velocity.h>
+
+namespace GrainFrac
+{
+  namespace BoundaryLoads
+  {
+    void
+    PrescribedVelocity::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      declare_boundary_ids(prm);
+      prm.declare_entry("Components", "x, y, z",
+                        dealii::Patterns::MultipleSelection("x|y|z"),
+                        "The velocity components that are prescribed; the "
+                        "others stay free.");
+      ExpressionValue::declare_parameters(prm, "Velocity", "0; 0; 0",
+                                          "Prescribed velocity (m/s).");
+    }
+
+    void
+    PrescribedVelocity::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      BoundaryLoad::parse_parameters(prm);
+      components = {{false, false, false}};
+      for (const auto &c :
+           dealii::Utilities::split_string_list(prm.get("Components")))
+        components[c == "x" ? 0 : (c == "y" ? 1 : 2)] = true;
+      value.parse_parameters(prm, "Velocity", "Boundary conditions/" + name);
+    }
+
+    std::array<bool, 3>
+    PrescribedVelocity::constrained_components(const dealii::Tensor<1, 3> &) const
+    {
+      return components;
+    }
+
+    double
+    PrescribedVelocity::velocity(const dealii::Point<3> &position,
+                                 const unsigned int      component,
+                                 const double            time) const
+    {
+      return value.spatial_value(position, component, time);
+    }
+  } // namespace BoundaryLoads
+} // namespace GrainFrac
+
+GRAINFRAC_REGISTER_BOUNDARY_LOAD(
+  GrainFrac::BoundaryLoads::PrescribedVelocity,
+  "velocity",
+  "Chosen velocity components prescribed as g(t) v(x, y, z, t) (m/s): "
+  "platens, loading arcs, velocity pulses.")

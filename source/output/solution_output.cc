@@ -1,0 +1,95 @@
+#include <deal.II/base/data_out_base.h>
+
+#include <deal.II/lac/la_parallel_vector.h>
+#include <deal.II/lac/vector.h>
+
+#include <deal.II/numerics/data_out.h>
+
+#include <grainfrac/core/simulator.h>
+#include <grainfrac/output/solution_output.h>
+
+#include <cmath>
+#include <fstream>
+
+namespace GrainFrac
+{
+  SolutionOutput::SolutionOutput(const std::string &directory,
+                                 MPI_Comm           communicator)
+    : directory(directory)
+    , communicator(communicator)
+  {}
+
+  void
+  SolutionOutput::write(const Simulator &simulator)
+  {
+    const auto &layout = simulator.dof_layout();
+    const auto &dofs   = simulator.dof_handler();
+    const auto &mesh   = simulator.mesh();
+
+    dealii::LinearAlgebra::distributed::Vector<double> displacement(
+      layout.locally_owned_dofs(), communicator);
+    dealii::LinearAlgebra::distributed::Vector<double> velocity(
+      layout.locally_owned_dofs(), communicator);
+    layout.copy_to_dealii(simulator.displacement(), displacement);
+    layout.copy_to_dealii(simulator.velocity(), velocity);
+
+    const auto stresses = simulator.grains().cell_stresses(simulator.displacement());
+    const std::string component_names[6] = {"xx", "yy", "zz", "yz", "xz", "xy"};
+    const unsigned int index[6][2] = {{0, 0}, {1, 1}, {2, 2}, {1, 2}, {0, 2}, {0, 1}};
+    std::vector<dealii::Vector<float>> stress(6,
+                                              dealii::Vector<float>(mesh.n_active_cells()));
+    dealii::Vector<float> von_mises(mesh.n_active_cells()), material(mesh.n_active_cells()),
+      grain(mesh.n_active_cells()), rank(mesh.n_active_cells());
+    const float this_rank = dealii::Utilities::MPI::this_mpi_process(communicator);
+    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+      if (!layout.is_padding(s))
+        {
+          const auto        &cell  = layout.cell(s);
+          const unsigned int i     = cell->active_cell_index();
+          const auto        &sigma = stresses[s];
+          for (unsigned int c = 0; c < 6; ++c)
+            stress[c][i] = sigma[index[c][0]][index[c][1]];
+          von_mises[i] =
+            std::sqrt(1.5 * dealii::scalar_product(dealii::deviator(sigma),
+                                                   dealii::deviator(sigma)));
+          material[i] = cell->material_id();
+          grain[i]    = simulator.grain_map().grain_id(cell);
+          rank[i]     = this_rank;
+        }
+
+    dealii::DataOut<3> data_out;
+    data_out.attach_dof_handler(dofs);
+    const std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>
+      vector_field(3, dealii::DataComponentInterpretation::component_is_part_of_vector);
+    data_out.add_data_vector(displacement,
+                             std::vector<std::string>(3, "displacement"),
+                             dealii::DataOut<3>::type_dof_data,
+                             vector_field);
+    data_out.add_data_vector(velocity,
+                             std::vector<std::string>(3, "velocity"),
+                             dealii::DataOut<3>::type_dof_data,
+                             vector_field);
+    for (unsigned int c = 0; c < 6; ++c)
+      data_out.add_data_vector(stress[c], "stress_" + component_names[c],
+                               dealii::DataOut<3>::type_cell_data);
+    data_out.add_data_vector(von_mises, "von_mises_stress", dealii::DataOut<3>::type_cell_data);
+    data_out.add_data_vector(material, "material_id", dealii::DataOut<3>::type_cell_data);
+    data_out.add_data_vector(grain, "grain_id", dealii::DataOut<3>::type_cell_data);
+    data_out.add_data_vector(rank, "mpi_rank", dealii::DataOut<3>::type_cell_data);
+    data_out.build_patches();
+
+    dealii::DataOutBase::VtkFlags flags;
+    flags.time  = simulator.time();
+    flags.cycle = simulator.step();
+    data_out.set_flags(flags);
+
+    const std::string record = data_out.write_vtu_with_pvtu_record(
+      directory + "/", "solution", records.size(), communicator, 5, 0);
+    records.emplace_back(simulator.time(), record);
+    if (dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
+      {
+        std::ofstream pvd(directory + "/solution.pvd");
+        dealii::DataOutBase::write_pvd_record(pvd, records);
+      }
+  }
+} // namespace GrainFrac

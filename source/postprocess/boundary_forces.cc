@@ -1,0 +1,43 @@
+#include <deal.II/base/mpi.h>
+
+#include <grainfrac/core/simulator.h>
+#include <grainfrac/postprocess/boundary_forces.h>
+
+namespace GrainFrac
+{
+  namespace Postprocessors
+  {
+    void
+    BoundaryForces::declare_parameters(dealii::ParameterHandler &)
+    {}
+
+    void
+    BoundaryForces::evaluate(const Simulator &simulator, HistoryColumns &columns)
+    {
+      const auto &bc     = simulator.boundary_conditions();
+      const auto  names  = bc.load_names();
+      const auto  forces = bc.local_resultant_forces();
+      std::vector<double> local, global(3 * forces.size());
+      for (const auto &force : forces)
+        for (unsigned int c = 0; c < 3; ++c)
+          local.push_back(force[c]);
+      dealii::Utilities::MPI::sum(local, simulator.communicator(), global);
+      const char axis[3] = {'x', 'y', 'z'};
+      for (std::size_t l = 0; l < names.size(); ++l)
+        {
+          std::string column = "force_" + names[l] + "_";
+          for (auto &character : column)
+            if (character == ' ')
+              character = '_';
+          for (unsigned int c = 0; c < 3; ++c)
+            columns.emplace_back(column + axis[c], global[3 * l + c]);
+        }
+    }
+  } // namespace Postprocessors
+} // namespace GrainFrac
+
+GRAINFRAC_REGISTER_POSTPROCESSOR(
+  GrainFrac::Postprocessors::BoundaryForces,
+  "boundary forces",
+  "Resultant force of each active boundary load on the specimen (N): "
+  "columns force_<load>_x, _y, _z.")

@@ -1,0 +1,77 @@
+#include <deal.II/base/mpi.h>
+
+#include <grainfrac/core/simulator.h>
+#include <grainfrac/postprocess/energy_balance.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace GrainFrac
+{
+  namespace Postprocessors
+  {
+    void
+    EnergyBalance::declare_parameters(dealii::ParameterHandler &)
+    {}
+
+    void
+    EnergyBalance::evaluate(const Simulator &simulator, HistoryColumns &columns)
+    {
+      const auto   comm = simulator.communicator();
+      const auto  &layout = simulator.dof_layout();
+      const auto  &v    = simulator.velocity();
+      const auto  &m    = simulator.mass();
+      const std::size_t n = std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
+      double kinetic = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        kinetic += 0.5 * m[i] * v[i] * v[i];
+
+      std::vector<double> local = {
+        kinetic,
+        simulator.grains().strain_energy(simulator.displacement()),
+        simulator.boundary_conditions().local_external_work()};
+      const auto law_energies =
+        simulator.interface_law().energies(simulator.interfaces(),
+                                           simulator.displacement());
+      for (const auto &entry : law_energies)
+        local.push_back(entry.second);
+      std::vector<double> global(local.size());
+      dealii::Utilities::MPI::sum(local, comm, global);
+
+      const double kinetic_energy = global[0];
+      const double strain_energy  = global[1];
+      const double external_work  = global[2];
+      const double damping        = simulator.damping_dissipation();
+      double       interface_sum  = 0;
+      for (std::size_t i = 3; i < global.size(); ++i)
+        interface_sum += global[i];
+
+      const double accounted =
+        kinetic_energy + strain_energy + interface_sum + damping;
+      if (!has_initial_energy)
+        {
+          initial_energy     = accounted - external_work;
+          has_initial_energy = true;
+        }
+      const double scale = std::max({std::abs(external_work) + std::abs(initial_energy),
+                                     kinetic_energy + strain_energy + interface_sum,
+                                     1e-300});
+
+      columns.emplace_back("kinetic_energy", kinetic_energy);
+      columns.emplace_back("grain_strain_energy", strain_energy);
+      std::size_t i = 3;
+      for (const auto &entry : law_energies)
+        columns.emplace_back(entry.first, global[i++]);
+      columns.emplace_back("damping_dissipation", damping);
+      columns.emplace_back("external_work", external_work);
+      columns.emplace_back("energy_balance_error",
+                           (accounted - external_work - initial_energy) / scale);
+    }
+  } // namespace Postprocessors
+} // namespace GrainFrac
+
+GRAINFRAC_REGISTER_POSTPROCESSOR(
+  GrainFrac::Postprocessors::EnergyBalance,
+  "energy",
+  "Kinetic, grain strain and interface energies, damping dissipation, "
+  "external work and the relative energy balance error (J).")

@@ -1,0 +1,90 @@
+#include <deal.II/base/mpi.h>
+
+#include <grainfrac/time_integration/stable_time_step.h>
+
+#include <cmath>
+#include <cstdint>
+
+namespace GrainFrac
+{
+  namespace
+  {
+    /** A reproducible number in [-1, 1] from a key (splitmix64). */
+    double
+    hashed_unit_value(std::uint64_t key)
+    {
+      key += 0x9e3779b97f4a7c15ULL;
+      key = (key ^ (key >> 30)) * 0xbf58476d1ce4e5b9ULL;
+      key = (key ^ (key >> 27)) * 0x94d049bb133111ebULL;
+      key = key ^ (key >> 31);
+      return 2. * (double(key >> 11) / double(1ULL << 53)) - 1.;
+    }
+  } // namespace
+
+  TimeStepLimits
+  estimate_stable_time_step(const DofLayout &           layout,
+                            const ElasticGrainOperator &grains,
+                            const InterfaceSet &        interfaces,
+                            MPI_Comm                    communicator,
+                            const unsigned int          max_iterations)
+  {
+    TimeStepLimits limits;
+    limits.bulk =
+      dealii::Utilities::MPI::min(grains.local_bulk_time_step_limit(), communicator);
+    limits.interface =
+      dealii::Utilities::MPI::min(interfaces.local_time_step_limit(), communicator);
+
+    const AlignedDoubles &mass = grains.lumped_mass();
+    AlignedDoubles        x    = layout.make_vector();
+    AlignedDoubles        kx   = layout.make_vector();
+    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+      if (!layout.is_padding(s))
+        for (unsigned int c = 0; c < 3; ++c)
+          for (unsigned int n = 0; n < 8; ++n)
+            x[layout.offset(s, c, n)] = hashed_unit_value(
+              24 * std::uint64_t(layout.cell(s)->global_active_cell_index()) + 8 * c + n);
+
+    const std::size_t n_owned =
+      std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
+    double lambda = 0;
+    for (unsigned int iteration = 0; iteration < max_iterations; ++iteration)
+      {
+        // Normalise in the mass norm: x^T M x = 1.
+        double local_norm = 0;
+        for (std::size_t i = 0; i < n_owned; ++i)
+          local_norm += mass[i] * x[i] * x[i];
+        const double norm =
+          std::sqrt(dealii::Utilities::MPI::sum(local_norm, communicator));
+        for (std::size_t i = 0; i < n_owned; ++i)
+          x[i] /= norm;
+
+        layout.exchange_ghosts_start(x);
+        layout.exchange_ghosts_finish(x);
+        grains.apply(x, kx);
+        interfaces.add_initial_stiffness_forces(x, kx);
+
+        // kx holds -K x; the Rayleigh quotient is x^T K x / x^T M x.
+        double local_quotient = 0;
+        for (std::size_t i = 0; i < n_owned; ++i)
+          local_quotient -= x[i] * kx[i];
+        const double new_lambda =
+          dealii::Utilities::MPI::sum(local_quotient, communicator);
+        limits.iterations = iteration + 1;
+        const bool converged =
+          iteration > 5 && std::abs(new_lambda - lambda) < 1e-4 * new_lambda;
+        lambda = new_lambda;
+        if (converged)
+          break;
+
+        for (std::size_t i = 0; i < n_owned; ++i)
+          x[i] = mass[i] > 0 ? -kx[i] / mass[i] : 0.;
+        // Ghost and padding entries of kx collected forces of other cells;
+        // clear them so that the next product starts clean.
+        for (std::size_t i = n_owned; i < kx.size(); ++i)
+          kx[i] = 0.;
+      }
+    limits.max_eigenvalue = lambda;
+    limits.eigenvalue     = 2. / std::sqrt(lambda);
+    return limits;
+  }
+} // namespace GrainFrac
