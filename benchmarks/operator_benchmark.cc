@@ -1,1 +1,5 @@
-int main() { return 0; }
+int
+main()
+{
+  return 0;
+}

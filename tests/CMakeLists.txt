@@ -1,1 +1,43 @@
-# tests are added below
+# GrainFrac's tests. Each asserts a physical or numerical fact with a
+# tolerance that can fail: an analytical solution, a conservation law,
+# np=1 against np=2, or the exact wording of an error. The whole-run tests are
+# Python scripts (standard library only) that drive the grainfrac executable;
+# the unit tests are one C++ program linked against the library.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+find_program(GRAINFRAC_MPIEXEC NAMES mpirun mpiexec REQUIRED)
+
+add_executable(grainfrac-unit-tests unit_tests.cc)
+target_link_libraries(grainfrac-unit-tests grainfrac_library)
+deal_ii_setup_target(grainfrac-unit-tests)
+
+foreach(unit_test patch_test pulse_shapes parameter_defaults face_orientation)
+  add_test(NAME unit/${unit_test} COMMAND grainfrac-unit-tests ${unit_test})
+endforeach()
+
+set(GRAINFRAC_TEST_ENVIRONMENT
+  "GRAINFRAC=$<TARGET_FILE:grainfrac>"
+  "GRAINFRAC_MPIEXEC=${GRAINFRAC_MPIEXEC}"
+  "GRAINFRAC_PARAMETER_FILES=${CMAKE_SOURCE_DIR}/parameter_files"
+  "OMPI_ALLOW_RUN_AS_ROOT=1"
+  "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
+  "OMPI_MCA_rmaps_base_oversubscribe=1")
+
+foreach(case wave_in_bar energy_conservation stability mpi_consistency
+             parameter_files bad_input)
+  add_test(NAME run/${case}
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${case}.py)
+  set_tests_properties(run/${case} PROPERTIES
+    ENVIRONMENT "${GRAINFRAC_TEST_ENVIRONMENT}"
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+    TIMEOUT 600)
+endforeach()
+set_tests_properties(run/mpi_consistency PROPERTIES PROCESSORS 2)
+
+find_program(GRAINFRAC_CLANG_FORMAT NAMES clang-format-14 clang-format)
+if(GRAINFRAC_CLANG_FORMAT)
+  add_test(NAME formatting
+    COMMAND bash ${CMAKE_SOURCE_DIR}/contrib/format.sh --check
+    WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+  set_tests_properties(formatting PROPERTIES
+    ENVIRONMENT "CLANG_FORMAT=${GRAINFRAC_CLANG_FORMAT}")
+endif()

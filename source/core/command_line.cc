@@ -29,17 +29,19 @@ namespace GrainFrac
       "\n"
       "Options:\n"
       "  --help                    print this text\n"
-      "  --print-parameters        print every parameter with its documentation\n"
+      "  --print-parameters        print every parameter with its "
+      "documentation\n"
       "                            and default value, then exit\n"
       "  --set \"Section/Entry=value\"\n"
-      "                            override one entry (repeatable); subsections\n"
+      "                            override one entry (repeatable); "
+      "subsections\n"
       "                            are separated by '/'\n"
       "\n"
       "Run in parallel with: mpirun -np N grainfrac FILE\n";
 
     struct Override
     {
-      std::vector<std::string> path;  // subsections, then the entry
+      std::vector<std::string> path; // subsections, then the entry
       std::string              value;
     };
 
@@ -59,7 +61,9 @@ namespace GrainFrac
     }
 
     void
-    apply_override(dealii::ParameterHandler &prm, const Override &o, const bool tolerate_unknown)
+    apply_override(dealii::ParameterHandler &prm,
+                   const Override           &o,
+                   const bool                tolerate_unknown)
     {
       unsigned int entered = 0;
       try
@@ -80,7 +84,8 @@ namespace GrainFrac
           std::ostringstream reason;
           error.print_info(reason);
           throw InputError("--set " + joined + "=" + o.value + ": " +
-                           (reason.str().empty() ? std::string("no such entry") : reason.str()));
+                           (reason.str().empty() ? std::string("no such entry")
+                                                 : reason.str()));
         }
       for (; entered > 0; --entered)
         prm.leave_subsection();
@@ -89,7 +94,7 @@ namespace GrainFrac
     /** Parses from a file or from the default-case text. */
     void
     parse(dealii::ParameterHandler &prm,
-          const std::string &       file_name,
+          const std::string        &file_name,
           const bool                skip_undefined)
     {
       try
@@ -109,29 +114,31 @@ namespace GrainFrac
           std::string text = reason.str();
           while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
             text.pop_back();
-          throw InputError((file_name.empty() ? std::string("default case") : file_name) +
-                           ": " + text);
+          throw InputError(
+            (file_name.empty() ? std::string("default case") : file_name) +
+            ": " + text);
         }
     }
 
     void
-    load_plugin_libraries(const std::string &file_name,
+    load_plugin_libraries(const std::string           &file_name,
                           const std::vector<Override> &overrides)
     {
       dealii::ParameterHandler prm;
-      prm.declare_entry("Additional shared libraries", "",
+      prm.declare_entry("Additional shared libraries",
+                        "",
                         dealii::Patterns::List(dealii::Patterns::FileName()));
       parse(prm, file_name, true);
       for (const auto &o : overrides)
         if (o.path.size() == 1 && o.path[0] == "Additional shared libraries")
           apply_override(prm, o, true);
-      for (const auto &library :
-           dealii::Utilities::split_string_list(prm.get("Additional shared libraries")))
+      for (const auto &library : dealii::Utilities::split_string_list(
+             prm.get("Additional shared libraries")))
         {
           const std::string path = resolve_input_path(library);
           if (dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL) == nullptr)
-            throw InputError("Additional shared libraries: cannot load `" + path +
-                             "': " + dlerror());
+            throw InputError("Additional shared libraries: cannot load `" +
+                             path + "': " + dlerror());
         }
     }
   } // namespace
@@ -140,8 +147,9 @@ namespace GrainFrac
   run_command_line(int argc, char **argv)
   {
     dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
-    const MPI_Comm communicator = MPI_COMM_WORLD;
-    const bool     is_root      = dealii::Utilities::MPI::this_mpi_process(communicator) == 0;
+    const MPI_Comm                           communicator = MPI_COMM_WORLD;
+    const bool                               is_root =
+      dealii::Utilities::MPI::this_mpi_process(communicator) == 0;
 
     try
       {
@@ -161,16 +169,19 @@ namespace GrainFrac
               print_parameters = true;
             else if (argument == "--set")
               {
-                require(i + 1 < argc, "--set needs an argument \"Subsection/Entry=value\".");
+                require(i + 1 < argc,
+                        "--set needs an argument \"Subsection/Entry=value\".");
                 overrides.push_back(parse_override(argv[++i]));
               }
             else if (argument.rfind("--set=", 0) == 0)
               overrides.push_back(parse_override(argument.substr(6)));
             else if (!argument.empty() && argument[0] == '-')
-              throw InputError("unknown option `" + argument + "' (see grainfrac --help).");
+              throw InputError("unknown option `" + argument +
+                               "' (see grainfrac --help).");
             else
               {
-                require(file_name.empty(), "more than one parameter file given.");
+                require(file_name.empty(),
+                        "more than one parameter file given.");
                 file_name = argument;
               }
           }
@@ -179,7 +190,8 @@ namespace GrainFrac
           {
             require(std::filesystem::exists(file_name),
                     "parameter file `" + file_name + "' does not exist.");
-            set_input_directory(std::filesystem::path(file_name).parent_path().string());
+            set_input_directory(
+              std::filesystem::path(file_name).parent_path().string());
           }
         if (!print_parameters)
           load_plugin_libraries(file_name, overrides);

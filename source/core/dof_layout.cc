@@ -2,13 +2,14 @@
 
 #include <deal.II/fe/fe.h>
 
+#include <grainfrac/core/cell_key.h>
 #include <grainfrac/core/dof_layout.h>
 #include <grainfrac/core/error.h>
 
 namespace GrainFrac
 {
   void
-  DofLayout::reinit(const dealii::DoFHandler<3> &     dof_handler,
+  DofLayout::reinit(const dealii::DoFHandler<3>     &dof_handler,
                     const std::vector<unsigned int> &category_of_cell,
                     const unsigned int               n_categories)
   {
@@ -55,7 +56,8 @@ namespace GrainFrac
           if (cell->is_locally_owned() &&
               category_of_cell[cell->active_cell_index()] == category)
             {
-              slot_of_active_cell[cell->active_cell_index()] = slot_cells.size();
+              slot_of_active_cell[cell->active_cell_index()] =
+                slot_cells.size();
               slot_cells.push_back(cell);
               ++owned_cell_count;
             }
@@ -98,6 +100,11 @@ namespace GrainFrac
                              layout_index_of_fe_dof[j]] = cell_dofs[j];
         }
 
+    slot_keys.assign(slot_cells.size(), 0);
+    for (unsigned int s = 0; s < slot_cells.size(); ++s)
+      if (!is_padding(s))
+        slot_keys[s] = partition_independent_key(slot_cells[s]);
+
     owned_dofs = dof_handler.locally_owned_dofs();
 
     // The exchange buffer holds the owned DoFs and, as ghosts, the DoFs of
@@ -106,7 +113,8 @@ namespace GrainFrac
     for (unsigned int s = owned_slot_count; s < slot_cells.size(); ++s)
       if (!is_padding(s))
         for (unsigned int i = 0; i < dofs_per_cell; ++i)
-          ghost_dofs.add_index(slot_dof_indices[std::size_t(s) * dofs_per_cell + i]);
+          ghost_dofs.add_index(
+            slot_dof_indices[std::size_t(s) * dofs_per_cell + i]);
     ghost_dofs.compress();
     exchange_buffer.reinit(owned_dofs,
                            ghost_dofs,
@@ -147,7 +155,7 @@ namespace GrainFrac
 
   void
   DofLayout::copy_to_dealii(
-    const AlignedDoubles &                              values,
+    const AlignedDoubles                               &values,
     dealii::LinearAlgebra::distributed::Vector<double> &target) const
   {
     for (unsigned int s = 0; s < owned_slot_count; ++s)
@@ -160,7 +168,7 @@ namespace GrainFrac
   void
   DofLayout::copy_from_dealii(
     const dealii::LinearAlgebra::distributed::Vector<double> &source,
-    AlignedDoubles &                                          values) const
+    AlignedDoubles                                           &values) const
   {
     for (unsigned int s = 0; s < owned_slot_count; ++s)
       if (!is_padding(s))

@@ -5,6 +5,7 @@
 #include <deal.II/fe/fe_dgq.h>
 
 #include <grainfrac/core/error.h>
+#include <grainfrac/core/expression.h>
 #include <grainfrac/core/simulator.h>
 
 #include <algorithm>
@@ -21,12 +22,17 @@ namespace GrainFrac
   void
   Simulator::declare_parameters(dealii::ParameterHandler &prm)
   {
-    prm.declare_entry("Output directory", "output", dealii::Patterns::FileName(),
+    prm.declare_entry("Output directory",
+                      "output",
+                      dealii::Patterns::FileName(),
                       "Folder that receives parameters.prm, solution.pvd, "
                       "history.csv and summary.json; created if needed.");
-    prm.declare_entry("End time", "1e-4", dealii::Patterns::Double(0),
+    prm.declare_entry("End time",
+                      "1e-4",
+                      dealii::Patterns::Double(0),
                       "Simulated time at which the run stops (s).");
-    prm.declare_entry("Additional shared libraries", "",
+    prm.declare_entry("Additional shared libraries",
+                      "",
                       dealii::Patterns::List(dealii::Patterns::FileName()),
                       "Shared libraries with user plugins (geometries, loads, "
                       "interface laws, postprocessors), loaded before the "
@@ -34,53 +40,92 @@ namespace GrainFrac
                       "parameter file.");
 
     prm.enter_subsection("Time stepping");
-    prm.declare_entry("Time step scale factor", "0.5", dealii::Patterns::Double(0, 1),
-                      "C in dt = C * dt_stable (dimensionless, at most 1), "
-                      "where dt_stable = 2 / sqrt(lambda_max(M^-1 K)) of grains "
-                      "and interfaces together. The paper uses C = 0.1 with its "
-                      "bulk-only limit h_e / c_p.");
-    prm.declare_entry("Fixed time step", "0", dealii::Patterns::Double(0),
-                      "If positive, the time step (s) instead of C * dt_stable.");
-    prm.declare_entry("Allow unstable time step", "false", dealii::Patterns::Bool(),
+    prm.declare_entry(
+      "Time step scale factor",
+      "0.5",
+      dealii::Patterns::Double(0, 1),
+      "C in dt = C * dt_stable (dimensionless, at most 1), "
+      "where dt_stable = 2 / sqrt(lambda_max(M^-1 K)) of grains "
+      "and interfaces together. The paper uses C = 0.1 with its "
+      "bulk-only limit h_e / c_p.");
+    prm.declare_entry(
+      "Fixed time step",
+      "0",
+      dealii::Patterns::Double(0),
+      "If positive, the time step (s) instead of C * dt_stable.");
+    prm.declare_entry("Allow unstable time step",
+                      "false",
+                      dealii::Patterns::Bool(),
                       "Run even when the Fixed time step exceeds the stable "
                       "estimate; the run then stops at the first sign of "
                       "instability. For tests of the instability detection.");
-    prm.declare_entry("Mass damping coefficient", "0", dealii::Patterns::Double(0),
+    prm.declare_entry("Mass damping coefficient",
+                      "0",
+                      dealii::Patterns::Double(0),
                       "alpha of the mass-proportional damping force -alpha M v "
                       "(1/s), for quasi-static loading. Dynamic problems run "
                       "undamped (0).");
-    prm.declare_entry("Power iterations", "100", dealii::Patterns::Integer(5),
-                      "Maximum iterations of the estimate of lambda_max(M^-1 K).");
-    prm.declare_entry("Stability check interval", "20", dealii::Patterns::Integer(1),
-                      "Every this many steps the kinetic energy and the largest "
-                      "speed are checked for signs of instability (steps).");
+    prm.declare_entry(
+      "Maximum number of steps",
+      "0",
+      dealii::Patterns::Integer(0),
+      "If positive, the run stops after this many steps even "
+      "before the End time (steps); for short checks of a case.");
+    prm.declare_entry(
+      "Power iterations",
+      "100",
+      dealii::Patterns::Integer(5),
+      "Iterations of the power method that estimates "
+      "lambda_max(M^-1 K); always all of them, so that the step "
+      "does not depend on the number of ranks.");
+    prm.declare_entry(
+      "Stability check interval",
+      "20",
+      dealii::Patterns::Integer(1),
+      "Every this many steps the kinetic energy and the largest "
+      "speed are checked for signs of instability (steps).");
     prm.leave_subsection();
 
     prm.enter_subsection("Output");
-    prm.declare_entry("Solution interval", "1e-5", dealii::Patterns::Double(0),
+    prm.declare_entry("Solution interval",
+                      "1e-5",
+                      dealii::Patterns::Double(0),
                       "Simulated time between ParaView outputs (s); 0 writes "
                       "only the first and the last step.");
-    prm.declare_entry("Write solution", "true", dealii::Patterns::Bool(),
+    prm.declare_entry("Write solution",
+                      "true",
+                      dealii::Patterns::Bool(),
                       "Whether to write solution.pvd at all.");
-    prm.declare_entry("History interval", "0", dealii::Patterns::Double(0),
+    prm.declare_entry("History interval",
+                      "0",
+                      dealii::Patterns::Double(0),
                       "Simulated time between rows of history.csv (s); 0 "
                       "writes a row every step.");
-    prm.declare_entry("Progress interval", "2", dealii::Patterns::Double(0),
+    prm.declare_entry("Progress interval",
+                      "2",
+                      dealii::Patterns::Double(0),
                       "Wall-clock time between progress lines (s).");
     prm.leave_subsection();
 
     prm.enter_subsection("Initial conditions");
-    prm.declare_entry("Velocity", "0; 0; 0", dealii::Patterns::Anything(),
-                      "Initial velocity (m/s): three muparser expressions in x, "
-                      "y, z (m) separated by `;'.");
+    prm.declare_entry(
+      "Velocity",
+      "0; 0; 0",
+      dealii::Patterns::Anything(),
+      "Initial velocity (m/s): three muparser expressions in x, "
+      "y, z (m) separated by `;'.");
     prm.leave_subsection();
 
     prm.enter_subsection("Geometry");
-    prm.declare_entry("Model", "box",
-                      dealii::Patterns::Selection(Geometry::Registry::instance().pattern_string()),
+    prm.declare_entry("Model",
+                      "box",
+                      dealii::Patterns::Selection(
+                        Geometry::Registry::instance().pattern_string()),
                       "The geometry model of the specimen." +
                         Geometry::Registry::instance().documentation());
-    prm.declare_entry("Global refinements", "0", dealii::Patterns::Integer(0, 10),
+    prm.declare_entry("Global refinements",
+                      "0",
+                      dealii::Patterns::Integer(0, 10),
                       "Times every coarse cell is split into 8 (each cell is a "
                       "grain).");
     Geometry::Registry::instance().declare_all_parameters(prm);
@@ -89,7 +134,8 @@ namespace GrainFrac
     GrainMaterials::declare_parameters(prm);
 
     prm.enter_subsection("Interfaces");
-    prm.declare_entry("Law", "linear elastic",
+    prm.declare_entry("Law",
+                      "linear elastic",
                       dealii::Patterns::Selection(
                         InterfaceLaws::Registry::instance().pattern_string()),
                       "The traction-separation law of the cohesive interfaces "
@@ -102,7 +148,8 @@ namespace GrainFrac
     BoundaryConditions::declare_parameters(prm);
 
     prm.enter_subsection("Postprocess");
-    prm.declare_entry("List of postprocessors", "energy, boundary forces",
+    prm.declare_entry("List of postprocessors",
+                      "energy, boundary forces",
                       dealii::Patterns::MultipleSelection(
                         Postprocessors::Registry::instance().pattern_string()),
                       "Postprocessors that add columns to history.csv." +
@@ -112,28 +159,31 @@ namespace GrainFrac
   }
 
   Simulator::Simulator(dealii::ParameterHandler &prm, MPI_Comm communicator)
-    : mpi_communicator(communicator)
-    , pcout(std::cout, dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
-    , triangulation(communicator)
-    , fe(dealii::FE_DGQ<3>(1), 3)
+      : mpi_communicator(communicator)
+      , pcout(std::cout,
+              dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
+      , triangulation(communicator)
+      , fe(dealii::FE_DGQ<3>(1), 3)
   {
     output_folder = prm.get("Output directory");
     end_time      = prm.get_double("End time");
     require(end_time > 0, "End time must be positive (s).");
 
     prm.enter_subsection("Time stepping");
-    time_step_scale          = prm.get_double("Time step scale factor");
-    fixed_time_step          = prm.get_double("Fixed time step");
-    allow_unstable_step      = prm.get_bool("Allow unstable time step");
-    integrator               = CentralDifference(prm.get_double("Mass damping coefficient"));
+    time_step_scale     = prm.get_double("Time step scale factor");
+    fixed_time_step     = prm.get_double("Fixed time step");
+    allow_unstable_step = prm.get_bool("Allow unstable time step");
+    integrator = CentralDifference(prm.get_double("Mass damping coefficient"));
     power_iterations         = prm.get_integer("Power iterations");
+    maximum_steps            = prm.get_integer("Maximum number of steps");
     stability_check_interval = prm.get_integer("Stability check interval");
     prm.leave_subsection();
     require(time_step_scale > 0,
             "Time stepping/Time step scale factor must be positive.");
 
     prm.enter_subsection("Output");
-    output_interval   = prm.get_bool("Write solution") ? prm.get_double("Solution interval") : -1;
+    output_interval =
+      prm.get_bool("Write solution") ? prm.get_double("Solution interval") : -1;
     history_interval  = prm.get_double("History interval");
     progress_interval = prm.get_double("Progress interval");
     prm.leave_subsection();
@@ -165,10 +215,11 @@ namespace GrainFrac
     loads.parse_parameters(prm);
 
     prm.enter_subsection("Postprocess");
-    for (const auto &name :
-         dealii::Utilities::split_string_list(prm.get("List of postprocessors")))
+    for (const auto &name : dealii::Utilities::split_string_list(
+           prm.get("List of postprocessors")))
       {
-        auto postprocessor = Postprocessors::Registry::instance().create(name, "postprocessor");
+        auto postprocessor =
+          Postprocessors::Registry::instance().create(name, "postprocessor");
         postprocessor->name = name;
         prm.enter_subsection(name);
         postprocessor->parse_parameters(prm);
@@ -207,7 +258,10 @@ namespace GrainFrac
                   ElasticGrainOperator::classify_cells(dofs),
                   ElasticGrainOperator::n_categories);
     grain_operator.reinit(layout, grain_materials);
-    interface_set.reinit(layout, grain_operator, grain_materials, grain_assignment,
+    interface_set.reinit(layout,
+                         grain_operator,
+                         grain_materials,
+                         grain_assignment,
                          stiffness_parameters);
     law->initialize(interface_set);
 
@@ -217,22 +271,16 @@ namespace GrainFrac
     velocity_at_step = layout.make_vector();
 
     dealii::FunctionParser<3> initial_velocity(3);
-    try
-      {
-        initial_velocity.initialize("x,y,z", initial_velocity_expression, {});
-      }
-    catch (const dealii::ExceptionBase &error)
-      {
-        std::ostringstream reason;
-        error.print_info(reason);
-        throw InputError("Initial conditions/Velocity: cannot parse `" +
-                         initial_velocity_expression + "': " + reason.str());
-      }
+    initialize_expression(initial_velocity,
+                          "x,y,z",
+                          initial_velocity_expression,
+                          "Initial conditions/Velocity");
     for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
       if (!layout.is_padding(s))
         for (unsigned int n = 0; n < 8; ++n)
           for (unsigned int c = 0; c < 3; ++c)
-            v[layout.offset(s, c, n)] = initial_velocity.value(layout.cell(s)->vertex(n), c);
+            v[layout.offset(s, c, n)] =
+              initial_velocity.value(layout.cell(s)->vertex(n), c);
 
     loads.setup(layout, grain_operator, triangulation, v);
 
@@ -244,17 +292,22 @@ namespace GrainFrac
 
     double local_speed = 0;
     for (unsigned int m = 0; m < grain_materials.n_materials(); ++m)
-      local_speed = std::max(local_speed, grain_materials.material(m).p_wave_speed());
+      local_speed =
+        std::max(local_speed, grain_materials.material(m).p_wave_speed());
     max_wave_speed = local_speed;
 
-    limits = estimate_stable_time_step(layout, grain_operator, interface_set,
-                                       mpi_communicator, power_iterations);
+    limits                   = estimate_stable_time_step(layout,
+                                       grain_operator,
+                                       interface_set,
+                                       mpi_communicator,
+                                       power_iterations);
     const double stable_step = limits.eigenvalue;
     if (fixed_time_step > 0)
       {
         dt = fixed_time_step;
         require(fixed_time_step <= stable_step || allow_unstable_step,
-                "Time stepping/Fixed time step = " + std::to_string(fixed_time_step) +
+                "Time stepping/Fixed time step = " +
+                  std::to_string(fixed_time_step) +
                   " s exceeds the stable limit " + std::to_string(stable_step) +
                   " s of grains and interfaces (interface spring estimate " +
                   std::to_string(limits.interface) +
@@ -263,7 +316,7 @@ namespace GrainFrac
     else
       dt = time_step_scale * stable_step;
 
-    const auto n_cells = triangulation.n_global_active_cells();
+    const auto n_cells      = triangulation.n_global_active_cells();
     const auto n_interfaces = dealii::Utilities::MPI::sum(
       [&]() {
         unsigned long long counted = 0;
@@ -275,15 +328,19 @@ namespace GrainFrac
       mpi_communicator);
     pcout << "GrainFrac: " << n_cells << " grains (cells), " << n_interfaces
           << " interfaces, " << dofs.n_dofs() << " degrees of freedom, "
-          << dealii::Utilities::MPI::n_mpi_processes(mpi_communicator) << " rank(s)\n"
+          << dealii::Utilities::MPI::n_mpi_processes(mpi_communicator)
+          << " rank(s)\n"
           << std::scientific << std::setprecision(4)
           << "  stable step: bulk limit h_e/c_p = " << limits.bulk
-          << " s, interface limit = " << limits.interface
-          << " s, eigenvalue limit (grains + interfaces) = " << limits.eigenvalue
-          << " s (" << limits.iterations << " power iterations)\n"
+          << " s, interface limit = "
+          << limits.interface << " s, eigenvalue limit (grains + interfaces) = "
+          << limits.eigenvalue << " s (" << limits.iterations
+          << " power iterations, last relative change " << limits.last_change
+          << ")\n"
           << "  time step used: " << dt << " s"
-          << (fixed_time_step > 0 ? " (fixed)" : " (scale factor " +
-                                                   std::to_string(time_step_scale) + ")")
+          << (fixed_time_step > 0
+                ? " (fixed)"
+                : " (scale factor " + std::to_string(time_step_scale) + ")")
           << ", " << static_cast<unsigned long>(std::ceil(end_time / dt))
           << " steps to " << end_time << " s" << std::endl;
     std::cout.unsetf(std::ios_base::floatfield);
@@ -298,9 +355,13 @@ namespace GrainFrac
     grain_operator.apply(d, f);
     law->add_forces(interface_set, d, f, 0, interface_set.n_inner_batches());
     layout.exchange_ghosts_finish(d);
-    law->add_forces(interface_set, d, f, interface_set.n_inner_batches(),
+    law->add_forces(interface_set,
+                    d,
+                    f,
+                    interface_set.n_inner_batches(),
                     interface_set.n_batches());
-    const std::size_t n_owned = std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
+    const std::size_t n_owned =
+      std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
     std::fill(f.begin() + n_owned, f.end(), 0.);
     loads.add_tractions(current_time, f);
   }
@@ -309,38 +370,46 @@ namespace GrainFrac
   Simulator::compute_velocity_at_step(const double half_velocity_step)
   {
     // v holds v_{n-1/2}; half a kick with the force of step n gives v_n.
-    const std::size_t n = std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
+    const std::size_t n =
+      std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
     for (std::size_t i = 0; i < n; ++i)
       velocity_at_step[i] = v[i] + half_velocity_step * inverse_mass[i] * f[i];
   }
 
   void
-  Simulator::check_stability(const double kinetic_energy, const double max_speed) const
+  Simulator::check_stability(const double kinetic_energy,
+                             const double max_speed) const
   {
     const double work = dealii::Utilities::MPI::sum(loads.local_external_work(),
                                                     mpi_communicator);
-    const double bound = 10. * (reference_energy + std::abs(work) +
-                                dealii::Utilities::MPI::sum(local_damping, mpi_communicator)) +
-                         1e-30;
+    const double bound =
+      10. * (reference_energy + std::abs(work) +
+             dealii::Utilities::MPI::sum(local_damping, mpi_communicator)) +
+      1e-30;
     std::ostringstream message;
     message << std::scientific << std::setprecision(3);
     if (!std::isfinite(kinetic_energy) || !std::isfinite(max_speed))
       message << "the velocity is no longer finite (NaN or inf)";
     else if (max_speed > max_wave_speed)
       message << "a node moves at " << max_speed
-              << " m/s, faster than the P-wave speed " << max_wave_speed << " m/s";
+              << " m/s, faster than the P-wave speed " << max_wave_speed
+              << " m/s";
     else if (kinetic_energy > bound)
       message << "the kinetic energy " << kinetic_energy
-              << " J exceeds ten times the energy put in (" << bound / 10. << " J)";
+              << " J exceeds ten times the energy put in (" << bound / 10.
+              << " J)";
     else
       return;
     std::ostringstream full;
-    full << std::scientific << std::setprecision(3) << "The run became unstable at step "
-         << step_number << " (t = " << current_time << " s): " << message.str()
-         << ". The time step " << dt << " s is above what the grains and interfaces "
-         << "allow (estimated stable limit " << limits.eigenvalue
-         << " s). Lower Time stepping/Fixed time step or Time step scale factor. "
-         << "Output of this step was not written.";
+    full
+      << std::scientific << std::setprecision(3)
+      << "The run became unstable at step " << step_number
+      << " (t = " << current_time << " s): " << message.str()
+      << ". The time step " << dt
+      << " s is above what the grains and interfaces "
+      << "allow (estimated stable limit " << limits.eigenvalue
+      << " s). Lower Time stepping/Fixed time step or Time step scale factor. "
+      << "Output of this step was not written.";
     throw InputError(full.str());
   }
 
@@ -360,14 +429,17 @@ namespace GrainFrac
       }
     MPI_Barrier(mpi_communicator);
 
-    solution_output = std::make_unique<SolutionOutput>(output_folder, mpi_communicator);
-    history = std::make_unique<HistoryFile>(output_folder + "/history.csv", mpi_communicator);
+    solution_output =
+      std::make_unique<SolutionOutput>(output_folder, mpi_communicator);
+    history = std::make_unique<HistoryFile>(output_folder + "/history.csv",
+                                            mpi_communicator);
     for (auto &postprocessor : postprocessors)
       postprocessor->initialize(*this);
 
-    const std::size_t n_owned = std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
-    const auto       &mass    = grain_operator.lumped_mass();
-    const auto kinetic_energy_and_speed = [&](const AlignedDoubles &velocity) {
+    const std::size_t n_owned =
+      std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
+    const auto &mass                     = grain_operator.lumped_mass();
+    const auto  kinetic_energy_and_speed = [&](const AlignedDoubles &velocity) {
       double local_energy = 0, local_speed_squared = 0;
       for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
         for (unsigned int node = 0; node < 8; ++node)
@@ -383,32 +455,43 @@ namespace GrainFrac
           }
       return std::make_pair(
         dealii::Utilities::MPI::sum(local_energy, mpi_communicator),
-        std::sqrt(dealii::Utilities::MPI::max(local_speed_squared, mpi_communicator)));
+        std::sqrt(
+          dealii::Utilities::MPI::max(local_speed_squared, mpi_communicator)));
     };
 
-    double next_output  = 0;
-    double next_history = 0;
-    auto   last_progress = std::chrono::steady_clock::now();
-    const auto loop_start = std::chrono::steady_clock::now();
+    double     next_output   = 0;
+    double     next_history  = 0;
+    auto       last_progress = std::chrono::steady_clock::now();
+    const auto loop_start    = std::chrono::steady_clock::now();
 
     current_time = 0;
     step_number  = 0;
     compute_forces();
+    // The prescribed velocities of the first half step, and the reactions and
+    // work of step 0; each later step does the same right after its forces.
+    loads.advance(0.5 * dt, 0.5 * dt, f, d, v);
     for (;;)
       {
-        const bool is_last    = current_time >= end_time * (1 - 1e-12);
-        const bool do_output  = output_interval >= 0 &&
-                               (is_last || current_time >= next_output * (1 - 1e-12));
-        const bool do_history = is_last || current_time >= next_history * (1 - 1e-12);
-        const bool do_check   = step_number % stability_check_interval == 0;
+        const bool is_last =
+          current_time >= end_time * (1 - 1e-12) ||
+          (maximum_steps > 0 && step_number >= maximum_steps);
+        const bool do_output =
+          output_interval >= 0 &&
+          (is_last || current_time >= next_output * (1 - 1e-12));
+        const bool do_history =
+          is_last || current_time >= next_history * (1 - 1e-12);
+        const bool do_check = step_number % stability_check_interval == 0;
 
         if (do_output || do_history || do_check)
           {
             if (step_number == 0)
-              std::copy(v.begin(), v.begin() + n_owned, velocity_at_step.begin());
+              std::copy(v.begin(),
+                        v.begin() + n_owned,
+                        velocity_at_step.begin());
             else
               compute_velocity_at_step(0.5 * dt);
-            const auto [kinetic, speed] = kinetic_energy_and_speed(velocity_at_step);
+            const auto [kinetic, speed] =
+              kinetic_energy_and_speed(velocity_at_step);
             if (step_number == 0)
               reference_energy = kinetic;
             check_stability(kinetic, speed);
@@ -421,8 +504,9 @@ namespace GrainFrac
               postprocessor->evaluate(*this, columns);
             for (const auto &[name, value] : columns)
               require(std::isfinite(value),
-                      "The run became unstable at step " + std::to_string(step_number) +
-                        ": history column `" + name + "' is not finite.");
+                      "The run became unstable at step " +
+                        std::to_string(step_number) + ": history column `" +
+                        name + "' is not finite.");
             history->write_row(columns);
             if (peak_values.empty())
               for (const auto &column : columns)
@@ -430,30 +514,36 @@ namespace GrainFrac
             for (std::size_t i = 0; i < columns.size(); ++i)
               peak_values[i].second =
                 std::max(peak_values[i].second, std::abs(columns[i].second));
-            next_history = history_interval > 0 ?
-                             (std::floor(current_time / history_interval + 1e-9) + 1) *
-                               history_interval :
-                             current_time;
+            next_history =
+              history_interval > 0
+                ? (std::floor(current_time / history_interval + 1e-9) + 1) *
+                    history_interval
+                : current_time;
           }
         if (do_output)
           {
             solution_output->write(*this);
-            next_output = output_interval > 0 ?
-                            (std::floor(current_time / output_interval + 1e-9) + 1) *
-                              output_interval :
-                            std::numeric_limits<double>::max();
+            next_output =
+              output_interval > 0
+                ? (std::floor(current_time / output_interval + 1e-9) + 1) *
+                    output_interval
+                : std::numeric_limits<double>::max();
           }
 
         const auto now = std::chrono::steady_clock::now();
-        if (std::chrono::duration<double>(now - last_progress).count() > progress_interval ||
+        if (std::chrono::duration<double>(now - last_progress).count() >
+              progress_interval ||
             is_last)
           {
-            const double elapsed = std::chrono::duration<double>(now - loop_start).count();
+            const double elapsed =
+              std::chrono::duration<double>(now - loop_start).count();
             const double left =
-              current_time > 0 ? elapsed * (end_time - current_time) / current_time : 0;
-            pcout << "\r  t = " << std::scientific << std::setprecision(3) << current_time
-                  << " s of " << end_time << " s, step " << step_number << ", "
-                  << std::fixed << std::setprecision(0)
+              current_time > 0
+                ? elapsed * (end_time - current_time) / current_time
+                : 0;
+            pcout << "\r  t = " << std::scientific << std::setprecision(3)
+                  << current_time << " s of " << end_time << " s, step "
+                  << step_number << ", " << std::fixed << std::setprecision(0)
                   << std::min(100., 100. * current_time / end_time) << "%, "
                   << std::setprecision(1) << std::max(0., left) << " s left   "
                   << std::flush;
@@ -464,9 +554,8 @@ namespace GrainFrac
           break;
 
         const double velocity_step = step_number == 0 ? 0.5 * dt : dt;
-        loads.advance(current_time + 0.5 * dt, velocity_step, f, d, v);
-        const auto result =
-          integrator.update(layout, f, inverse_mass, mass, velocity_step, dt, v, d);
+        const auto   result        = integrator.update(
+          layout, f, inverse_mass, mass, velocity_step, dt, v, d);
         if (integrator.damping_coefficient() > 0)
           {
             loads.restore_prescribed(dt, d, v);
@@ -475,19 +564,23 @@ namespace GrainFrac
         current_time += dt;
         ++step_number;
         compute_forces();
+        loads.advance(current_time + 0.5 * dt, dt, f, d, v);
       }
     pcout << std::endl;
 
-    const auto   wall_end  = std::chrono::steady_clock::now();
-    const double wall_time = std::chrono::duration<double>(wall_end - wall_start).count();
-    const double loop_time = std::chrono::duration<double>(wall_end - loop_start).count();
+    const auto   wall_end = std::chrono::steady_clock::now();
+    const double wall_time =
+      std::chrono::duration<double>(wall_end - wall_start).count();
+    const double loop_time =
+      std::chrono::duration<double>(wall_end - loop_start).count();
     write_summary(wall_time, loop_time);
-    pcout << "  " << step_number << " steps in " << std::fixed << std::setprecision(2)
-          << loop_time << " s (" << std::setprecision(1)
+    pcout << "  " << step_number << " steps in " << std::fixed
+          << std::setprecision(2) << loop_time << " s (" << std::setprecision(1)
           << 1e9 * loop_time /
-               (double(std::max(1u, step_number)) * triangulation.n_global_active_cells())
-          << " ns per cell-step including output); results in " << output_folder << "/"
-          << std::endl;
+               (double(std::max(1u, step_number)) *
+                triangulation.n_global_active_cells())
+          << " ns per cell-step including output); results in " << output_folder
+          << "/" << std::endl;
   }
 
   void
@@ -500,7 +593,8 @@ namespace GrainFrac
     const double cells = triangulation.n_global_active_cells();
     json << "{\n"
          << "  \"cells\": " << triangulation.n_global_active_cells() << ",\n"
-         << "  \"ranks\": " << dealii::Utilities::MPI::n_mpi_processes(mpi_communicator) << ",\n"
+         << "  \"ranks\": "
+         << dealii::Utilities::MPI::n_mpi_processes(mpi_communicator) << ",\n"
          << "  \"steps\": " << step_number << ",\n"
          << "  \"time_step\": " << dt << ",\n"
          << "  \"end_time\": " << current_time << ",\n"

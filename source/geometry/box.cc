@@ -13,16 +13,22 @@ namespace GrainFrac
     {
       prm.declare_entry("Origin",
                         "0, 0, 0",
-                        dealii::Patterns::List(dealii::Patterns::Double(), 3, 3),
+                        dealii::Patterns::List(dealii::Patterns::Double(),
+                                               3,
+                                               3),
                         "Coordinates of the corner with the smallest x, y and "
                         "z (m).");
       prm.declare_entry("Lengths",
                         "0.2, 0.01, 0.01",
-                        dealii::Patterns::List(dealii::Patterns::Double(), 3, 3),
+                        dealii::Patterns::List(dealii::Patterns::Double(),
+                                               3,
+                                               3),
                         "Edge lengths along x, y and z (m).");
       prm.declare_entry("Cells per direction",
                         "40, 2, 2",
-                        dealii::Patterns::List(dealii::Patterns::Integer(1), 3, 3),
+                        dealii::Patterns::List(dealii::Patterns::Integer(1),
+                                               3,
+                                               3),
                         "Number of coarse cells along x, y and z before the "
                         "global refinements. Each cell is one grain.");
     }

@@ -19,17 +19,27 @@ namespace GrainFrac
     void
     BrazilianDisc::declare_parameters(dealii::ParameterHandler &prm)
     {
-      prm.declare_entry("Diameter", "0.05", dealii::Patterns::Double(0),
+      prm.declare_entry("Diameter",
+                        "0.05",
+                        dealii::Patterns::Double(0),
                         "Disc diameter D (m).");
-      prm.declare_entry("Thickness", "0.025", dealii::Patterns::Double(0),
+      prm.declare_entry("Thickness",
+                        "0.025",
+                        dealii::Patterns::Double(0),
                         "Disc thickness t along z (m).");
-      prm.declare_entry("Loading arc angle", "10", dealii::Patterns::Double(0, 90),
+      prm.declare_entry("Loading arc angle",
+                        "10",
+                        dealii::Patterns::Double(0, 90),
                         "Full angle of each loading arc, centred on the y axis "
                         "(degrees).");
-      prm.declare_entry("Disc refinements", "3", dealii::Patterns::Integer(0, 8),
-                        "Refinements of the five-cell disc cross-section before "
-                        "extrusion: 5 * 4^n cells per slice.");
-      prm.declare_entry("Cells through thickness", "2",
+      prm.declare_entry(
+        "Disc refinements",
+        "3",
+        dealii::Patterns::Integer(0, 8),
+        "Refinements of the five-cell disc cross-section before "
+        "extrusion: 5 * 4^n cells per slice.");
+      prm.declare_entry("Cells through thickness",
+                        "2",
                         dealii::Patterns::Integer(1),
                         "Number of cell layers along the axis.");
     }
@@ -48,14 +58,17 @@ namespace GrainFrac
     }
 
     void
-    BrazilianDisc::create_coarse_mesh(dealii::Triangulation<3> &coarse_mesh) const
+    BrazilianDisc::create_coarse_mesh(
+      dealii::Triangulation<3> &coarse_mesh) const
     {
       const double radius = 0.5 * diameter;
 
       // Refine the cross-section in 2D, where its manifolds place the new
       // vertices on the circle, then extrude the flattened result.
       dealii::Triangulation<2> disc;
-      dealii::GridGenerator::hyper_ball_balanced(disc, dealii::Point<2>(), radius);
+      dealii::GridGenerator::hyper_ball_balanced(disc,
+                                                 dealii::Point<2>(),
+                                                 radius);
       disc.refine_global(disc_refinements);
       dealii::Triangulation<2> flat_disc;
       dealii::GridGenerator::flatten_triangulation(disc, flat_disc);
@@ -66,7 +79,7 @@ namespace GrainFrac
 
       const double half_arc =
         0.5 * loading_arc_angle * dealii::numbers::PI / 180.;
-      const double tolerance = 1e-8 * diameter;
+      const double tolerance          = 1e-8 * diameter;
       unsigned int faces_on_upper_arc = 0, faces_on_lower_arc = 0;
       coarse_mesh.set_all_manifold_ids(dealii::numbers::flat_manifold_id);
       for (const auto &cell : coarse_mesh.active_cell_iterators())
@@ -106,9 +119,9 @@ namespace GrainFrac
     BrazilianDisc::attach_manifolds(dealii::Triangulation<3> &mesh) const
     {
       mesh.set_manifold(rim_manifold_id,
-                        dealii::CylindricalManifold<3>(
-                          dealii::Tensor<1, 3>({0., 0., 1.}),
-                          dealii::Point<3>()));
+                        dealii::CylindricalManifold<3>(dealii::Tensor<1, 3>(
+                                                         {0., 0., 1.}),
+                                                       dealii::Point<3>()));
     }
   } // namespace Geometry
 } // namespace GrainFrac

@@ -6,6 +6,7 @@ namespace GrainFrac
   {
     void
     GeometryModel::attach_manifolds(dealii::Triangulation<3> &) const
-    {}
+    {
+    }
   } // namespace Geometry
 } // namespace GrainFrac

@@ -13,12 +13,16 @@ namespace GrainFrac
     void
     GmshMesh::declare_parameters(dealii::ParameterHandler &prm)
     {
-      prm.declare_entry("Mesh file", "", dealii::Patterns::Anything(),
+      prm.declare_entry("Mesh file",
+                        "",
+                        dealii::Patterns::Anything(),
                         "Gmsh .msh file (format 2 or 4) of hexahedra, relative "
                         "to the folder of the parameter file. Physical surface "
                         "tags become boundary ids, physical volume tags become "
                         "material ids.");
-      prm.declare_entry("Scale", "1", dealii::Patterns::Double(0),
+      prm.declare_entry("Scale",
+                        "1",
+                        dealii::Patterns::Double(0),
                         "Factor applied to the mesh coordinates to obtain "
                         "metres (for example 0.001 for a mesh in mm).");
     }
@@ -49,8 +53,8 @@ namespace GrainFrac
           std::ostringstream reason;
           error.print_info(reason);
           throw InputError("Geometry/Gmsh/Mesh file: cannot read `" +
-                           file_name + "' as a hexahedral Gmsh mesh: " +
-                           reason.str());
+                           file_name +
+                           "' as a hexahedral Gmsh mesh: " + reason.str());
         }
       require(coarse_mesh.all_reference_cells_are_hyper_cube(),
               "Geometry/Gmsh/Mesh file: `" + file_name +

@@ -12,23 +12,40 @@ namespace GrainFrac
     void
     NotchedPlate::declare_parameters(dealii::ParameterHandler &prm)
     {
-      prm.declare_entry("Width", "0.1", dealii::Patterns::Double(0),
-                        "Plate width W along x (m); the notch starts at x = 0.");
-      prm.declare_entry("Height", "0.1", dealii::Patterns::Double(0),
-                        "Plate height H along y (m); the notch lies at y = H/2.");
-      prm.declare_entry("Thickness", "0.005", dealii::Patterns::Double(0),
+      prm.declare_entry(
+        "Width",
+        "0.1",
+        dealii::Patterns::Double(0),
+        "Plate width W along x (m); the notch starts at x = 0.");
+      prm.declare_entry(
+        "Height",
+        "0.1",
+        dealii::Patterns::Double(0),
+        "Plate height H along y (m); the notch lies at y = H/2.");
+      prm.declare_entry("Thickness",
+                        "0.005",
+                        dealii::Patterns::Double(0),
                         "Plate thickness along z (m).");
-      prm.declare_entry("Notch depth", "0.02", dealii::Patterns::Double(0),
+      prm.declare_entry("Notch depth",
+                        "0.02",
+                        dealii::Patterns::Double(0),
                         "Notch depth a, measured from the edge x = 0 (m).");
-      prm.declare_entry("Notch width", "0.002", dealii::Patterns::Double(0),
+      prm.declare_entry("Notch width",
+                        "0.002",
+                        dealii::Patterns::Double(0),
                         "Notch width along y (m): cells whose centres lie "
                         "within half of it from y = H/2 are removed.");
-      prm.declare_entry("Cells along width", "50", dealii::Patterns::Integer(1),
+      prm.declare_entry("Cells along width",
+                        "50",
+                        dealii::Patterns::Integer(1),
                         "Number of coarse cells along x.");
-      prm.declare_entry("Cells along height", "51", dealii::Patterns::Integer(1),
+      prm.declare_entry("Cells along height",
+                        "51",
+                        dealii::Patterns::Integer(1),
                         "Number of coarse cells along y; an odd number puts a "
                         "row of cells on the notch plane.");
-      prm.declare_entry("Cells through thickness", "1",
+      prm.declare_entry("Cells through thickness",
+                        "1",
                         dealii::Patterns::Integer(1),
                         "Number of coarse cells along z.");
     }
@@ -53,7 +70,8 @@ namespace GrainFrac
     }
 
     void
-    NotchedPlate::create_coarse_mesh(dealii::Triangulation<3> &coarse_mesh) const
+    NotchedPlate::create_coarse_mesh(
+      dealii::Triangulation<3> &coarse_mesh) const
     {
       dealii::Triangulation<3> full_plate;
       dealii::GridGenerator::subdivided_hyper_rectangle(
@@ -86,7 +104,7 @@ namespace GrainFrac
         for (const auto &face : cell->face_iterators())
           if (face->at_boundary())
             {
-              const auto centre = face->center();
+              const auto   centre    = face->center();
               const double tolerance = 1e-10 * width;
               if (std::abs(centre[0]) < tolerance)
                 face->set_boundary_id(0);

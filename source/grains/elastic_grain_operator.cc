@@ -57,7 +57,8 @@ namespace GrainFrac
           TrilinearGeometry::FaceVertices face;
           for (unsigned int v = 0; v < 4; ++v)
             face[v] = x[dealii::GeometryInfo<3>::face_to_cell_vertices(f, v)];
-          largest_face = std::max(largest_face, TrilinearGeometry::face_area(face));
+          largest_face =
+            std::max(largest_face, TrilinearGeometry::face_area(face));
         }
       return volume / largest_face;
     }
@@ -76,18 +77,18 @@ namespace GrainFrac
   }
 
   void
-  ElasticGrainOperator::reinit(const DofLayout &     dof_layout,
+  ElasticGrainOperator::reinit(const DofLayout      &dof_layout,
                                const GrainMaterials &materials)
   {
-    layout                 = &dof_layout;
-    const unsigned int W   = simd_width;
+    layout                                = &dof_layout;
+    const unsigned int W                  = simd_width;
     const auto [affine_begin, affine_end] = layout->batch_range(affine_cells);
     const unsigned int n_batches          = layout->n_owned_batches();
 
     geometry_offset.assign(n_batches + 1, 0);
     for (unsigned int b = 0; b < n_batches; ++b)
       {
-        const bool affine = (b >= affine_begin && b < affine_end);
+        const bool affine      = (b >= affine_begin && b < affine_end);
         geometry_offset[b + 1] = geometry_offset[b] + (affine ? 10 : 80) * W;
       }
     geometry.assign(geometry_offset[n_batches], 0.);
@@ -102,9 +103,9 @@ namespace GrainFrac
       {
         if (layout->is_padding(s))
           continue;
-        const auto &   cell     = layout->cell(s);
-        const auto     x        = cell_vertices(cell);
-        const auto &   material = materials.material(cell->material_id());
+        const auto        &cell     = layout->cell(s);
+        const auto         x        = cell_vertices(cell);
+        const auto        &material = materials.material(cell->material_id());
         const unsigned int b = s / W, lane = s % W;
 
         double volume = 0;
@@ -125,8 +126,8 @@ namespace GrainFrac
                 if (affine && q > 0)
                   continue;
                 const auto inverse = dealii::invert(J);
-                double    *target =
-                  geometry.data() + geometry_offset[b] + (affine ? 0 : 10 * W * q);
+                double    *target  = geometry.data() + geometry_offset[b] +
+                                 (affine ? 0 : 10 * W * q);
                 // Row k of J^{-1} is d xhat_k / d x.
                 for (unsigned int k = 0; k < 3; ++k)
                   for (unsigned int d = 0; d < 3; ++d)
@@ -155,9 +156,9 @@ namespace GrainFrac
           {
             lambda[b * W + lane] = material.lame_lambda();
             mu[b * W + lane]     = material.shear_modulus();
-            bulk_time_step_limit =
-              std::min(bulk_time_step_limit,
-                       characteristic_length(x, volume) / material.p_wave_speed());
+            bulk_time_step_limit = std::min(bulk_time_step_limit,
+                                            characteristic_length(x, volume) /
+                                              material.p_wave_speed());
           }
       }
   }
@@ -165,9 +166,9 @@ namespace GrainFrac
   template <bool affine, bool with_stress, bool with_energy>
   void
   ElasticGrainOperator::loop(const AlignedDoubles &u,
-                             AlignedDoubles *      force,
-                             VectorizedDouble *    stresses,
-                             double *              energy) const
+                             AlignedDoubles       *force,
+                             VectorizedDouble     *stresses,
+                             double               *energy) const
   {
     using V = VectorizedDouble;
     const auto [begin, end] =
@@ -175,23 +176,25 @@ namespace GrainFrac
     V energy_sum = {};
     for (unsigned int b = begin; b < end; ++b)
       {
-        const double *ub = u.data() + std::size_t(b) * DofLayout::dofs_per_batch;
-        V             u_batch[24], f_batch[24];
+        const double *ub =
+          u.data() + std::size_t(b) * DofLayout::dofs_per_batch;
+        V u_batch[24], f_batch[24];
         for (unsigned int i = 0; i < 24; ++i)
           u_batch[i] = load(ub + i * simd_width);
         const V *geometry_batch =
           reinterpret_cast<const V *>(geometry.data() + geometry_offset[b]);
-        ElasticKernel::apply_batch<affine>(
-          u_batch,
-          geometry_batch,
-          load(lambda.data() + b * simd_width),
-          load(mu.data() + b * simd_width),
-          f_batch,
-          with_stress ? stresses + 6 * b : nullptr,
-          with_energy ? &energy_sum : nullptr);
+        ElasticKernel::apply_batch<affine>(u_batch,
+                                           geometry_batch,
+                                           load(lambda.data() + b * simd_width),
+                                           load(mu.data() + b * simd_width),
+                                           f_batch,
+                                           with_stress ? stresses + 6 * b
+                                                       : nullptr,
+                                           with_energy ? &energy_sum : nullptr);
         if (force != nullptr)
           {
-            double *fb = force->data() + std::size_t(b) * DofLayout::dofs_per_batch;
+            double *fb =
+              force->data() + std::size_t(b) * DofLayout::dofs_per_batch;
             for (unsigned int i = 0; i < 24; ++i)
               store(fb + i * simd_width, f_batch[i]);
           }
@@ -202,7 +205,8 @@ namespace GrainFrac
   }
 
   void
-  ElasticGrainOperator::apply(const AlignedDoubles &u, AlignedDoubles &force) const
+  ElasticGrainOperator::apply(const AlignedDoubles &u,
+                              AlignedDoubles       &force) const
   {
     loop<true, false, false>(u, &force, nullptr, nullptr);
     loop<false, false, false>(u, &force, nullptr, nullptr);
@@ -224,8 +228,10 @@ namespace GrainFrac
                                        VectorizedDouble{});
     loop<true, true, false>(u, nullptr, sums.data(), nullptr);
     loop<false, true, false>(u, nullptr, sums.data(), nullptr);
-    std::vector<dealii::SymmetricTensor<2, 3>> stresses(layout->n_owned_slots());
-    const unsigned int index[6][2] = {{0, 0}, {1, 1}, {2, 2}, {1, 2}, {0, 2}, {0, 1}};
+    std::vector<dealii::SymmetricTensor<2, 3>> stresses(
+      layout->n_owned_slots());
+    const unsigned int index[6][2] = {
+      {0, 0}, {1, 1}, {2, 2}, {1, 2}, {0, 2}, {0, 1}};
     for (unsigned int s = 0; s < layout->n_owned_slots(); ++s)
       if (!layout->is_padding(s))
         for (unsigned int i = 0; i < 6; ++i)

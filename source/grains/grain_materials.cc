@@ -20,13 +20,20 @@ namespace GrainFrac
     prm.enter_subsection("Grains");
     {
       const auto list = dealii::Patterns::List(dealii::Patterns::Double(), 1);
-      prm.declare_entry("Young's modulus", "60e9", list,
+      prm.declare_entry("Young's modulus",
+                        "60e9",
+                        list,
                         "Young's modulus E of the grains (Pa): one value, or "
                         "one per material id 0, 1, 2... separated by commas.");
-      prm.declare_entry("Poisson's ratio", "0.25", list,
-                        "Poisson's ratio nu of the grains (dimensionless, "
-                        "between -1 and 0.5): one value or one per material id.");
-      prm.declare_entry("Density", "2700", list,
+      prm.declare_entry(
+        "Poisson's ratio",
+        "0.25",
+        list,
+        "Poisson's ratio nu of the grains (dimensionless, "
+        "between -1 and 0.5): one value or one per material id.");
+      prm.declare_entry("Density",
+                        "2700",
+                        list,
                         "Mass density rho of the grains (kg/m^3): one value or "
                         "one per material id.");
     }
@@ -50,7 +57,7 @@ namespace GrainFrac
       {youngs_moduli.size(), poissons_ratios.size(), densities.size()});
     const auto value = [n](const std::vector<double> &values,
                            const std::size_t          index,
-                           const std::string &        entry) {
+                           const std::string         &entry) {
       require(values.size() == 1 || values.size() == n,
               "Grains/" + entry + " has " + std::to_string(values.size()) +
                 " values, but other Grains entries have " + std::to_string(n) +
@@ -85,6 +92,8 @@ namespace GrainFrac
   const ElasticMaterial &
   GrainMaterials::material(const dealii::types::material_id material_id) const
   {
+    if (materials.size() == 1)
+      return materials[0];
     require(material_id < materials.size(),
             "The mesh has material id " + std::to_string(material_id) +
               " but Grains/Young's modulus, Poisson's ratio and Density give "

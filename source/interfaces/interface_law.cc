@@ -6,10 +6,12 @@ namespace GrainFrac
   {
     void
     InterfaceLaw::parse_parameters(dealii::ParameterHandler &)
-    {}
+    {
+    }
 
     void
     InterfaceLaw::initialize(const InterfaceSet &)
-    {}
+    {
+    }
   } // namespace InterfaceLaws
 } // namespace GrainFrac

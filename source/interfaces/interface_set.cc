@@ -12,36 +12,51 @@
 namespace GrainFrac
 {
   void
-  InterfaceSet::StiffnessParameters::declare_parameters(dealii::ParameterHandler &prm)
+  InterfaceSet::StiffnessParameters::declare_parameters(
+    dealii::ParameterHandler &prm)
   {
-    prm.declare_entry("Integration", "gauss",
+    prm.declare_entry("Integration",
+                      "gauss",
                       dealii::Patterns::Selection("gauss|nodal"),
                       "Integration of the interface tractions: `gauss' uses "
                       "2x2 Gauss points per face (the paper's four-point "
                       "cohesive element); `nodal' uses the face vertices, "
                       "which makes each interface a set of node-pair springs.");
-    prm.declare_entry("Normal stiffness factor", "20", dealii::Patterns::Double(0),
+    prm.declare_entry("Normal stiffness factor",
+                      "20",
+                      dealii::Patterns::Double(0),
                       "k_t = factor * E / h_e (dimensionless factor), with E "
                       "the Young's modulus of the two grains (harmonic mean) "
                       "and h_e the smaller of their volumes over the face area "
                       "(m). Used unless Normal stiffness is positive.");
-    prm.declare_entry("Shear stiffness factor", "20", dealii::Patterns::Double(0),
-                      "k_s = factor * mu / h_e (dimensionless factor), mu the "
-                      "shear modulus of the grains. Used unless Shear stiffness "
-                      "is positive.");
-    prm.declare_entry("Penalty factor", "1", dealii::Patterns::Double(0),
-                      "k_penalty = factor * k_t (dimensionless): the normal "
-                      "stiffness in compression, which stops interpenetration.");
-    prm.declare_entry("Normal stiffness", "0", dealii::Patterns::Double(0),
+    prm.declare_entry(
+      "Shear stiffness factor",
+      "20",
+      dealii::Patterns::Double(0),
+      "k_s = factor * mu / h_e (dimensionless factor), mu the "
+      "shear modulus of the grains. Used unless Shear stiffness "
+      "is positive.");
+    prm.declare_entry(
+      "Penalty factor",
+      "1",
+      dealii::Patterns::Double(0),
+      "k_penalty = factor * k_t (dimensionless): the normal "
+      "stiffness in compression, which stops interpenetration.");
+    prm.declare_entry("Normal stiffness",
+                      "0",
+                      dealii::Patterns::Double(0),
                       "Initial normal stiffness k_t in tension (Pa/m); 0 means "
                       "use the Normal stiffness factor.");
-    prm.declare_entry("Shear stiffness", "0", dealii::Patterns::Double(0),
+    prm.declare_entry("Shear stiffness",
+                      "0",
+                      dealii::Patterns::Double(0),
                       "Initial shear stiffness k_s (Pa/m); 0 means use the "
                       "Shear stiffness factor.");
   }
 
   void
-  InterfaceSet::StiffnessParameters::parse_parameters(dealii::ParameterHandler &prm)
+  InterfaceSet::StiffnessParameters::parse_parameters(
+    dealii::ParameterHandler &prm)
   {
     nodal_integration       = prm.get("Integration") == "nodal";
     normal_stiffness_factor = prm.get_double("Normal stiffness factor");
@@ -59,11 +74,11 @@ namespace GrainFrac
   }
 
   void
-  InterfaceSet::reinit(const DofLayout &           layout,
+  InterfaceSet::reinit(const DofLayout            &layout,
                        const ElasticGrainOperator &grains,
-                       const GrainMaterials &      materials,
-                       const GrainMap &            grain_map,
-                       const StiffnessParameters & parameters)
+                       const GrainMaterials       &materials,
+                       const GrainMap             &grain_map,
+                       const StiffnessParameters  &parameters)
   {
     constexpr unsigned int W = simd_width;
     nodal                    = parameters.nodal_integration;
@@ -87,9 +102,9 @@ namespace GrainFrac
             const auto neighbor = cell->neighbor(f);
             if (grain_map.same_grain(cell, neighbor))
               continue;
-            const bool this_is_minus =
-              cell->global_active_cell_index() < neighbor->global_active_cell_index();
             const unsigned int neighbor_slot = layout.slot(neighbor);
+            const bool         this_is_minus =
+              layout.cell_key(s) < layout.cell_key(neighbor_slot);
             if (neighbor->is_locally_owned())
               {
                 if (this_is_minus)
@@ -103,12 +118,12 @@ namespace GrainFrac
           }
       }
 
-    face_count = inner.size() + on_partition_boundary.size();
+    face_count             = inner.size() + on_partition_boundary.size();
     const auto batches_for = [](const std::size_t n) {
       return static_cast<unsigned int>((n + W - 1) / W);
     };
     inner_batch_count = batches_for(inner.size());
-    batch_count       = inner_batch_count + batches_for(on_partition_boundary.size());
+    batch_count = inner_batch_count + batches_for(on_partition_boundary.size());
 
     minus_nodes.assign(std::size_t(batch_count) * 4 * W, 0);
     plus_nodes.assign(std::size_t(batch_count) * 4 * W, 0);
@@ -116,23 +131,26 @@ namespace GrainFrac
     weights.assign(std::size_t(batch_count) * 4 * W, 0.);
     stiffnesses.assign(std::size_t(batch_count) * 3 * W, 0.);
     counted.assign(std::size_t(batch_count) * W, 0.);
-    faces.assign(std::size_t(batch_count) * W,
-                 FaceInfo{0, 0, 0, dealii::Point<3>(), dealii::Tensor<1, 3>(), 0., false});
+    faces.assign(
+      std::size_t(batch_count) * W,
+      FaceInfo{0, 0, 0, dealii::Point<3>(), dealii::Tensor<1, 3>(), 0., false});
     time_step_limit = std::numeric_limits<double>::max();
 
     const double g[2] = {0.21132486540518711775, 0.78867513459481288225};
 
-    const auto place = [&](const Candidate &candidate, const std::size_t index) {
+    const auto place = [&](const Candidate  &candidate,
+                           const std::size_t index) {
       const unsigned int b = index / W, lane = index % W;
-      const auto &minus_cell = layout.cell(candidate.minus_slot);
-      const auto &plus_cell  = layout.cell(candidate.plus_slot);
+      const auto        &minus_cell = layout.cell(candidate.minus_slot);
+      const auto        &plus_cell  = layout.cell(candidate.plus_slot);
 
       TrilinearGeometry::FaceVertices x;
       unsigned int                    minus_vertex[4], plus_vertex[4];
       for (unsigned int v = 0; v < 4; ++v)
         {
           minus_vertex[v] =
-            dealii::GeometryInfo<3>::face_to_cell_vertices(candidate.minus_face, v);
+            dealii::GeometryInfo<3>::face_to_cell_vertices(candidate.minus_face,
+                                                           v);
           x[v]                     = minus_cell->vertex(minus_vertex[v]);
           const auto global_vertex = minus_cell->vertex_index(minus_vertex[v]);
           plus_vertex[v]           = 8;
@@ -150,14 +168,15 @@ namespace GrainFrac
 
       const dealii::Tensor<1, 3> minus_to_plus =
         plus_cell->center() - minus_cell->center();
-      double area = 0;
+      double area          = 0;
       double nodal_area[4] = {0, 0, 0, 0};
       for (unsigned int q = 0; q < 4; ++q)
         {
-          const double s = nodal ? double(q & 1) : g[q & 1];
-          const double t = nodal ? double(q >> 1) : g[q >> 1];
-          dealii::Tensor<1, 3> area_vector = TrilinearGeometry::face_area_vector(x, s, t);
-          const double         jacobian    = area_vector.norm();
+          const double         s = nodal ? double(q & 1) : g[q & 1];
+          const double         t = nodal ? double(q >> 1) : g[q >> 1];
+          dealii::Tensor<1, 3> area_vector =
+            TrilinearGeometry::face_area_vector(x, s, t);
+          const double jacobian = area_vector.norm();
           require(jacobian > 0, "InterfaceSet: a face has zero area.");
           if (area_vector * minus_to_plus < 0)
             area_vector *= -1.;
@@ -175,24 +194,27 @@ namespace GrainFrac
             }
         }
 
-      const auto &minus_material = materials.material(minus_cell->material_id());
-      const auto &plus_material  = materials.material(plus_cell->material_id());
-      const auto  harmonic_mean  = [](const double a, const double b) {
+      const auto &minus_material =
+        materials.material(minus_cell->material_id());
+      const auto &plus_material = materials.material(plus_cell->material_id());
+      const auto  harmonic_mean = [](const double a, const double b) {
         return 2 * a * b / (a + b);
       };
-      const double youngs_modulus =
-        harmonic_mean(minus_material.youngs_modulus, plus_material.youngs_modulus);
-      const double shear_modulus =
-        harmonic_mean(minus_material.shear_modulus(), plus_material.shear_modulus());
+      const double youngs_modulus = harmonic_mean(minus_material.youngs_modulus,
+                                                  plus_material.youngs_modulus);
+      const double shear_modulus = harmonic_mean(minus_material.shear_modulus(),
+                                                 plus_material.shear_modulus());
       const double h = std::min(grains.cell_volume(candidate.minus_slot),
                                 grains.cell_volume(candidate.plus_slot)) /
                        area;
-      const double k_t = parameters.normal_stiffness > 0 ?
-                           parameters.normal_stiffness :
-                           parameters.normal_stiffness_factor * youngs_modulus / h;
-      const double k_s = parameters.shear_stiffness > 0 ?
-                           parameters.shear_stiffness :
-                           parameters.shear_stiffness_factor * shear_modulus / h;
+      const double k_t =
+        parameters.normal_stiffness > 0
+          ? parameters.normal_stiffness
+          : parameters.normal_stiffness_factor * youngs_modulus / h;
+      const double k_s =
+        parameters.shear_stiffness > 0
+          ? parameters.shear_stiffness
+          : parameters.shear_stiffness_factor * shear_modulus / h;
       const double k_p = parameters.penalty_factor * k_t;
       stiffnesses[(std::size_t(b) * 3 + 0) * W + lane] = k_t;
       stiffnesses[(std::size_t(b) * 3 + 1) * W + lane] = k_s;
@@ -208,10 +230,12 @@ namespace GrainFrac
             k_max * nodal_area[v] *
             (1. / grains.node_mass(candidate.minus_slot, minus_vertex[v]) +
              1. / grains.node_mass(candidate.plus_slot, plus_vertex[v]));
-          time_step_limit = std::min(time_step_limit, 2. / std::sqrt(omega_squared));
+          time_step_limit =
+            std::min(time_step_limit, 2. / std::sqrt(omega_squared));
         }
 
-      dealii::Tensor<1, 3> centre_normal = TrilinearGeometry::face_area_vector(x, 0.5, 0.5);
+      dealii::Tensor<1, 3> centre_normal =
+        TrilinearGeometry::face_area_vector(x, 0.5, 0.5);
       centre_normal /= centre_normal.norm();
       if (centre_normal * minus_to_plus < 0)
         centre_normal *= -1.;
@@ -235,24 +259,26 @@ namespace GrainFrac
 
   void
   InterfaceSet::add_initial_stiffness_forces(const AlignedDoubles &u,
-                                             AlignedDoubles &      force) const
+                                             AlignedDoubles       &force) const
   {
     using V = VectorizedDouble;
-    InterfaceKernel::dispatch(
-      *this,
-      u,
-      &force,
-      0,
-      batch_count,
-      [](const unsigned int,
-         const unsigned int,
-         const InterfaceKernel::PointKinematics &p,
-         V                                       traction[3]) {
-        const V k_n = max(p.k_t, p.k_penalty);
-        const V normal_jump =
-          p.jump[0] * p.normal[0] + p.jump[1] * p.normal[1] + p.jump[2] * p.normal[2];
-        for (unsigned int c = 0; c < 3; ++c)
-          traction[c] = p.k_s * p.jump[c] + (k_n - p.k_s) * normal_jump * p.normal[c];
-      });
+    InterfaceKernel::dispatch(*this,
+                              u,
+                              &force,
+                              0,
+                              batch_count,
+                              [](const unsigned int,
+                                 const unsigned int,
+                                 const InterfaceKernel::PointKinematics &p,
+                                 V traction[3]) {
+                                const V k_n         = max(p.k_t, p.k_penalty);
+                                const V normal_jump = p.jump[0] * p.normal[0] +
+                                                      p.jump[1] * p.normal[1] +
+                                                      p.jump[2] * p.normal[2];
+                                for (unsigned int c = 0; c < 3; ++c)
+                                  traction[c] =
+                                    p.k_s * p.jump[c] +
+                                    (k_n - p.k_s) * normal_jump * p.normal[c];
+                              });
   }
 } // namespace GrainFrac

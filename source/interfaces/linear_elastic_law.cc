@@ -11,7 +11,7 @@ namespace GrainFrac
     }
 
     std::map<std::string, double>
-    LinearElasticLaw::energies(const InterfaceSet &  interfaces,
+    LinearElasticLaw::energies(const InterfaceSet   &interfaces,
                                const AlignedDoubles &u) const
     {
       using V  = VectorizedDouble;
@@ -27,8 +27,8 @@ namespace GrainFrac
             const InterfaceKernel::PointKinematics &point,
             V                                       t[3]) {
           traction(batch, q, point, t);
-          const V work = t[0] * point.jump[0] + t[1] * point.jump[1] +
-                         t[2] * point.jump[2];
+          const V work =
+            t[0] * point.jump[0] + t[1] * point.jump[1] + t[2] * point.jump[2];
           energy += 0.5 * work * load(interfaces.jxw(batch, q)) *
                     load(interfaces.count_weight(batch));
         });

@@ -15,8 +15,10 @@ namespace GrainFrac
   {
     const auto &registry = BoundaryLoads::Registry::instance();
     prm.enter_subsection("Boundary conditions");
-    prm.declare_entry("Active loads", "",
-                      dealii::Patterns::MultipleSelection(registry.pattern_string()),
+    prm.declare_entry("Active loads",
+                      "",
+                      dealii::Patterns::MultipleSelection(
+                        registry.pattern_string()),
                       "The boundary loads that act, separated by commas; each "
                       "reads its boundary ids and values from the subsection "
                       "of its name. Boundaries without a load are free "
@@ -47,10 +49,10 @@ namespace GrainFrac
   }
 
   void
-  BoundaryConditions::setup(const DofLayout &               layout,
-                            const ElasticGrainOperator &    grains,
+  BoundaryConditions::setup(const DofLayout                &layout,
+                            const ElasticGrainOperator     &grains,
                             const dealii::Triangulation<3> &mesh,
-                            const AlignedDoubles &          initial_velocity)
+                            const AlignedDoubles           &initial_velocity)
   {
     // Every named boundary id must exist somewhere in the mesh: a typo in an
     // id would otherwise leave a surface silently free.
@@ -61,17 +63,20 @@ namespace GrainFrac
           if (face->at_boundary())
             local_ids.insert(face->boundary_id());
     const auto mesh_ids = dealii::Utilities::MPI::compute_set_union(
-      std::vector<dealii::types::boundary_id>(local_ids.begin(), local_ids.end()),
+      std::vector<dealii::types::boundary_id>(local_ids.begin(),
+                                              local_ids.end()),
       mesh.get_communicator());
     std::string available;
     for (const auto id : mesh_ids)
       available += (available.empty() ? "" : ", ") + std::to_string(id);
     for (const auto &load : loads)
       for (const auto id : load.plugin->boundary_ids())
-        require(std::find(mesh_ids.begin(), mesh_ids.end(), id) != mesh_ids.end(),
-                "Boundary conditions/" + load.plugin->name + "/Boundary ids: the "
-                "mesh has no boundary id " + std::to_string(id) +
-                  " (it has " + available + ").");
+        require(std::find(mesh_ids.begin(), mesh_ids.end(), id) !=
+                  mesh_ids.end(),
+                "Boundary conditions/" + load.plugin->name +
+                  "/Boundary ids: the "
+                  "mesh has no boundary id " +
+                  std::to_string(id) + " (it has " + available + ").");
 
     std::vector<bool> taken(layout.vector_size(), false);
     const double      g[2] = {0.21132486540518711775, 0.78867513459481288225};
@@ -82,7 +87,8 @@ namespace GrainFrac
         load.dofs.clear();
         load.points.clear();
         // (slot, node) -> index of the node's first dof in load.dofs
-        std::map<std::pair<unsigned int, unsigned int>, unsigned int> node_index;
+        std::map<std::pair<unsigned int, unsigned int>, unsigned int>
+          node_index;
         std::map<std::pair<unsigned int, unsigned int>, std::array<bool, 3>>
           constrained;
 
@@ -94,25 +100,30 @@ namespace GrainFrac
             for (const unsigned int f : cell->face_indices())
               {
                 if (!cell->at_boundary(f) ||
-                    plugin.boundary_ids().count(cell->face(f)->boundary_id()) == 0)
+                    plugin.boundary_ids().count(cell->face(f)->boundary_id()) ==
+                      0)
                   continue;
                 TrilinearGeometry::FaceVertices x;
                 unsigned int                    vertex[4];
                 for (unsigned int v = 0; v < 4; ++v)
                   {
-                    vertex[v] = dealii::GeometryInfo<3>::face_to_cell_vertices(f, v);
-                    x[v]      = cell->vertex(vertex[v]);
+                    vertex[v] =
+                      dealii::GeometryInfo<3>::face_to_cell_vertices(f, v);
+                    x[v] = cell->vertex(vertex[v]);
                   }
-                const dealii::Tensor<1, 3> outward = cell->face(f)->center() - cell->center();
+                const dealii::Tensor<1, 3> outward =
+                  cell->face(f)->center() - cell->center();
                 const auto oriented = [&](dealii::Tensor<1, 3> n) {
                   n /= n.norm();
                   return n * outward < 0 ? -n : n;
                 };
 
-                if (plugin.kind() == BoundaryLoads::BoundaryLoad::Kind::kinematic)
+                if (plugin.kind() ==
+                    BoundaryLoads::BoundaryLoad::Kind::kinematic)
                   {
-                    const auto components = plugin.constrained_components(
-                      oriented(TrilinearGeometry::face_area_vector(x, 0.5, 0.5)));
+                    const auto components =
+                      plugin.constrained_components(oriented(
+                        TrilinearGeometry::face_area_vector(x, 0.5, 0.5)));
                     for (unsigned int v = 0; v < 4; ++v)
                       {
                         auto &node = constrained[{s, vertex[v]}];
@@ -127,17 +138,20 @@ namespace GrainFrac
                         {
                           node_index[{s, vertex[v]}] = load.dofs.size();
                           for (unsigned int c = 0; c < 3; ++c)
-                            load.dofs.push_back(LoadedDof{layout.offset(s, c, vertex[v]),
-                                                          c,
-                                                          cell->vertex(vertex[v]),
-                                                          grains.node_mass(s, vertex[v])});
+                            load.dofs.push_back(
+                              LoadedDof{layout.offset(s, c, vertex[v]),
+                                        c,
+                                        cell->vertex(vertex[v]),
+                                        grains.node_mass(s, vertex[v])});
                         }
                     for (unsigned int q = 0; q < 4; ++q)
                       {
-                        const double  s_q  = g[q & 1], t_q = g[q >> 1];
-                        const auto    area = TrilinearGeometry::face_area_vector(x, s_q, t_q);
+                        const double s_q = g[q & 1], t_q = g[q >> 1];
+                        const auto   area =
+                          TrilinearGeometry::face_area_vector(x, s_q, t_q);
                         TractionPoint point;
-                        point.position       = TrilinearGeometry::face_point(x, s_q, t_q);
+                        point.position =
+                          TrilinearGeometry::face_point(x, s_q, t_q);
                         point.outward_normal = oriented(area);
                         for (unsigned int v = 0; v < 4; ++v)
                           {
@@ -147,7 +161,9 @@ namespace GrainFrac
                             point.weight[v] = ps * pt * 0.25 * area.norm();
                           }
                         point.spatial_traction =
-                          plugin.traction(point.position, point.outward_normal, 0.);
+                          plugin.traction(point.position,
+                                          point.outward_normal,
+                                          0.);
                         load.points.push_back(point);
                       }
                   }
@@ -157,7 +173,8 @@ namespace GrainFrac
         for (const auto &[node, components] : constrained)
           for (unsigned int c = 0; c < 3; ++c)
             {
-              const std::size_t offset = layout.offset(node.first, c, node.second);
+              const std::size_t offset =
+                layout.offset(node.first, c, node.second);
               if (!components[c] || taken[offset])
                 continue;
               taken[offset] = true;
@@ -197,8 +214,8 @@ namespace GrainFrac
             const dealii::Tensor<1, 3> t =
               factor * (pointwise ? load.plugin->traction(point.position,
                                                           point.outward_normal,
-                                                          time) :
-                                    point.spatial_traction);
+                                                          time)
+                                  : point.spatial_traction);
             for (unsigned int v = 0; v < 4; ++v)
               for (unsigned int c = 0; c < 3; ++c)
                 load.dofs[point.node[v] + c].force += point.weight[v] * t[c];
@@ -213,7 +230,7 @@ namespace GrainFrac
                               const double          velocity_time_step,
                               const AlignedDoubles &force,
                               const AlignedDoubles &displacement,
-                              AlignedDoubles &      velocity)
+                              AlignedDoubles       &velocity)
   {
     for (auto &load : loads)
       {
@@ -228,11 +245,13 @@ namespace GrainFrac
                 const double v =
                   factor * (pointwise ? load.plugin->velocity(dof.position,
                                                               dof.component,
-                                                              half_step_time) :
-                                        dof.spatial_value);
+                                                              half_step_time)
+                                      : dof.spatial_value);
                 velocity[dof.offset] = v;
-                dof.force = dof.mass * (v - dof.previous_velocity) / velocity_time_step -
-                            force[dof.offset];
+                dof.velocity_before  = dof.previous_velocity;
+                dof.force =
+                  dof.mass * (v - dof.previous_velocity) / velocity_time_step -
+                  force[dof.offset];
                 dof.previous_velocity = v;
               }
             const double d = displacement[dof.offset];
@@ -257,6 +276,19 @@ namespace GrainFrac
               time_step * (dof.previous_velocity - velocity[dof.offset]);
             velocity[dof.offset] = dof.previous_velocity;
           }
+  }
+
+  void
+  BoundaryConditions::prescribed_velocity_at_step(
+    const bool      first_step,
+    AlignedDoubles &velocity) const
+  {
+    for (const auto &load : loads)
+      if (load.plugin->kind() == BoundaryLoads::BoundaryLoad::Kind::kinematic)
+        for (const auto &dof : load.dofs)
+          velocity[dof.offset] =
+            first_step ? dof.velocity_before
+                       : 0.5 * (dof.velocity_before + dof.previous_velocity);
   }
 
   double

@@ -10,8 +10,10 @@ namespace GrainFrac
     void
     BoundaryLoad::declare_boundary_ids(dealii::ParameterHandler &prm)
     {
-      prm.declare_entry("Boundary ids", "",
-                        dealii::Patterns::List(dealii::Patterns::Integer(0, 255)),
+      prm.declare_entry("Boundary ids",
+                        "",
+                        dealii::Patterns::List(
+                          dealii::Patterns::Integer(0, 255)),
                         "Boundary ids of the surfaces this load acts on, "
                         "separated by commas (see the geometry model for the "
                         "ids it sets).");

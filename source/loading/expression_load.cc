@@ -1,4 +1,5 @@
 #include <grainfrac/core/error.h>
+#include <grainfrac/core/expression.h>
 #include <grainfrac/loading/expression_load.h>
 
 #include <regex>
@@ -9,11 +10,13 @@ namespace GrainFrac
   {
     void
     ExpressionValue::declare_parameters(dealii::ParameterHandler &prm,
-                                        const std::string &       entry,
-                                        const std::string &       default_value,
-                                        const std::string &       documentation)
+                                        const std::string        &entry,
+                                        const std::string        &default_value,
+                                        const std::string        &documentation)
     {
-      prm.declare_entry(entry, default_value, dealii::Patterns::Anything(),
+      prm.declare_entry(entry,
+                        default_value,
+                        dealii::Patterns::Anything(),
                         documentation +
                           " Three muparser expressions separated by `;' "
                           "(x, y, z components) in the variables x, y, z (m) "
@@ -23,25 +26,17 @@ namespace GrainFrac
 
     void
     ExpressionValue::parse_parameters(dealii::ParameterHandler &prm,
-                                      const std::string &       entry,
-                                      const std::string &       context)
+                                      const std::string        &entry,
+                                      const std::string        &context)
     {
       const std::string expression = prm.get(entry);
       function = std::make_unique<dealii::FunctionParser<3>>(3);
-      try
-        {
-          function->initialize("x,y,z,t", expression, {}, true);
-        }
-      catch (const dealii::ExceptionBase &error)
-        {
-          std::ostringstream reason;
-          error.print_info(reason);
-          throw InputError(context + "/" + entry + ": cannot parse `" +
-                           expression + "' as three expressions in x, y, z, t "
-                                        "separated by `;': " +
-                           reason.str());
-        }
-      expression_uses_time = std::regex_search(expression, std::regex("\\bt\\b"));
+      initialize_expression(*function,
+                            "x,y,z,t",
+                            expression,
+                            context + "/" + entry);
+      expression_uses_time =
+        std::regex_search(expression, std::regex("\\bt\\b"));
       pulse_shape.parse_parameters(prm, context);
     }
 

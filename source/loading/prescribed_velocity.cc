@@ -11,11 +11,14 @@ namespace GrainFrac
     PrescribedVelocity::declare_parameters(dealii::ParameterHandler &prm)
     {
       declare_boundary_ids(prm);
-      prm.declare_entry("Components", "x, y, z",
+      prm.declare_entry("Components",
+                        "x, y, z",
                         dealii::Patterns::MultipleSelection("x|y|z"),
                         "The velocity components that are prescribed; the "
                         "others stay free.");
-      ExpressionValue::declare_parameters(prm, "Velocity", "0; 0; 0",
+      ExpressionValue::declare_parameters(prm,
+                                          "Velocity",
+                                          "0; 0; 0",
                                           "Prescribed velocity (m/s).");
     }
 
@@ -31,7 +34,8 @@ namespace GrainFrac
     }
 
     std::array<bool, 3>
-    PrescribedVelocity::constrained_components(const dealii::Tensor<1, 3> &) const
+    PrescribedVelocity::constrained_components(
+      const dealii::Tensor<1, 3> &) const
     {
       return components;
     }

@@ -16,28 +16,41 @@ namespace GrainFrac
   PulseShape::declare_parameters(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("Pulse");
-    prm.declare_entry("Shape", "constant",
-                      dealii::Patterns::Selection(
-                        "constant|ramp|half-sine|triangular|trapezoid|tabulated"),
-                      "Time history g(t) that multiplies the load. `constant': "
-                      "1 from the start time on. `ramp': rises linearly to 1 over "
-                      "the rise time, then stays. `half-sine': sin(pi t / "
-                      "duration) during the duration. `triangular': rises "
-                      "linearly over the rise time (0 for a sudden rise) to 1, "
-                      "then falls linearly to 0 at the duration. `trapezoid': "
-                      "rise, hold at 1, fall, ending at the duration. "
-                      "`tabulated': values from the CSV file. Times are "
-                      "measured from the start time.");
-    prm.declare_entry("Start time", "0", dealii::Patterns::Double(0),
+    prm.declare_entry(
+      "Shape",
+      "constant",
+      dealii::Patterns::Selection(
+        "constant|ramp|half-sine|triangular|trapezoid|tabulated"),
+      "Time history g(t) that multiplies the load. `constant': "
+      "1 from the start time on. `ramp': rises linearly to 1 over "
+      "the rise time, then stays. `half-sine': sin(pi t / "
+      "duration) during the duration. `triangular': rises "
+      "linearly over the rise time (0 for a sudden rise) to 1, "
+      "then falls linearly to 0 at the duration. `trapezoid': "
+      "rise, hold at 1, fall, ending at the duration. "
+      "`tabulated': values from the CSV file. Times are "
+      "measured from the start time.");
+    prm.declare_entry("Start time",
+                      "0",
+                      dealii::Patterns::Double(0),
                       "Time at which the pulse begins (s).");
-    prm.declare_entry("Rise time", "0", dealii::Patterns::Double(0),
-                      "Rise time of the ramp, triangular and trapezoid shapes (s).");
-    prm.declare_entry("Hold time", "0", dealii::Patterns::Double(0),
+    prm.declare_entry(
+      "Rise time",
+      "0",
+      dealii::Patterns::Double(0),
+      "Rise time of the ramp, triangular and trapezoid shapes (s).");
+    prm.declare_entry("Hold time",
+                      "0",
+                      dealii::Patterns::Double(0),
                       "Time at the peak value of the trapezoid (s).");
-    prm.declare_entry("Duration", "0", dealii::Patterns::Double(0),
+    prm.declare_entry("Duration",
+                      "0",
+                      dealii::Patterns::Double(0),
                       "Total duration of the half-sine, triangular and "
                       "trapezoid shapes (s).");
-    prm.declare_entry("File", "", dealii::Patterns::Anything(),
+    prm.declare_entry("File",
+                      "",
+                      dealii::Patterns::Anything(),
                       "CSV file for the `tabulated' shape: lines `time, value' "
                       "with time in s increasing; lines starting with # and a "
                       "non-numeric header are skipped. Relative to the folder "
@@ -47,7 +60,7 @@ namespace GrainFrac
 
   void
   PulseShape::parse_parameters(dealii::ParameterHandler &prm,
-                               const std::string &       context)
+                               const std::string        &context)
   {
     prm.enter_subsection("Pulse");
     const std::string name = prm.get("Shape");
@@ -64,12 +77,14 @@ namespace GrainFrac
     else if (name == "ramp")
       {
         shape = Shape::ramp;
-        require(rise_time > 0, where + "/Rise time must be positive for a ramp.");
+        require(rise_time > 0,
+                where + "/Rise time must be positive for a ramp.");
       }
     else if (name == "half-sine")
       {
         shape = Shape::half_sine;
-        require(duration > 0, where + "/Duration must be positive for a half-sine.");
+        require(duration > 0,
+                where + "/Duration must be positive for a half-sine.");
       }
     else if (name == "triangular")
       {
@@ -87,7 +102,7 @@ namespace GrainFrac
       }
     else
       {
-        shape = Shape::tabulated;
+        shape                  = Shape::tabulated;
         const std::string path = resolve_input_path(file);
         std::ifstream     input(path);
         require(!file.empty() && static_cast<bool>(input),
@@ -107,7 +122,7 @@ namespace GrainFrac
                 require(table_times.empty(),
                         where + "/File: cannot read line `" + line + "' of `" +
                           path + "' as `time, value'.");
-                continue;  // a header line
+                continue; // a header line
               }
             require(table_times.empty() || t > table_times.back(),
                     where + "/File: times must increase in `" + path + "'.");
@@ -132,7 +147,8 @@ namespace GrainFrac
         case Shape::ramp:
           return std::min(t / rise_time, 1.);
         case Shape::half_sine:
-          return t <= duration ? std::sin(dealii::numbers::PI * t / duration) : 0.;
+          return t <= duration ? std::sin(dealii::numbers::PI * t / duration)
+                               : 0.;
         case Shape::triangular:
           if (t < rise_time)
             return t / rise_time;

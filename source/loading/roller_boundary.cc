@@ -14,7 +14,8 @@ namespace GrainFrac
     }
 
     std::array<bool, 3>
-    RollerBoundary::constrained_components(const dealii::Tensor<1, 3> &normal) const
+    RollerBoundary::constrained_components(
+      const dealii::Tensor<1, 3> &normal) const
     {
       // Holding one Cartesian component keeps the constraint exact in the
       // explicit update; so a roller surface must face a coordinate axis.

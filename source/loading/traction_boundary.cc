@@ -8,12 +8,17 @@ namespace GrainFrac
     TractionBoundary::declare_parameters(dealii::ParameterHandler &prm)
     {
       declare_boundary_ids(prm);
-      prm.declare_entry("Type", "vector", dealii::Patterns::Selection("vector|pressure"),
-                        "`vector': the expression is the traction vector (Pa). "
-                        "`pressure': only its first component is used, as a "
-                        "pressure p acting against the outward normal, t = -p n "
-                        "(Pa, compression positive).");
-      ExpressionValue::declare_parameters(prm, "Traction", "0; 0; 0",
+      prm.declare_entry(
+        "Type",
+        "vector",
+        dealii::Patterns::Selection("vector|pressure"),
+        "`vector': the expression is the traction vector (Pa). "
+        "`pressure': only its first component is used, as a "
+        "pressure p acting against the outward normal, t = -p n "
+        "(Pa, compression positive).");
+      ExpressionValue::declare_parameters(prm,
+                                          "Traction",
+                                          "0; 0; 0",
                                           "Traction, or pressure (Pa).");
     }
 
@@ -26,7 +31,7 @@ namespace GrainFrac
     }
 
     dealii::Tensor<1, 3>
-    TractionBoundary::traction(const dealii::Point<3> &    position,
+    TractionBoundary::traction(const dealii::Point<3>     &position,
                                const dealii::Tensor<1, 3> &outward_normal,
                                const double                time) const
     {

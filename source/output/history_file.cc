@@ -8,7 +8,7 @@
 namespace GrainFrac
 {
   HistoryFile::HistoryFile(const std::string &file_name, MPI_Comm communicator)
-    : is_writer(dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
+      : is_writer(dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
   {
     if (is_writer)
       {

@@ -15,9 +15,10 @@ namespace GrainFrac
 {
   SolutionOutput::SolutionOutput(const std::string &directory,
                                  MPI_Comm           communicator)
-    : directory(directory)
-    , communicator(communicator)
-  {}
+      : directory(directory)
+      , communicator(communicator)
+  {
+  }
 
   void
   SolutionOutput::write(const Simulator &simulator)
@@ -33,14 +34,18 @@ namespace GrainFrac
     layout.copy_to_dealii(simulator.displacement(), displacement);
     layout.copy_to_dealii(simulator.velocity(), velocity);
 
-    const auto stresses = simulator.grains().cell_stresses(simulator.displacement());
+    const auto stresses =
+      simulator.grains().cell_stresses(simulator.displacement());
     const std::string component_names[6] = {"xx", "yy", "zz", "yz", "xz", "xy"};
-    const unsigned int index[6][2] = {{0, 0}, {1, 1}, {2, 2}, {1, 2}, {0, 2}, {0, 1}};
-    std::vector<dealii::Vector<float>> stress(6,
-                                              dealii::Vector<float>(mesh.n_active_cells()));
-    dealii::Vector<float> von_mises(mesh.n_active_cells()), material(mesh.n_active_cells()),
-      grain(mesh.n_active_cells()), rank(mesh.n_active_cells());
-    const float this_rank = dealii::Utilities::MPI::this_mpi_process(communicator);
+    const unsigned int index[6][2]       = {
+            {0, 0}, {1, 1}, {2, 2}, {1, 2}, {0, 2}, {0, 1}};
+    std::vector<dealii::Vector<float>> stress(
+      6, dealii::Vector<float>(mesh.n_active_cells()));
+    dealii::Vector<float> von_mises(mesh.n_active_cells()),
+      material(mesh.n_active_cells()), grain(mesh.n_active_cells()),
+      rank(mesh.n_active_cells());
+    const float this_rank =
+      dealii::Utilities::MPI::this_mpi_process(communicator);
     for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
       if (!layout.is_padding(s))
         {
@@ -59,8 +64,10 @@ namespace GrainFrac
 
     dealii::DataOut<3> data_out;
     data_out.attach_dof_handler(dofs);
-    const std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>
-      vector_field(3, dealii::DataComponentInterpretation::component_is_part_of_vector);
+    const std::vector<
+      dealii::DataComponentInterpretation::DataComponentInterpretation>
+      vector_field(
+        3, dealii::DataComponentInterpretation::component_is_part_of_vector);
     data_out.add_data_vector(displacement,
                              std::vector<std::string>(3, "displacement"),
                              dealii::DataOut<3>::type_dof_data,
@@ -70,12 +77,21 @@ namespace GrainFrac
                              dealii::DataOut<3>::type_dof_data,
                              vector_field);
     for (unsigned int c = 0; c < 6; ++c)
-      data_out.add_data_vector(stress[c], "stress_" + component_names[c],
+      data_out.add_data_vector(stress[c],
+                               "stress_" + component_names[c],
                                dealii::DataOut<3>::type_cell_data);
-    data_out.add_data_vector(von_mises, "von_mises_stress", dealii::DataOut<3>::type_cell_data);
-    data_out.add_data_vector(material, "material_id", dealii::DataOut<3>::type_cell_data);
-    data_out.add_data_vector(grain, "grain_id", dealii::DataOut<3>::type_cell_data);
-    data_out.add_data_vector(rank, "mpi_rank", dealii::DataOut<3>::type_cell_data);
+    data_out.add_data_vector(von_mises,
+                             "von_mises_stress",
+                             dealii::DataOut<3>::type_cell_data);
+    data_out.add_data_vector(material,
+                             "material_id",
+                             dealii::DataOut<3>::type_cell_data);
+    data_out.add_data_vector(grain,
+                             "grain_id",
+                             dealii::DataOut<3>::type_cell_data);
+    data_out.add_data_vector(rank,
+                             "mpi_rank",
+                             dealii::DataOut<3>::type_cell_data);
     data_out.build_patches();
 
     dealii::DataOutBase::VtkFlags flags;

@@ -9,14 +9,16 @@ namespace GrainFrac
   {
     void
     BoundaryForces::declare_parameters(dealii::ParameterHandler &)
-    {}
+    {
+    }
 
     void
-    BoundaryForces::evaluate(const Simulator &simulator, HistoryColumns &columns)
+    BoundaryForces::evaluate(const Simulator &simulator,
+                             HistoryColumns  &columns)
     {
-      const auto &bc     = simulator.boundary_conditions();
-      const auto  names  = bc.load_names();
-      const auto  forces = bc.local_resultant_forces();
+      const auto         &bc     = simulator.boundary_conditions();
+      const auto          names  = bc.load_names();
+      const auto          forces = bc.local_resultant_forces();
       std::vector<double> local, global(3 * forces.size());
       for (const auto &force : forces)
         for (unsigned int c = 0; c < 3; ++c)

@@ -12,16 +12,18 @@ namespace GrainFrac
   {
     void
     EnergyBalance::declare_parameters(dealii::ParameterHandler &)
-    {}
+    {
+    }
 
     void
     EnergyBalance::evaluate(const Simulator &simulator, HistoryColumns &columns)
     {
-      const auto   comm = simulator.communicator();
-      const auto  &layout = simulator.dof_layout();
-      const auto  &v    = simulator.velocity();
-      const auto  &m    = simulator.mass();
-      const std::size_t n = std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
+      const auto        comm   = simulator.communicator();
+      const auto       &layout = simulator.dof_layout();
+      const auto       &v      = simulator.velocity();
+      const auto       &m      = simulator.mass();
+      const std::size_t n =
+        std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
       double kinetic = 0;
       for (std::size_t i = 0; i < n; ++i)
         kinetic += 0.5 * m[i] * v[i] * v[i];
@@ -53,9 +55,10 @@ namespace GrainFrac
           initial_energy     = accounted - external_work;
           has_initial_energy = true;
         }
-      const double scale = std::max({std::abs(external_work) + std::abs(initial_energy),
-                                     kinetic_energy + strain_energy + interface_sum,
-                                     1e-300});
+      const double scale =
+        std::max({std::abs(external_work) + std::abs(initial_energy),
+                  kinetic_energy + strain_energy + interface_sum,
+                  1e-300});
 
       columns.emplace_back("kinetic_energy", kinetic_energy);
       columns.emplace_back("grain_strain_energy", strain_energy);
@@ -65,7 +68,8 @@ namespace GrainFrac
       columns.emplace_back("damping_dissipation", damping);
       columns.emplace_back("external_work", external_work);
       columns.emplace_back("energy_balance_error",
-                           (accounted - external_work - initial_energy) / scale);
+                           (accounted - external_work - initial_energy) /
+                             scale);
     }
   } // namespace Postprocessors
 } // namespace GrainFrac

@@ -20,7 +20,9 @@ namespace GrainFrac
     void
     Gauges::declare_parameters(dealii::ParameterHandler &prm)
     {
-      prm.declare_entry("Points", "", dealii::Patterns::Anything(),
+      prm.declare_entry("Points",
+                        "",
+                        dealii::Patterns::Anything(),
                         "Gauge points as `name: x, y, z' separated by `;' "
                         "(coordinates in m), for example "
                         "`near: 0.05, 0.01, 0.01; far: 0.15, 0.01, 0.01'.");
@@ -37,7 +39,8 @@ namespace GrainFrac
           require(parts.size() == 2,
                   "Postprocess/gauges/Points: `" + item +
                     "' is not of the form `name: x, y, z'.");
-          const auto coordinates = dealii::Utilities::split_string_list(parts[1]);
+          const auto coordinates =
+            dealii::Utilities::split_string_list(parts[1]);
           require(coordinates.size() == 3,
                   "Postprocess/gauges/Points: gauge `" + parts[0] +
                     "' needs three coordinates.");
@@ -47,7 +50,8 @@ namespace GrainFrac
             {
               try
                 {
-                  gauge.position[d] = dealii::Utilities::string_to_double(coordinates[d]);
+                  gauge.position[d] =
+                    dealii::Utilities::string_to_double(coordinates[d]);
                 }
               catch (...)
                 {
@@ -63,11 +67,12 @@ namespace GrainFrac
     void
     Gauges::initialize(const Simulator &simulator)
     {
-      const auto &layout = simulator.dof_layout();
+      const auto               &layout = simulator.dof_layout();
       const dealii::MappingQ<3> mapping(1);
       for (auto &gauge : gauges)
         {
-          std::uint64_t best = std::numeric_limits<std::uint64_t>::max();
+          unsigned long long best =
+            std::numeric_limits<unsigned long long>::max();
           for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
             {
               if (layout.is_padding(s))
@@ -83,7 +88,8 @@ namespace GrainFrac
               dealii::Point<3> xi;
               try
                 {
-                  xi = mapping.transform_real_to_unit_cell(cell, gauge.position);
+                  xi =
+                    mapping.transform_real_to_unit_cell(cell, gauge.position);
                 }
               catch (const dealii::Mapping<3>::ExcTransformationFailed &)
                 {
@@ -91,7 +97,7 @@ namespace GrainFrac
                 }
               if (!dealii::GeometryInfo<3>::is_inside_unit_cell(xi, 1e-10))
                 continue;
-              const std::uint64_t index = cell->global_active_cell_index();
+              const unsigned long long index = layout.cell_key(s);
               if (index < best)
                 {
                   best                  = index;
@@ -99,9 +105,17 @@ namespace GrainFrac
                   gauge.reference_point = xi;
                 }
             }
-          const std::uint64_t global_best =
-            dealii::Utilities::MPI::min(best, simulator.communicator());
-          require(global_best != std::numeric_limits<std::uint64_t>::max(),
+          // A plain MPI reduction: deal.II 9.4's Utilities::MPI::min reduces
+          // unsigned 64-bit integers as signed ones, which turns "not found"
+          // (the largest value) into -1.
+          unsigned long long global_best = 0;
+          MPI_Allreduce(&best,
+                        &global_best,
+                        1,
+                        MPI_UNSIGNED_LONG_LONG,
+                        MPI_MIN,
+                        simulator.communicator());
+          require(global_best != std::numeric_limits<unsigned long long>::max(),
                   "Postprocess/gauges/Points: gauge `" + gauge.name +
                     "' lies outside the mesh.");
           gauge.owned_here = (best == global_best);
@@ -151,13 +165,16 @@ namespace GrainFrac
                     for (unsigned int d = 0; d < 3; ++d)
                       for (unsigned int k = 0; k < 3; ++k)
                         gradient[c][d] += simulator.displacement()[i] *
-                                          shape_gradient[n][k] * inverse_jacobian[k][d];
+                                          shape_gradient[n][k] *
+                                          inverse_jacobian[k][d];
                   }
-              const auto &material =
-                simulator.materials().material(layout.cell(gauge.slot)->material_id());
-              const double lambda = material.lame_lambda(), mu = material.shear_modulus();
-              const double trace = dealii::trace(gradient);
-              const unsigned int index[6][2] = {{0, 0}, {1, 1}, {2, 2}, {1, 2}, {0, 2}, {0, 1}};
+              const auto &material = simulator.materials().material(
+                layout.cell(gauge.slot)->material_id());
+              const double lambda            = material.lame_lambda(),
+                           mu                = material.shear_modulus();
+              const double       trace       = dealii::trace(gradient);
+              const unsigned int index[6][2] = {
+                {0, 0}, {1, 1}, {2, 2}, {1, 2}, {0, 2}, {0, 1}};
               for (unsigned int i = 0; i < 6; ++i)
                 {
                   const unsigned int a = index[i][0], b = index[i][1];
@@ -169,8 +186,18 @@ namespace GrainFrac
         }
       std::vector<double> global(local.size());
       dealii::Utilities::MPI::sum(local, simulator.communicator(), global);
-      const char *suffix[12] = {"ux", "uy", "uz", "vx", "vy", "vz",
-                                "sxx", "syy", "szz", "syz", "sxz", "sxy"};
+      const char *suffix[12] = {"ux",
+                                "uy",
+                                "uz",
+                                "vx",
+                                "vy",
+                                "vz",
+                                "sxx",
+                                "syy",
+                                "szz",
+                                "syz",
+                                "sxz",
+                                "sxy"};
       for (std::size_t g = 0; g < gauges.size(); ++g)
         for (unsigned int i = 0; i < 12; ++i)
           columns.emplace_back("gauge_" + gauges[g].name + "_" + suffix[i],

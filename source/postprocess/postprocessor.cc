@@ -6,10 +6,12 @@ namespace GrainFrac
   {
     void
     Postprocessor::parse_parameters(dealii::ParameterHandler &)
-    {}
+    {
+    }
 
     void
     Postprocessor::initialize(const Simulator &)
-    {}
+    {
+    }
   } // namespace Postprocessors
 } // namespace GrainFrac

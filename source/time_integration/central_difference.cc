@@ -3,26 +3,28 @@
 namespace GrainFrac
 {
   CentralDifference::UpdateResult
-  CentralDifference::update(const DofLayout &     layout,
+  CentralDifference::update(const DofLayout      &layout,
                             const AlignedDoubles &force,
                             const AlignedDoubles &inverse_mass,
                             const AlignedDoubles &mass,
                             const double          velocity_step,
                             const double          displacement_step,
-                            AlignedDoubles &      velocity,
-                            AlignedDoubles &      displacement) const
+                            AlignedDoubles       &velocity,
+                            AlignedDoubles       &displacement) const
   {
-    using V             = VectorizedDouble;
-    const std::size_t n = std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
-    double *__restrict v = velocity.data();
-    double *__restrict d = displacement.data();
+    using V = VectorizedDouble;
+    const std::size_t n =
+      std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
+    double *__restrict v          = velocity.data();
+    double *__restrict d          = displacement.data();
     const double *__restrict f    = force.data();
     const double *__restrict invm = inverse_mass.data();
     UpdateResult result;
 
     if (alpha == 0)
       {
-        const V dt_v = broadcast(velocity_step), dt_d = broadcast(displacement_step);
+        const V dt_v = broadcast(velocity_step),
+                dt_d = broadcast(displacement_step);
         for (std::size_t i = 0; i < n; i += simd_width)
           {
             const V v_new = load(v + i) + dt_v * load(invm + i) * load(f + i);
@@ -32,12 +34,13 @@ namespace GrainFrac
         return result;
       }
 
-    const double c_old = 1 - 0.5 * alpha * velocity_step;
-    const double c_new = 1. / (1 + 0.5 * alpha * velocity_step);
-    const V      keep = broadcast(c_old * c_new), kick = broadcast(velocity_step * c_new);
-    const V      dt_d = broadcast(displacement_step);
+    const double c_old         = 1 - 0.5 * alpha * velocity_step;
+    const double c_new         = 1. / (1 + 0.5 * alpha * velocity_step);
+    const V      keep          = broadcast(c_old * c_new),
+            kick               = broadcast(velocity_step * c_new);
+    const V dt_d               = broadcast(displacement_step);
     const double *__restrict m = mass.data();
-    V dissipated = {};
+    V dissipated               = {};
     for (std::size_t i = 0; i < n; i += simd_width)
       {
         const V v_old = load(v + i);

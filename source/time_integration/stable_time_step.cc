@@ -22,17 +22,19 @@ namespace GrainFrac
   } // namespace
 
   TimeStepLimits
-  estimate_stable_time_step(const DofLayout &           layout,
+  estimate_stable_time_step(const DofLayout            &layout,
                             const ElasticGrainOperator &grains,
-                            const InterfaceSet &        interfaces,
+                            const InterfaceSet         &interfaces,
                             MPI_Comm                    communicator,
-                            const unsigned int          max_iterations)
+                            const unsigned int          iterations)
   {
     TimeStepLimits limits;
     limits.bulk =
-      dealii::Utilities::MPI::min(grains.local_bulk_time_step_limit(), communicator);
+      dealii::Utilities::MPI::min(grains.local_bulk_time_step_limit(),
+                                  communicator);
     limits.interface =
-      dealii::Utilities::MPI::min(interfaces.local_time_step_limit(), communicator);
+      dealii::Utilities::MPI::min(interfaces.local_time_step_limit(),
+                                  communicator);
 
     const AlignedDoubles &mass = grains.lumped_mass();
     AlignedDoubles        x    = layout.make_vector();
@@ -41,13 +43,13 @@ namespace GrainFrac
       if (!layout.is_padding(s))
         for (unsigned int c = 0; c < 3; ++c)
           for (unsigned int n = 0; n < 8; ++n)
-            x[layout.offset(s, c, n)] = hashed_unit_value(
-              24 * std::uint64_t(layout.cell(s)->global_active_cell_index()) + 8 * c + n);
+            x[layout.offset(s, c, n)] =
+              hashed_unit_value(24 * layout.cell_key(s) + 8 * c + n);
 
     const std::size_t n_owned =
       std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
     double lambda = 0;
-    for (unsigned int iteration = 0; iteration < max_iterations; ++iteration)
+    for (unsigned int iteration = 0; iteration < iterations; ++iteration)
       {
         // Normalise in the mass norm: x^T M x = 1.
         double local_norm = 0;
@@ -69,12 +71,9 @@ namespace GrainFrac
           local_quotient -= x[i] * kx[i];
         const double new_lambda =
           dealii::Utilities::MPI::sum(local_quotient, communicator);
-        limits.iterations = iteration + 1;
-        const bool converged =
-          iteration > 5 && std::abs(new_lambda - lambda) < 1e-4 * new_lambda;
-        lambda = new_lambda;
-        if (converged)
-          break;
+        limits.iterations  = iteration + 1;
+        limits.last_change = std::abs(new_lambda - lambda) / new_lambda;
+        lambda             = new_lambda;
 
         for (std::size_t i = 0; i < n_owned; ++i)
           x[i] = mass[i] > 0 ? -kx[i] / mass[i] : 0.;

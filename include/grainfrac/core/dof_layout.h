@@ -37,9 +37,9 @@ namespace GrainFrac
   public:
     static constexpr unsigned int nodes_per_cell = 8;
     static constexpr unsigned int n_components   = 3;
-    static constexpr unsigned int dofs_per_cell  = nodes_per_cell * n_components;
+    static constexpr unsigned int dofs_per_cell = nodes_per_cell * n_components;
     static constexpr unsigned int dofs_per_batch = dofs_per_cell * simd_width;
-    static constexpr unsigned int invalid_slot   = static_cast<unsigned int>(-1);
+    static constexpr unsigned int invalid_slot = static_cast<unsigned int>(-1);
 
     using CellIterator = dealii::DoFHandler<3>::active_cell_iterator;
 
@@ -49,7 +49,7 @@ namespace GrainFrac
      * that order.
      */
     void
-    reinit(const dealii::DoFHandler<3> &     dof_handler,
+    reinit(const dealii::DoFHandler<3>     &dof_handler,
            const std::vector<unsigned int> &category_of_cell,
            const unsigned int               n_categories);
 
@@ -65,8 +65,7 @@ namespace GrainFrac
     }
 
     /** Distance between the components of one node in the arrays. */
-    static constexpr std::size_t component_stride =
-      nodes_per_cell * simd_width;
+    static constexpr std::size_t component_stride = nodes_per_cell * simd_width;
 
     /** Length of every nodal array, ghost slots included. */
     std::size_t
@@ -121,6 +120,13 @@ namespace GrainFrac
       return slot_cells[slot];
     }
 
+    /** The partition-independent key of the cell in @p slot (cell_key.h). */
+    std::uint64_t
+    cell_key(const unsigned int slot) const
+    {
+      return slot_keys[slot];
+    }
+
     bool
     is_padding(const unsigned int slot) const
     {
@@ -159,13 +165,15 @@ namespace GrainFrac
 
     /** Copies the owned entries into a deal.II vector of locally owned DoFs. */
     void
-    copy_to_dealii(const AlignedDoubles &                      values,
-                   dealii::LinearAlgebra::distributed::Vector<double> &target) const;
+    copy_to_dealii(
+      const AlignedDoubles                               &values,
+      dealii::LinearAlgebra::distributed::Vector<double> &target) const;
 
     /** The reverse of copy_to_dealii(); ghost slots are left untouched. */
     void
-    copy_from_dealii(const dealii::LinearAlgebra::distributed::Vector<double> &source,
-                     AlignedDoubles &values) const;
+    copy_from_dealii(
+      const dealii::LinearAlgebra::distributed::Vector<double> &source,
+      AlignedDoubles                                           &values) const;
 
     /** Starts sending the owned values that neighbouring ranks need. */
     void
@@ -183,18 +191,19 @@ namespace GrainFrac
     }
 
   private:
-    std::vector<CellIterator>                       slot_cells;
-    CellIterator                                    end_iterator;
-    std::vector<unsigned int>                       slot_of_active_cell;
+    std::vector<CellIterator>                          slot_cells;
+    CellIterator                                       end_iterator;
+    std::vector<unsigned int>                          slot_of_active_cell;
     std::vector<std::pair<unsigned int, unsigned int>> category_batches;
-    std::vector<dealii::types::global_dof_index>    slot_dof_indices;
-    unsigned int                                    owned_slot_count = 0;
-    unsigned int                                    owned_cell_count = 0;
-    dealii::IndexSet                                owned_dofs;
+    std::vector<dealii::types::global_dof_index>       slot_dof_indices;
+    std::vector<std::uint64_t>                         slot_keys;
+    unsigned int                                       owned_slot_count = 0;
+    unsigned int                                       owned_cell_count = 0;
+    dealii::IndexSet                                   owned_dofs;
 
     // Pairs (index in the layout, local index in the exchange buffer).
-    std::vector<std::pair<std::size_t, unsigned int>> send_map;
-    std::vector<std::pair<std::size_t, unsigned int>> receive_map;
+    std::vector<std::pair<std::size_t, unsigned int>>          send_map;
+    std::vector<std::pair<std::size_t, unsigned int>>          receive_map;
     mutable dealii::LinearAlgebra::distributed::Vector<double> exchange_buffer;
   };
 } // namespace GrainFrac

@@ -14,8 +14,9 @@ namespace GrainFrac
   {
   public:
     explicit InputError(const std::string &message)
-      : std::runtime_error(message)
-    {}
+        : std::runtime_error(message)
+    {
+    }
   };
 
   /** Throws an InputError with @p message unless @p condition holds. */

@@ -24,7 +24,7 @@ namespace GrainFrac
   class PluginRegistry
   {
   public:
-    using Factory = std::function<std::unique_ptr<InterfaceType>()>;
+    using Factory  = std::function<std::unique_ptr<InterfaceType>()>;
     using Declarer = std::function<void(dealii::ParameterHandler &)>;
 
     struct Entry
@@ -44,13 +44,14 @@ namespace GrainFrac
     void
     add(const std::string &name,
         const std::string &description,
-        const Declarer &   declare_parameters,
-        const Factory &    create)
+        const Declarer    &declare_parameters,
+        const Factory     &create)
     {
       entries[name] = Entry{description, declare_parameters, create};
     }
 
-    /** Names separated by '|', for a Patterns::Selection or MultipleSelection. */
+    /** Names separated by '|', for a Patterns::Selection or MultipleSelection.
+     */
     std::string
     pattern_string() const
     {
@@ -88,7 +89,8 @@ namespace GrainFrac
     {
       const auto entry = entries.find(name);
       require(entry != entries.end(),
-              "Unknown " + what + " `" + name + "'. Known: " + pattern_string());
+              "Unknown " + what + " `" + name +
+                "'. Known: " + pattern_string());
       return entry->second.create();
     }
 
@@ -125,12 +127,13 @@ namespace GrainFrac
 #define GRAINFRAC_PLUGIN_CONCAT_(a, b) a##b
 #define GRAINFRAC_PLUGIN_CONCAT(a, b) GRAINFRAC_PLUGIN_CONCAT_(a, b)
 
-/** Registers @p classname as an implementation of @p interface under @p name. */
-#define GRAINFRAC_REGISTER_PLUGIN(interface, classname, name, description)   \
-  namespace                                                                  \
-  {                                                                          \
-    const ::GrainFrac::PluginRegistration<interface, classname>              \
-      GRAINFRAC_PLUGIN_CONCAT(grainfrac_registration_, __LINE__)(name,       \
+/** Registers @p classname as an implementation of @p interface under @p name.
+ */
+#define GRAINFRAC_REGISTER_PLUGIN(interface, classname, name, description)     \
+  namespace                                                                    \
+  {                                                                            \
+    const ::GrainFrac::PluginRegistration<interface, classname>                \
+      GRAINFRAC_PLUGIN_CONCAT(grainfrac_registration_, __LINE__)(name,         \
                                                                  description); \
   }
 

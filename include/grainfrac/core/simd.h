@@ -77,20 +77,22 @@ namespace GrainFrac
   template <typename T>
   struct CacheLineAllocator
   {
-    using value_type = T;
+    using value_type                       = T;
     static constexpr std::size_t alignment = 64;
 
     CacheLineAllocator() = default;
     template <typename U>
     CacheLineAllocator(const CacheLineAllocator<U> &)
-    {}
+    {
+    }
 
     T *
     allocate(const std::size_t n)
     {
       const std::size_t bytes =
         ((n * sizeof(T) + alignment - 1) / alignment) * alignment;
-      void *pointer = std::aligned_alloc(alignment, bytes == 0 ? alignment : bytes);
+      void *pointer =
+        std::aligned_alloc(alignment, bytes == 0 ? alignment : bytes);
       if (pointer == nullptr)
         throw std::bad_alloc();
       return static_cast<T *>(pointer);

@@ -177,15 +177,15 @@ namespace GrainFrac
     dealii::FESystem<3>                             fe;
     dealii::DoFHandler<3>                           dofs;
 
-    std::unique_ptr<Geometry::GeometryModel>      geometry;
-    unsigned int                                  global_refinements;
-    GrainMaterials                                grain_materials;
-    GrainMap                                      grain_assignment;
-    InterfaceSet::StiffnessParameters             stiffness_parameters;
-    std::unique_ptr<InterfaceLaws::InterfaceLaw>  law;
-    BoundaryConditions                            loads;
+    std::unique_ptr<Geometry::GeometryModel>     geometry;
+    unsigned int                                 global_refinements;
+    GrainMaterials                               grain_materials;
+    GrainMap                                     grain_assignment;
+    InterfaceSet::StiffnessParameters            stiffness_parameters;
+    std::unique_ptr<InterfaceLaws::InterfaceLaw> law;
+    BoundaryConditions                           loads;
     std::vector<std::unique_ptr<Postprocessors::Postprocessor>> postprocessors;
-    std::string                                   initial_velocity_expression;
+    std::string initial_velocity_expression;
 
     // Run control.
     std::string  output_folder;
@@ -194,6 +194,7 @@ namespace GrainFrac
     double       fixed_time_step;
     bool         allow_unstable_step;
     unsigned int power_iterations;
+    unsigned int maximum_steps;
     double       output_interval;
     double       history_interval;
     double       progress_interval;
@@ -206,15 +207,15 @@ namespace GrainFrac
     TimeStepLimits       limits;
 
     AlignedDoubles d, v, f, inverse_mass, velocity_at_step;
-    double         dt            = 0;
-    double         current_time  = 0;
-    unsigned int   step_number   = 0;
-    double         local_damping = 0;
+    double         dt               = 0;
+    double         current_time     = 0;
+    unsigned int   step_number      = 0;
+    double         local_damping    = 0;
     double         reference_energy = 0;
     double         max_wave_speed   = 0;
 
-    std::unique_ptr<SolutionOutput> solution_output;
-    std::unique_ptr<HistoryFile>    history;
+    std::unique_ptr<SolutionOutput>             solution_output;
+    std::unique_ptr<HistoryFile>                history;
     std::vector<std::pair<std::string, double>> peak_values;
   };
 } // namespace GrainFrac

@@ -57,8 +57,10 @@ namespace GrainFrac
     inline dealii::Tensor<1, 3>
     face_area_vector(const FaceVertices &x, const double s, const double t)
     {
-      const dealii::Tensor<1, 3> ds = (1 - t) * (x[1] - x[0]) + t * (x[3] - x[2]);
-      const dealii::Tensor<1, 3> dt = (1 - s) * (x[2] - x[0]) + s * (x[3] - x[1]);
+      const dealii::Tensor<1, 3> ds =
+        (1 - t) * (x[1] - x[0]) + t * (x[3] - x[2]);
+      const dealii::Tensor<1, 3> dt =
+        (1 - s) * (x[2] - x[0]) + s * (x[3] - x[1]);
       return dealii::cross_product_3d(ds, dt);
     }
 

@@ -86,11 +86,11 @@ namespace GrainFrac
     template <bool affine, bool with_stress, bool with_energy>
     void
     loop(const AlignedDoubles &u,
-         AlignedDoubles *      force,
-         VectorizedDouble *    stresses,
-         double *              energy) const;
+         AlignedDoubles       *force,
+         VectorizedDouble     *stresses,
+         double               *energy) const;
 
-    const DofLayout *        layout = nullptr;
+    const DofLayout         *layout = nullptr;
     AlignedDoubles           geometry;
     std::vector<std::size_t> geometry_offset;
     AlignedDoubles           lambda;

@@ -28,8 +28,8 @@ namespace GrainFrac
      */
     struct GaussTable
     {
-      static constexpr double g0 = 0.21132486540518711775;
-      static constexpr double g1 = 0.78867513459481288225;
+      static constexpr double g0          = 0.21132486540518711775;
+      static constexpr double g1          = 0.78867513459481288225;
       static constexpr double shape[2][2] = {{1 - g0, g0}, {1 - g1, g1}};
     };
 
@@ -59,8 +59,8 @@ namespace GrainFrac
             for (unsigned int qy = 0; qy < 2; ++qy)
               for (unsigned int qx = 0; qx < 2; ++qx)
                 {
-                  const unsigned int q = qx + 2 * qy + 4 * qz;
-                  V gx = {}, gy = {}, gz = {};
+                  const unsigned int q  = qx + 2 * qy + 4 * qz;
+                  V                  gx = {}, gy = {}, gz = {};
                   for (unsigned int i = 0; i < 2; ++i)
                     for (unsigned int j = 0; j < 2; ++j)
                       {
@@ -115,7 +115,7 @@ namespace GrainFrac
 
     /** Physical displacement gradient H = G J^{-1} at one point. */
     inline void
-    physical_gradient(const V reference[3][3],
+    physical_gradient(const V  reference[3][3],
                       const V *inverse_jacobian,
                       V        gradient[3][3])
     {
@@ -130,7 +130,8 @@ namespace GrainFrac
     inline void
     stress(const V gradient[3][3], const V lambda, const V mu, V sigma[3][3])
     {
-      const V volumetric = lambda * (gradient[0][0] + gradient[1][1] + gradient[2][2]);
+      const V volumetric =
+        lambda * (gradient[0][0] + gradient[1][1] + gradient[2][2]);
       for (unsigned int c = 0; c < 3; ++c)
         for (unsigned int d = 0; d < 3; ++d)
           sigma[c][d] = mu * (gradient[c][d] + gradient[d][c]);
@@ -150,13 +151,13 @@ namespace GrainFrac
      */
     template <bool affine>
     inline void
-    apply_batch(const V u[24],
+    apply_batch(const V  u[24],
                 const V *geometry,
                 const V  lambda,
                 const V  mu,
                 V        force[24],
-                V *      stress_sum = nullptr,
-                V *      energy     = nullptr)
+                V       *stress_sum = nullptr,
+                V       *energy     = nullptr)
     {
       V reference[8][3][3];
       reference_gradients(u, reference);
@@ -191,9 +192,10 @@ namespace GrainFrac
           const V scale = -jxw;
           for (unsigned int c = 0; c < 3; ++c)
             for (unsigned int k = 0; k < 3; ++k)
-              flux[q][c][k] = scale * (sigma[c][0] * inverse_jacobian[k * 3 + 0] +
-                                       sigma[c][1] * inverse_jacobian[k * 3 + 1] +
-                                       sigma[c][2] * inverse_jacobian[k * 3 + 2]);
+              flux[q][c][k] =
+                scale * (sigma[c][0] * inverse_jacobian[k * 3 + 0] +
+                         sigma[c][1] * inverse_jacobian[k * 3 + 1] +
+                         sigma[c][2] * inverse_jacobian[k * 3 + 2]);
         }
       for (unsigned int i = 0; i < 24; ++i)
         force[i] = V{};

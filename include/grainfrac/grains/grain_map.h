@@ -3,6 +3,8 @@
 
 #include <deal.II/dofs/dof_handler.h>
 
+#include <grainfrac/core/cell_key.h>
+
 #include <cstdint>
 
 namespace GrainFrac
@@ -11,8 +13,8 @@ namespace GrainFrac
    * Which grain each cell belongs to. Interfaces exist only between cells of
    * different grains, so that a grain can later be a cluster of cells (a
    * Voronoi grain-based model) without changing the interface layer. Today
-   * every cell is its own grain, identified by its global active cell index,
-   * which does not depend on the partition.
+   * every cell is its own grain, identified by its partition-independent
+   * cell key.
    */
   class GrainMap
   {
@@ -22,7 +24,7 @@ namespace GrainFrac
     std::uint64_t
     grain_id(const CellIterator &cell) const
     {
-      return cell->global_active_cell_index();
+      return partition_independent_key(cell);
     }
 
     bool

@@ -11,9 +11,9 @@ namespace GrainFrac
   /** Isotropic linear elastic properties of one mineral phase. */
   struct ElasticMaterial
   {
-    double youngs_modulus;  // Pa
-    double poissons_ratio;  // -
-    double density;         // kg/m^3
+    double youngs_modulus; // Pa
+    double poissons_ratio; // -
+    double density;        // kg/m^3
 
     double
     lame_lambda() const

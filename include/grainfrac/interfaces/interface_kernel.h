@@ -21,24 +21,25 @@ namespace GrainFrac
     /** What a law sees at one batch of integration points. */
     struct PointKinematics
     {
-      V jump[3];    // [[u]] = u_plus - u_minus (m)
-      V normal[3];  // unit normal from minus to plus
-      V k_t, k_s, k_penalty;  // initial stiffnesses (Pa/m)
+      V jump[3];             // [[u]] = u_plus - u_minus (m)
+      V normal[3];           // unit normal from minus to plus
+      V k_t, k_s, k_penalty; // initial stiffnesses (Pa/m)
     };
 
     /** psi[q][v]: weight of face node v at integration point q. */
     template <bool nodal>
     struct FaceShape
     {
-      static constexpr double b0 = 0.78867513459481288225;
-      static constexpr double b1 = 0.21132486540518711775;
-      static constexpr double gauss[4][4] = {
-        {b0 * b0, b1 * b0, b0 * b1, b1 * b1},
-        {b1 * b0, b0 * b0, b1 * b1, b0 * b1},
-        {b0 * b1, b1 * b1, b0 * b0, b1 * b0},
-        {b1 * b1, b0 * b1, b1 * b0, b0 * b0}};
-      static constexpr double identity[4][4] = {
-        {1, 0, 0, 0}, {0, 1, 0, 0}, {0, 0, 1, 0}, {0, 0, 0, 1}};
+      static constexpr double b0          = 0.78867513459481288225;
+      static constexpr double b1          = 0.21132486540518711775;
+      static constexpr double gauss[4][4] = {{b0 * b0, b1 *b0, b0 *b1, b1 *b1},
+                                             {b1 * b0, b0 *b0, b1 *b1, b0 *b1},
+                                             {b0 * b1, b1 *b1, b0 *b0, b1 *b0},
+                                             {b1 * b1, b0 *b1, b1 *b0, b0 *b0}};
+      static constexpr double identity[4][4]     = {{1, 0, 0, 0},
+                                                    {0, 1, 0, 0},
+                                                    {0, 0, 1, 0},
+                                                    {0, 0, 0, 1}};
       static constexpr const double (&psi)[4][4] = nodal ? identity : gauss;
     };
 
@@ -48,12 +49,12 @@ namespace GrainFrac
      */
     template <bool nodal, typename TractionFunction>
     inline void
-    loop(const InterfaceSet &  interfaces,
+    loop(const InterfaceSet   &interfaces,
          const AlignedDoubles &u,
-         AlignedDoubles *      force,
+         AlignedDoubles       *force,
          const unsigned int    begin,
          const unsigned int    end,
-         TractionFunction &&   traction_at)
+         TractionFunction    &&traction_at)
     {
       constexpr auto &psi    = FaceShape<nodal>::psi;
       constexpr auto  stride = DofLayout::component_stride;
@@ -80,11 +81,11 @@ namespace GrainFrac
             {
               for (unsigned int c = 0; c < 3; ++c)
                 {
-                  point.jump[c] = psi[q][0] * node_jump[0][c] +
-                                  psi[q][1] * node_jump[1][c] +
-                                  psi[q][2] * node_jump[2][c] +
-                                  psi[q][3] * node_jump[3][c];
-                  point.normal[c] = load(interfaces.normal(b, q) + c * simd_width);
+                  point.jump[c] =
+                    psi[q][0] * node_jump[0][c] + psi[q][1] * node_jump[1][c] +
+                    psi[q][2] * node_jump[2][c] + psi[q][3] * node_jump[3][c];
+                  point.normal[c] =
+                    load(interfaces.normal(b, q) + c * simd_width);
                 }
               V traction[3];
               traction_at(b, q, point, traction);
@@ -104,8 +105,10 @@ namespace GrainFrac
                 for (unsigned int c = 0; c < 3; ++c)
                   for (unsigned int l = 0; l < simd_width; ++l)
                     {
-                      fd[minus[v * simd_width + l] + c * stride] += node_force[v][c][l];
-                      fd[plus[v * simd_width + l] + c * stride] -= node_force[v][c][l];
+                      fd[minus[v * simd_width + l] + c * stride] +=
+                        node_force[v][c][l];
+                      fd[plus[v * simd_width + l] + c * stride] -=
+                        node_force[v][c][l];
                     }
             }
         }
@@ -114,12 +117,12 @@ namespace GrainFrac
     /** loop() with the integration rule chosen at run time. */
     template <typename TractionFunction>
     inline void
-    dispatch(const InterfaceSet &  interfaces,
+    dispatch(const InterfaceSet   &interfaces,
              const AlignedDoubles &u,
-             AlignedDoubles *      force,
+             AlignedDoubles       *force,
              const unsigned int    begin,
              const unsigned int    end,
-             TractionFunction &&   traction_at)
+             TractionFunction    &&traction_at)
     {
       if (interfaces.nodal_integration())
         loop<true>(interfaces, u, force, begin, end, traction_at);

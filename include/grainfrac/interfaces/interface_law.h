@@ -43,9 +43,9 @@ namespace GrainFrac
        * law's history to @p u.
        */
       virtual void
-      add_forces(const InterfaceSet &  interfaces,
+      add_forces(const InterfaceSet   &interfaces,
                  const AlignedDoubles &u,
-                 AlignedDoubles &      force,
+                 AlignedDoubles       &force,
                  unsigned int          begin,
                  unsigned int          end) = 0;
 
@@ -55,7 +55,8 @@ namespace GrainFrac
        * recoverable elastic energy; laws that dissipate add their own names.
        */
       virtual std::map<std::string, double>
-      energies(const InterfaceSet &interfaces, const AlignedDoubles &u) const = 0;
+      energies(const InterfaceSet   &interfaces,
+               const AlignedDoubles &u) const = 0;
     };
 
     /**
@@ -69,9 +70,9 @@ namespace GrainFrac
     {
     public:
       void
-      add_forces(const InterfaceSet &  interfaces,
+      add_forces(const InterfaceSet   &interfaces,
                  const AlignedDoubles &u,
-                 AlignedDoubles &      force,
+                 AlignedDoubles       &force,
                  const unsigned int    begin,
                  const unsigned int    end) override
       {

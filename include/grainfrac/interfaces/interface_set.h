@@ -20,9 +20,10 @@ namespace GrainFrac
    * face vertices for nodal integration), in batches of simd_width faces.
    *
    * Orientation does not depend on the partition: the "minus" side is the
-   * cell with the smaller global active cell index, and the normal points
-   * from minus to plus. A face between an owned and a ghost cell is evaluated
-   * on both ranks with the same data, so both get the same tractions.
+   * cell with the smaller partition-independent key (cell_key.h), and the
+   * normal points from minus to plus. A face between an owned and a ghost cell
+   * is evaluated on both ranks with the same data, so both get the same
+   * tractions.
    *
    * The set holds what every interface law needs: geometry per point, the
    * nodes of both sides, and the initial elastic stiffnesses k_t, k_s and
@@ -52,21 +53,21 @@ namespace GrainFrac
     /** Per real face: what output and postprocessors need. */
     struct FaceInfo
     {
-      unsigned int      minus_slot;
-      unsigned int      plus_slot;
-      unsigned int      minus_face_no;
-      dealii::Point<3>  centre;
+      unsigned int         minus_slot;
+      unsigned int         plus_slot;
+      unsigned int         minus_face_no;
+      dealii::Point<3>     centre;
       dealii::Tensor<1, 3> normal;
-      double            area;
-      bool              counted_here;
+      double               area;
+      bool                 counted_here;
     };
 
     void
-    reinit(const DofLayout &           layout,
+    reinit(const DofLayout            &layout,
            const ElasticGrainOperator &grains,
-           const GrainMaterials &      materials,
-           const GrainMap &            grain_map,
-           const StiffnessParameters & parameters);
+           const GrainMaterials       &materials,
+           const GrainMap             &grain_map,
+           const StiffnessParameters  &parameters);
 
     unsigned int
     n_batches() const
@@ -147,7 +148,8 @@ namespace GrainFrac
      * of the operator whose largest eigenvalue bounds the time step.
      */
     void
-    add_initial_stiffness_forces(const AlignedDoubles &u, AlignedDoubles &force) const;
+    add_initial_stiffness_forces(const AlignedDoubles &u,
+                                 AlignedDoubles       &force) const;
 
     /**
      * The interface stable-step estimate of METHOD 2 on this rank: min over

@@ -30,11 +30,13 @@ namespace GrainFrac
           select_non_negative(normal_jump, point.k_t, point.k_penalty);
         const VectorizedDouble normal_part = (k_n - point.k_s) * normal_jump;
         for (unsigned int c = 0; c < 3; ++c)
-          traction[c] = point.k_s * point.jump[c] + normal_part * point.normal[c];
+          traction[c] =
+            point.k_s * point.jump[c] + normal_part * point.normal[c];
       }
 
       std::map<std::string, double>
-      energies(const InterfaceSet &interfaces, const AlignedDoubles &u) const override;
+      energies(const InterfaceSet   &interfaces,
+               const AlignedDoubles &u) const override;
     };
   } // namespace InterfaceLaws
 } // namespace GrainFrac

@@ -44,10 +44,10 @@ namespace GrainFrac
 
     /** Finds the loaded nodes; checks that the boundary ids exist. */
     void
-    setup(const DofLayout &             layout,
-          const ElasticGrainOperator &  grains,
+    setup(const DofLayout                &layout,
+          const ElasticGrainOperator     &grains,
           const dealii::Triangulation<3> &mesh,
-          const AlignedDoubles &        initial_velocity);
+          const AlignedDoubles           &initial_velocity);
 
     /** Zeroes the inverse mass of every prescribed component. */
     void
@@ -68,7 +68,7 @@ namespace GrainFrac
             double                velocity_time_step,
             const AlignedDoubles &force,
             const AlignedDoubles &displacement,
-            AlignedDoubles &      velocity);
+            AlignedDoubles       &velocity);
 
     /**
      * Restores the prescribed components after an update that scaled them
@@ -76,9 +76,17 @@ namespace GrainFrac
      * by the difference times @p time_step.
      */
     void
-    restore_prescribed(double time_step,
+    restore_prescribed(double          time_step,
                        AlignedDoubles &displacement,
                        AlignedDoubles &velocity) const;
+
+    /**
+     * Writes into @p velocity the prescribed components at the whole step:
+     * v_0 at the first step, else the mean of the two half-step values.
+     */
+    void
+    prescribed_velocity_at_step(bool            first_step,
+                                AlignedDoubles &velocity) const;
 
     /** Work done by all loads so far, summed over this rank's nodes (J). */
     double
@@ -99,16 +107,17 @@ namespace GrainFrac
       unsigned int     component;
       dealii::Point<3> position;
       double           mass;
-      double           spatial_value = 0;  // velocity for kinematic loads
+      double           spatial_value     = 0; // velocity for kinematic loads
       double           previous_velocity = 0;
+      double           velocity_before   = 0; // v_{n-1/2}, or v_0
       double           previous_displacement = 0;
-      double           previous_force = 0;
-      double           force = 0;
+      double           previous_force        = 0;
+      double           force                 = 0;
     };
 
     struct TractionPoint
     {
-      std::array<unsigned int, 4> node;  // index of the node's x dof in dofs
+      std::array<unsigned int, 4> node; // index of the node's x dof in dofs
       std::array<double, 4>       weight;
       dealii::Point<3>            position;
       dealii::Tensor<1, 3>        outward_normal;

@@ -56,7 +56,7 @@ namespace GrainFrac
 
       /** For traction loads: the traction at a point of the surface (Pa). */
       virtual dealii::Tensor<1, 3>
-      traction(const dealii::Point<3> &    position,
+      traction(const dealii::Point<3>     &position,
                const dealii::Tensor<1, 3> &outward_normal,
                double                      time) const;
 

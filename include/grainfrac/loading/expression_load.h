@@ -23,14 +23,14 @@ namespace GrainFrac
     public:
       static void
       declare_parameters(dealii::ParameterHandler &prm,
-                         const std::string &       entry,
-                         const std::string &       default_value,
-                         const std::string &       documentation);
+                         const std::string        &entry,
+                         const std::string        &default_value,
+                         const std::string        &documentation);
 
       void
       parse_parameters(dealii::ParameterHandler &prm,
-                       const std::string &       entry,
-                       const std::string &       context);
+                       const std::string        &entry,
+                       const std::string        &context);
 
       /** f(x, t), without the pulse factor. */
       double

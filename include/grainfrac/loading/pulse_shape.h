@@ -45,7 +45,7 @@ namespace GrainFrac
       trapezoid,
       tabulated
     };
-    Shape               shape = Shape::constant;
+    Shape               shape      = Shape::constant;
     double              start_time = 0;
     double              rise_time  = 0;
     double              hold_time  = 0;

@@ -7,7 +7,8 @@ namespace GrainFrac
 {
   namespace BoundaryLoads
   {
-    /** A kinematic load: the normal velocity component held at zero, free to slide. */
+    /** A kinematic load: the normal velocity component held at zero, free to
+     * slide. */
     class RollerBoundary : public BoundaryLoad
     {
     public:

@@ -28,7 +28,7 @@ namespace GrainFrac
       }
 
       dealii::Tensor<1, 3>
-      traction(const dealii::Point<3> &    position,
+      traction(const dealii::Point<3>     &position,
                const dealii::Tensor<1, 3> &outward_normal,
                double                      time) const override;
 

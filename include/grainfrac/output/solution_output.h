@@ -27,8 +27,8 @@ namespace GrainFrac
     write(const Simulator &simulator);
 
   private:
-    std::string                              directory;
-    MPI_Comm                                 communicator;
+    std::string                                 directory;
+    MPI_Comm                                    communicator;
     std::vector<std::pair<double, std::string>> records;
   };
 } // namespace GrainFrac

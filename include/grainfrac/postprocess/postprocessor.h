@@ -43,7 +43,7 @@ namespace GrainFrac
   } // namespace Postprocessors
 } // namespace GrainFrac
 
-#define GRAINFRAC_REGISTER_POSTPROCESSOR(classname, name, description) \
+#define GRAINFRAC_REGISTER_POSTPROCESSOR(classname, name, description)  \
   GRAINFRAC_REGISTER_PLUGIN(::GrainFrac::Postprocessors::Postprocessor, \
                             classname,                                  \
                             name,                                       \

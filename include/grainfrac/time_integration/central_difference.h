@@ -17,7 +17,8 @@ namespace GrainFrac
    * proportional damping -alpha M v is taken at the midpoint, which keeps
    * the scheme explicit and second order:
    *
-   *   v_{n+1/2} = ((1 - alpha dt/2) v_{n-1/2} + dt M^{-1} f_n) / (1 + alpha dt/2).
+   *   v_{n+1/2} = ((1 - alpha dt/2) v_{n-1/2} + dt M^{-1} f_n) / (1 + alpha
+   * dt/2).
    *
    * The paper's Eq. (3) writes beta = 1/4, the implicit average-acceleration
    * rule, while calling the scheme explicit; doc/method.md explains why we
@@ -29,12 +30,13 @@ namespace GrainFrac
     /** Result of one update pass. */
     struct UpdateResult
     {
-      double damping_dissipation = 0;  // J, this rank, this step
+      double damping_dissipation = 0; // J, this rank, this step
     };
 
     explicit CentralDifference(const double mass_damping_coefficient = 0)
-      : alpha(mass_damping_coefficient)
-    {}
+        : alpha(mass_damping_coefficient)
+    {
+    }
 
     /**
      * Advances @p velocity by @p velocity_step (dt, or dt/2 in the first
@@ -42,14 +44,14 @@ namespace GrainFrac
      * batches of @p layout.
      */
     UpdateResult
-    update(const DofLayout &     layout,
+    update(const DofLayout      &layout,
            const AlignedDoubles &force,
            const AlignedDoubles &inverse_mass,
            const AlignedDoubles &mass,
            double                velocity_step,
            double                displacement_step,
-           AlignedDoubles &      velocity,
-           AlignedDoubles &      displacement) const;
+           AlignedDoubles       &velocity,
+           AlignedDoubles       &displacement) const;
 
     double
     damping_coefficient() const

@@ -20,23 +20,27 @@ namespace GrainFrac
      * 2 / sqrt(lambda_max) of M^{-1} K, grains and interfaces together,
      * from a power iteration: the honest limit of the central difference.
      */
-    double eigenvalue = 0;
-    double max_eigenvalue = 0;
-    unsigned int iterations = 0;
+    double       eigenvalue     = 0;
+    double       max_eigenvalue = 0;
+    unsigned int iterations     = 0;
+    /** Relative change of lambda_max in the last iteration. */
+    double last_change = 0;
   };
 
   /**
    * Estimates the stable step of the central difference scheme. The power
-   * iteration starts from a vector derived from the global cell indices, so
-   * that it does not depend on the partition, and stops when the Rayleigh
-   * quotient changes by less than 1e-4 or after @p max_iterations.
+   * iteration starts from a vector derived from the global cell indices and
+   * always runs @p iterations times, so that the estimate does not depend on
+   * the partition beyond round-off (a convergence test could stop one rank
+   * count an iteration earlier than another). The Rayleigh quotient
+   * approaches lambda_max from below.
    */
   TimeStepLimits
-  estimate_stable_time_step(const DofLayout &           layout,
+  estimate_stable_time_step(const DofLayout            &layout,
                             const ElasticGrainOperator &grains,
-                            const InterfaceSet &        interfaces,
+                            const InterfaceSet         &interfaces,
                             MPI_Comm                    communicator,
-                            unsigned int                max_iterations);
+                            unsigned int                iterations);
 } // namespace GrainFrac
 
 #endif

@@ -1,0 +1,87 @@
+"""Helpers shared by GrainFrac's whole-run tests: run the executable, read
+history.csv and summary.json, and assert with a message that says what
+physical fact failed."""
+
+import csv
+import json
+import math
+import os
+import subprocess
+import sys
+import tempfile
+
+GRAINFRAC = os.environ.get("GRAINFRAC", "grainfrac")
+MPIEXEC = os.environ.get("GRAINFRAC_MPIEXEC", "mpirun")
+PARAMETER_FILES = os.environ.get("GRAINFRAC_PARAMETER_FILES", "")
+
+
+def parameter_file(name):
+    return os.path.join(PARAMETER_FILES, name)
+
+
+def run(parameter_file=None, settings=(), ranks=1, expect_success=True):
+    """Runs grainfrac in a fresh output folder; returns (result, folder).
+
+    settings: iterable of "Section/Entry=value" strings passed as --set."""
+    folder = tempfile.mkdtemp(prefix="grainfrac_test_", dir=os.getcwd())
+    output = os.path.join(folder, "output")
+    command = [GRAINFRAC]
+    if ranks > 1:
+        command = [MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np",
+                   str(ranks), GRAINFRAC]
+    for setting in list(settings) + ["Output directory=" + output]:
+        command += ["--set", setting]
+    if parameter_file is not None:
+        command.append(parameter_file)
+    result = subprocess.run(command, capture_output=True, text=True,
+                            cwd=folder, timeout=900)
+    if expect_success and result.returncode != 0:
+        print(result.stdout)
+        print(result.stderr)
+        fail("grainfrac exited with %d: %s" % (result.returncode, " ".join(command)))
+    return result, output
+
+
+def history(output):
+    """history.csv as a dict of column name -> list of floats."""
+    with open(os.path.join(output, "history.csv")) as stream:
+        rows = list(csv.DictReader(stream))
+    return {name: [float(row[name]) for row in rows] for name in rows[0]}
+
+
+def summary(output):
+    with open(os.path.join(output, "summary.json")) as stream:
+        return json.load(stream)
+
+
+def fail(message):
+    print("FAILED: " + message)
+    sys.exit(1)
+
+
+def check(condition, message):
+    if not condition:
+        fail(message)
+    print("ok: " + message)
+
+
+def relative_difference(a, b):
+    return abs(a - b) / max(abs(b), 1e-300)
+
+
+def peak_time(times, values):
+    """Time of the largest value, refined by a parabola through the three
+    samples around it (the history is sampled once per step)."""
+    i = max(range(len(values)), key=lambda k: values[k])
+    if 0 < i < len(values) - 1:
+        y0, y1, y2 = values[i - 1], values[i], values[i + 1]
+        denominator = y0 - 2 * y1 + y2
+        if denominator != 0:
+            shift = 0.5 * (y0 - y2) / denominator
+            dt = 0.5 * (times[i + 1] - times[i - 1])
+            return times[i] + shift * dt, y1 - 0.25 * (y0 - y2) * shift
+    return times[i], values[i]
+
+
+def all_finite(columns):
+    return all(math.isfinite(v) for values in columns.values() for v in values)

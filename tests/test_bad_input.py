@@ -1,0 +1,37 @@
+"""Bad input ends with a clear one-line message that names the parameter or
+the cause, a non-zero exit code, no exception trace, and no output."""
+
+import os
+import tempfile
+
+from grainfrac_testing import check, run
+
+folder = tempfile.mkdtemp(prefix="grainfrac_bad_input_", dir=os.getcwd())
+typo = os.path.join(folder, "typo.prm")
+with open(typo, "w") as stream:
+    stream.write("subsection Grains\n  set Youngs modulus = 60e9\nend\n")
+
+cases = [
+    ("mistyped entry", typo, [], ["Youngs modulus"]),
+    ("negative modulus", None, ["Grains/Young's modulus=-5e9"], ["Young's modulus", "positive"]),
+    ("missing mesh file", None, ["Geometry/Model=gmsh", "Geometry/gmsh/Mesh file=no_such_mesh.msh"],
+     ["Mesh file", "no_such_mesh.msh"]),
+    ("unknown --set entry", None, ["Grains/Colour=red"], ["Grains/Colour"]),
+    ("out-of-range value", None, ["Time stepping/Time step scale factor=2"],
+     ["Time step scale factor"]),
+    ("malformed expression", None, ["Initial conditions/Velocity=sin(x; 0; 0"],
+     ["Initial conditions/Velocity"]),
+    ("missing parameter file", os.path.join(folder, "absent.prm"), [], ["absent.prm", "does not exist"]),
+    ("unknown boundary id", None, ["Boundary conditions/Active loads=fixed",
+                                   "Boundary conditions/fixed/Boundary ids=42"],
+     ["Boundary ids", "42"]),
+]
+for label, parameter_file, settings, expected in cases:
+    result, output = run(parameter_file, settings + ["End time=1e-6"], expect_success=False)
+    message = result.stderr.strip()
+    check(result.returncode == 1, "%s: exit code %d" % (label, result.returncode))
+    check(all(text in message for text in expected),
+          "%s: message names %s: %s" % (label, expected, message))
+    check(message.count("\n") == 0 and "Stacktrace" not in message and
+          "An error occurred" not in message, "%s: one clean line" % label)
+    check(not os.path.exists(output), "%s: no output written" % label)

@@ -1,0 +1,36 @@
+"""Without damping and loads, the central difference scheme conserves the
+total energy of the grain assembly (kinetic + grain strain + interface)
+up to an oscillation of order (omega dt)^2 that does not drift. A free bar
+with a smooth initial velocity field of zero mean (no rigid motion) is run for 2000 steps; the total
+energy must stay within 0.1 % of its initial value."""
+
+from grainfrac_testing import check, history, run, summary
+
+base = [
+    "Geometry/Model=box",
+    "Geometry/box/Lengths=0.1, 0.02, 0.02",
+    "Geometry/box/Cells per direction=20, 4, 4",
+    "Initial conditions/Velocity=0.2*cos(pi*x/0.1); 0.1*cos(pi*y/0.02); "
+    "0.05*cos(2*pi*z/0.02)",
+    "Boundary conditions/Active loads=",
+    "Output/Write solution=false",
+    "Output/History interval=0",
+    "Postprocess/List of postprocessors=energy",
+    "End time=1",
+]
+steps = 2000
+_, output = run(settings=base + ["Time stepping/Maximum number of steps=%d" % steps])
+h = history(output)
+check(summary(output)["steps"] == steps, "ran %d steps" % steps)
+
+total = [k + u + i for k, u, i in zip(h["kinetic_energy"],
+                                        h["grain_strain_energy"],
+                                        h["interface_energy"])]
+drift = max(abs(e - total[0]) for e in total) / total[0]
+check(drift < 1e-3, "largest change of the total energy over %d steps is "
+      "%.2e of the initial %.4e J (limit 1e-3)" % (steps, drift, total[0]))
+check(max(h["kinetic_energy"]) > 0.5 * total[0] and min(h["kinetic_energy"]) < 0.5 * total[0],
+      "energy moves between kinetic and strain forms (the test is not trivial)")
+last_third = total[2 * steps // 3:]
+check(abs(last_third[-1] - last_third[0]) / total[0] < 1e-3,
+      "no drift over the last third of the run")
