@@ -45,6 +45,16 @@ configure_file(${CMAKE_SOURCE_DIR}/source/core/default_case.cc.in
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/parameter_files/default.prm)
 
+# The translation units with the hot loops are built with -O3 (deal.II's
+# release flags use -O2), which lets GCC unroll and keep the small fixed-size
+# loops of the kernels in registers.
+set_source_files_properties(
+  ${CMAKE_SOURCE_DIR}/source/grains/elastic_grain_operator.cc
+  ${CMAKE_SOURCE_DIR}/source/interfaces/linear_elastic_law.cc
+  ${CMAKE_SOURCE_DIR}/source/interfaces/interface_set.cc
+  ${CMAKE_SOURCE_DIR}/source/time_integration/central_difference.cc
+  PROPERTIES COMPILE_OPTIONS "-O3")
+
 add_library(grainfrac_library SHARED ${GRAINFRAC_LIBRARY_SOURCES}
   ${CMAKE_BINARY_DIR}/generated/default_case.cc)
 set_target_properties(grainfrac_library PROPERTIES OUTPUT_NAME grainfrac)

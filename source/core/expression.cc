@@ -10,9 +10,9 @@ namespace GrainFrac
 {
   void
   initialize_expression(dealii::FunctionParser<3> &function,
-                        const std::string &        variables,
-                        const std::string &        expression,
-                        const std::string &        entry)
+                        const std::string         &variables,
+                        const std::string         &expression,
+                        const std::string         &entry)
   {
     std::ostringstream muparser_diagnostic;
     std::streambuf    *terminal = std::cerr.rdbuf(muparser_diagnostic.rdbuf());

@@ -24,8 +24,10 @@ namespace GrainFrac
     const unsigned int level = cell->level();
     require(level <= 16, "cell keys support at most 16 refinement levels");
     std::uint64_t path = 0;
-    auto          current = dealii::TriaIterator<dealii::CellAccessor<3>>(
-      &cell->get_triangulation(), cell->level(), cell->index());
+    auto          current =
+      dealii::TriaIterator<dealii::CellAccessor<3>>(&cell->get_triangulation(),
+                                                    cell->level(),
+                                                    cell->index());
     for (unsigned int l = 0; l < level; ++l)
       {
         const auto parent = current->parent();

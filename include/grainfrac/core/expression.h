@@ -15,9 +15,9 @@ namespace GrainFrac
    */
   void
   initialize_expression(dealii::FunctionParser<3> &function,
-                        const std::string &        variables,
-                        const std::string &        expression,
-                        const std::string &        entry);
+                        const std::string         &variables,
+                        const std::string         &expression,
+                        const std::string         &entry);
 } // namespace GrainFrac
 
 #endif

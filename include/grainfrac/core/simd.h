@@ -1,7 +1,12 @@
 #ifndef grainfrac_core_simd_h
 #define grainfrac_core_simd_h
 
+#if defined(__AVX2__) || defined(__AVX512F__)
+#  include <immintrin.h>
+#endif
+
 #include <cstddef>
+#include <cstdint>
 #include <cstdlib>
 #include <new>
 #include <vector>
@@ -48,6 +53,28 @@ namespace GrainFrac
   store(double *aligned_pointer, const VectorizedDouble value)
   {
     *reinterpret_cast<VectorizedDouble *>(aligned_pointer) = value;
+  }
+
+  /**
+   * The values base[index[l]] of the lanes. Filling a vector lane by lane
+   * through memory stalls on store forwarding; this builds it in registers,
+   * with the hardware gather where the target has one.
+   */
+  inline VectorizedDouble
+  gather(const double *base, const std::uint32_t *index)
+  {
+#if defined(__AVX512F__) && GRAINFRAC_SIMD_WIDTH == 8
+    return _mm512_i32gather_pd(
+      _mm256_loadu_si256(reinterpret_cast<const __m256i *>(index)), base, 8);
+#elif defined(__AVX2__) && GRAINFRAC_SIMD_WIDTH == 4
+    return _mm256_i32gather_pd(
+      base, _mm_loadu_si128(reinterpret_cast<const __m128i *>(index)), 8);
+#else
+    VectorizedDouble result;
+    for (unsigned int l = 0; l < simd_width; ++l)
+      result[l] = base[index[l]];
+    return result;
+#endif
   }
 
   inline VectorizedDouble

@@ -85,7 +85,12 @@ namespace GrainFrac
       constexpr auto &b = GaussTable::shape;
       for (unsigned int c = 0; c < 3; ++c)
         {
-          V sx[2][2] = {}, sy[2][2] = {}, sz[2][2] = {};
+          // Explicit zeros: an aggregate "= {}" of these arrays compiles to a
+          // `rep stos` whose start-up cost shows in the profile.
+          V sx[2][2], sy[2][2], sz[2][2];
+          for (unsigned int i = 0; i < 2; ++i)
+            for (unsigned int j = 0; j < 2; ++j)
+              sx[i][j] = sy[i][j] = sz[i][j] = broadcast(0.);
           for (unsigned int qz = 0; qz < 2; ++qz)
             for (unsigned int qy = 0; qy < 2; ++qy)
               for (unsigned int qx = 0; qx < 2; ++qx)

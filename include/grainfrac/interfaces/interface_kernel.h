@@ -67,16 +67,15 @@ namespace GrainFrac
           V node_jump[4][3];
           for (unsigned int v = 0; v < 4; ++v)
             for (unsigned int c = 0; c < 3; ++c)
-              for (unsigned int l = 0; l < simd_width; ++l)
-                node_jump[v][c][l] = ud[plus[v * simd_width + l] + c * stride] -
-                                     ud[minus[v * simd_width + l] + c * stride];
+              node_jump[v][c] = gather(ud + c * stride, plus + v * simd_width) -
+                                gather(ud + c * stride, minus + v * simd_width);
 
           PointKinematics point;
           point.k_t       = load(interfaces.stiffness(b, 0));
           point.k_s       = load(interfaces.stiffness(b, 1));
           point.k_penalty = load(interfaces.stiffness(b, 2));
 
-          V node_force[4][3] = {};
+          V weighted_traction[4][3];
           for (unsigned int q = 0; q < 4; ++q)
             {
               for (unsigned int c = 0; c < 3; ++c)
@@ -91,12 +90,16 @@ namespace GrainFrac
               traction_at(b, q, point, traction);
               const V jxw = load(interfaces.jxw(b, q));
               for (unsigned int c = 0; c < 3; ++c)
-                {
-                  const V weighted = jxw * traction[c];
-                  for (unsigned int v = 0; v < 4; ++v)
-                    node_force[v][c] += psi[q][v] * weighted;
-                }
+                weighted_traction[q][c] = jxw * traction[c];
             }
+          // Nodal forces: the transpose of the interpolation above.
+          V node_force[4][3];
+          for (unsigned int v = 0; v < 4; ++v)
+            for (unsigned int c = 0; c < 3; ++c)
+              node_force[v][c] = psi[0][v] * weighted_traction[0][c] +
+                                 psi[1][v] * weighted_traction[1][c] +
+                                 psi[2][v] * weighted_traction[2][c] +
+                                 psi[3][v] * weighted_traction[3][c];
 
           if (force != nullptr)
             {
