@@ -74,3 +74,8 @@ deal_ii_setup_target(grainfrac-benchmark)
 
 enable_testing()
 add_subdirectory(tests)
+
+# The example user plugin (contrib/plugin_example), which a test loads.
+add_library(grainfrac-momentum MODULE contrib/plugin_example/momentum.cc)
+target_link_libraries(grainfrac-momentum grainfrac_library)
+deal_ii_setup_target(grainfrac-momentum)

@@ -23,7 +23,7 @@ set(GRAINFRAC_TEST_ENVIRONMENT
   "OMPI_MCA_rmaps_base_oversubscribe=1")
 
 foreach(case wave_in_bar energy_conservation stability mpi_consistency
-             parameter_files bad_input)
+             parameter_files bad_input user_plugin)
   add_test(NAME run/${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${case}.py)
   set_tests_properties(run/${case} PROPERTIES
@@ -32,6 +32,8 @@ foreach(case wave_in_bar energy_conservation stability mpi_consistency
     TIMEOUT 600)
 endforeach()
 set_tests_properties(run/mpi_consistency PROPERTIES PROCESSORS 2)
+set_property(TEST run/user_plugin APPEND PROPERTY
+  ENVIRONMENT "GRAINFRAC_PLUGIN=$<TARGET_FILE:grainfrac-momentum>")
 
 find_program(GRAINFRAC_CLANG_FORMAT NAMES clang-format-14 clang-format)
 if(GRAINFRAC_CLANG_FORMAT)
