@@ -7,6 +7,9 @@ source_dir="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${GRAINFRAC_BUILD_DIR:-$source_dir/build}"
 
 bash "$source_dir/contrib/install_dependencies.sh"
+# Paths below the source folder are hashed relative to it, so that ccache
+# reuses objects between clones of the repository (CI builds a fresh one).
+export CCACHE_BASEDIR="$source_dir"
 mkdir -p "$build_dir"
 cmake -S "$source_dir" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release "$@" >"$build_dir/cmake.log" 2>&1 ||
   { cat "$build_dir/cmake.log" >&2; echo "build: error: cmake failed (log above)." >&2; exit 1; }

@@ -33,8 +33,9 @@ def run(parameter_file=None, settings=(), ranks=1, expect_success=True):
         command += ["--set", setting]
     if parameter_file is not None:
         command.append(parameter_file)
+    # Below ctest's TIMEOUT (600 s), so that a hang is reported here.
     result = subprocess.run(command, capture_output=True, text=True,
-                            cwd=folder, timeout=900)
+                            cwd=folder, timeout=500)
     if expect_success and result.returncode != 0:
         print(result.stdout)
         print(result.stderr)

@@ -31,6 +31,11 @@ check(drift < 1e-3, "largest change of the total energy over %d steps is "
       "%.2e of the initial %.4e J (limit 1e-3)" % (steps, drift, total[0]))
 check(max(h["kinetic_energy"]) > 0.5 * total[0] and min(h["kinetic_energy"]) < 0.5 * total[0],
       "energy moves between kinetic and strain forms (the test is not trivial)")
-last_third = total[2 * steps // 3:]
-check(abs(last_third[-1] - last_third[0]) / total[0] < 1e-3,
-      "no drift over the last third of the run")
+# The oscillation of the discrete energy averages out over many periods; a
+# drift would not: the means over the first and the last third must agree.
+third = len(total) // 3
+first_mean = sum(total[:third]) / third
+last_mean = sum(total[-third:]) / third
+check(abs(last_mean - first_mean) / total[0] < 1e-4,
+      "no drift: mean energy of the last third differs from the first third "
+      "by %.2e of the initial energy (limit 1e-4)" % (abs(last_mean - first_mean) / total[0]))

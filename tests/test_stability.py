@@ -16,8 +16,8 @@ s = summary(output)
 h = history(output)
 check(all(math.isfinite(v) for values in h.values() for v in values),
       "history is finite at C = 0.9")
-check(max(abs(e) for e in h["energy_balance_error"][len(h["time"]) // 2:]) < 2e-2,
-      "energy balance error stays below 2 %% at C = 0.9 (max %.2e)"
+check(max(abs(e) for e in h["energy_balance_error"][len(h["time"]) // 2:]) < 1e-3,
+      "energy balance error stays below 1e-3 at C = 0.9 (max %.2e)"
       % max(abs(e) for e in h["energy_balance_error"][len(h["time"]) // 2:]))
 check(s["eigenvalue_time_step_limit"] <= s["interface_time_step_limit"] * 1.0001,
       "the eigenvalue limit (%.3e s) is not above the interface spring "
@@ -42,7 +42,10 @@ result, output = run(parameter_file("default.prm"),
                               "Output/Solution interval=1e-6"],
                      expect_success=False)
 check(result.returncode != 0, "the unstable run ends with a non-zero exit code")
-check("became unstable" in result.stderr, "it says why: " + result.stderr.strip())
+check("became unstable" in result.stderr and
+      any(reason in result.stderr for reason in
+          ("faster than the P-wave speed", "kinetic energy", "no longer finite")),
+      "the instability monitor stopped it and says why: " + result.stderr.strip())
 check("Stacktrace" not in result.stderr and "terminate" not in result.stderr,
       "no exception trace")
 h = history(output)

@@ -25,6 +25,7 @@
 #include <grainfrac/loading/pulse_shape.h>
 
 #include <cmath>
+#include <fstream>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -238,6 +239,17 @@ namespace
             close(trapezoid.value(4), 0.5) && close(trapezoid.value(6), 0.),
           "trapezoid: rise, hold, fall");
 
+    {
+      std::ofstream table("pulse_shapes_table.csv");
+      table << "# time (s), value\ntime,value\n0, 0\n1e-6, 2\n3e-6, -1\n";
+    }
+    const auto tabulated =
+      make({{"Shape", "tabulated"}, {"File", "pulse_shapes_table.csv"}});
+    check(close(tabulated.value(0.5e-6), 1.) &&
+            close(tabulated.value(2e-6), 0.5) &&
+            close(tabulated.value(5e-6), -1.),
+          "tabulated: linear interpolation between rows, last value after");
+
     const auto ramp = make({{"Shape", "ramp"}, {"Rise time", "2"}});
     check(close(ramp.value(1), 0.5) && close(ramp.value(3), 1.),
           "ramp: linear rise, then 1");
@@ -301,13 +313,10 @@ namespace
           area += face.area;
           const auto &minus = assembly.layout.cell(face.minus_slot);
           const auto &plus  = assembly.layout.cell(face.plus_slot);
-          outward           = outward &&
-                    (face.normal * (plus->center() - minus->center()) > 0) &&
-                    assembly.layout.cell_key(face.minus_slot) <
-                      assembly.layout.cell_key(face.plus_slot);
+          outward = outward && std::abs(face.normal.norm() - 1) < 1e-12 &&
+                    (face.normal * (plus->center() - minus->center()) > 0);
         }
-    check(outward,
-          "normals point from the minus cell (smaller key) to the plus cell");
+    check(outward, "distorted mesh: unit normals, from minus to plus");
     // Moving interior vertices keeps the total interior face area close to
     // the structured one; exactness is checked on the undistorted mesh.
     Assembly     structured(false);
@@ -317,10 +326,32 @@ namespace
                     structured.materials,
                     GrainMap(),
                     parameters);
-    double straight_area = 0;
+    // On the structured box the normal must be the unit vector between the
+    // two cell centres, which the set does not use to compute it.
+    double straight_area = 0, worst_normal = 0;
     for (unsigned int b = 0; b < straight.n_batches(); ++b)
       for (unsigned int l = 0; l < simd_width; ++l)
-        straight_area += straight.face(b, l).area;
+        {
+          const auto &face = straight.face(b, l);
+          straight_area += face.area;
+          if (face.area == 0)
+            continue;
+          dealii::Tensor<1, 3> centres =
+            structured.layout.cell(face.plus_slot)->center() -
+            structured.layout.cell(face.minus_slot)->center();
+          worst_normal =
+            std::max(worst_normal,
+                     (face.normal - centres / centres.norm()).norm());
+          for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
+            for (unsigned int c = 0; c < 3; ++c)
+              worst_normal =
+                std::max(worst_normal,
+                         std::abs(straight.normal(b, q)[c * simd_width + l] -
+                                  centres[c] / centres.norm()));
+        }
+    check(worst_normal < 1e-12,
+          "structured box: the normal at every point is the direction between "
+          "the cell centres");
     const double expected = 3 * 0.03 * 0.03 + 2 * 0.04 * 0.03 + 2 * 0.04 * 0.03;
     check(std::abs(straight_area - expected) < 1e-12 * expected,
           "interface area of the structured box is exact");

@@ -21,20 +21,22 @@ namespace
   public:
     static void
     declare_parameters(dealii::ParameterHandler &)
-    {}
+    {
+    }
 
     void
     evaluate(const GrainFrac::Simulator &simulator,
              GrainFrac::HistoryColumns  &columns) override
     {
-      const auto &layout = simulator.dof_layout();
-      const auto &mass   = simulator.mass();
-      const auto &v      = simulator.velocity();
+      const auto &layout   = simulator.dof_layout();
+      const auto &mass     = simulator.mass();
+      const auto &v        = simulator.velocity();
       double      local[3] = {0, 0, 0};
       for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
         for (unsigned int c = 0; c < 3; ++c)
           for (unsigned int n = 0; n < 8; ++n)
-            local[c] += mass[layout.offset(s, c, n)] * v[layout.offset(s, c, n)];
+            local[c] +=
+              mass[layout.offset(s, c, n)] * v[layout.offset(s, c, n)];
       double global[3];
       dealii::Utilities::MPI::sum(local, simulator.communicator(), global);
       columns.emplace_back("momentum_x", global[0]);

@@ -81,11 +81,8 @@ namespace GrainFrac
           std::string joined;
           for (const auto &p : o.path)
             joined += (joined.empty() ? "" : "/") + p;
-          std::ostringstream reason;
-          error.print_info(reason);
           throw InputError("--set " + joined + "=" + o.value + ": " +
-                           (reason.str().empty() ? std::string("no such entry")
-                                                 : reason.str()));
+                           exception_message(error));
         }
       for (; entered > 0; --entered)
         prm.leave_subsection();
@@ -109,14 +106,9 @@ namespace GrainFrac
         }
       catch (const dealii::ExceptionBase &error)
         {
-          std::ostringstream reason;
-          error.print_info(reason);
-          std::string text = reason.str();
-          while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
-            text.pop_back();
           throw InputError(
             (file_name.empty() ? std::string("default case") : file_name) +
-            ": " + text);
+            ": " + exception_message(error));
         }
     }
 
@@ -193,7 +185,9 @@ namespace GrainFrac
             set_input_directory(
               std::filesystem::path(file_name).parent_path().string());
           }
-        if (!print_parameters)
+        // With --print-parameters too, so that the plugins of the libraries
+        // named in FILE are documented.
+        if (!print_parameters || !file_name.empty())
           load_plugin_libraries(file_name, overrides);
 
         dealii::ParameterHandler prm;
@@ -225,17 +219,21 @@ namespace GrainFrac
     catch (const dealii::ExceptionBase &error)
       {
         if (is_root)
-          {
-            std::cerr << "grainfrac: error: ";
-            error.print_info(std::cerr);
-            std::cerr << std::endl;
-          }
+          std::cerr << "grainfrac: error: " << exception_message(error)
+                    << std::endl;
         return 1;
       }
     catch (const std::exception &error)
       {
         if (is_root)
           std::cerr << "grainfrac: error: " << error.what() << std::endl;
+        return 1;
+      }
+    catch (...)
+      {
+        if (is_root)
+          std::cerr << "grainfrac: error: an unknown exception ended the run."
+                    << std::endl;
         return 1;
       }
   }

@@ -14,8 +14,16 @@ namespace GrainFrac
                         const std::string         &expression,
                         const std::string         &entry)
   {
-    std::ostringstream muparser_diagnostic;
-    std::streambuf    *terminal = std::cerr.rdbuf(muparser_diagnostic.rdbuf());
+    // Restores std::cerr however this function is left.
+    struct SilencedErrorStream
+    {
+      std::ostringstream sink;
+      std::streambuf    *terminal = std::cerr.rdbuf(sink.rdbuf());
+      ~SilencedErrorStream()
+      {
+        std::cerr.rdbuf(terminal);
+      }
+    } silenced;
     try
       {
         function.initialize(variables,
@@ -26,21 +34,12 @@ namespace GrainFrac
         // evaluate once here so that a syntax error surfaces now.
         for (unsigned int c = 0; c < function.n_components; ++c)
           function.value(dealii::Point<3>(), c);
-        std::cerr.rdbuf(terminal);
       }
     catch (const dealii::ExceptionBase &error)
       {
-        std::cerr.rdbuf(terminal);
-        std::ostringstream reason;
-        error.print_info(reason);
-        std::string text = reason.str();
-        while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
-          text.pop_back();
-        while (!text.empty() && text.front() == ' ')
-          text.erase(0, 1);
         throw InputError(entry + ": cannot parse `" + expression +
                          "' as three expressions in " + variables +
-                         " separated by `;': " + text);
+                         " separated by `;': " + exception_message(error));
       }
   }
 } // namespace GrainFrac

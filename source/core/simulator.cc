@@ -22,6 +22,11 @@ namespace GrainFrac
   void
   Simulator::declare_parameters(dealii::ParameterHandler &prm)
   {
+    Geometry::Registry::instance().check_unique_names("geometry");
+    BoundaryLoads::Registry::instance().check_unique_names("boundary load");
+    InterfaceLaws::Registry::instance().check_unique_names("interface law");
+    Postprocessors::Registry::instance().check_unique_names("postprocessor");
+
     prm.declare_entry("Output directory",
                       "output",
                       dealii::Patterns::FileName(),
@@ -182,8 +187,8 @@ namespace GrainFrac
             "Time stepping/Time step scale factor must be positive.");
 
     prm.enter_subsection("Output");
-    output_interval =
-      prm.get_bool("Write solution") ? prm.get_double("Solution interval") : -1;
+    write_solution    = prm.get_bool("Write solution");
+    output_interval   = prm.get_double("Solution interval");
     history_interval  = prm.get_double("History interval");
     progress_interval = prm.get_double("Progress interval");
     prm.leave_subsection();
@@ -281,6 +286,10 @@ namespace GrainFrac
           for (unsigned int c = 0; c < 3; ++c)
             v[layout.offset(s, c, n)] =
               initial_velocity.value(layout.cell(s)->vertex(n), c);
+    for (const double value : v)
+      require(std::isfinite(value),
+              "Initial conditions/Velocity is not finite at some node: `" +
+                initial_velocity_expression + "'.");
 
     loads.setup(layout, grain_operator, triangulation, v);
 
@@ -301,17 +310,20 @@ namespace GrainFrac
                                        interface_set,
                                        mpi_communicator,
                                        power_iterations);
-    const double stable_step = limits.eigenvalue;
+    const double stable_step = limits.eigenvalue_step;
     if (fixed_time_step > 0)
       {
         dt = fixed_time_step;
+        std::ostringstream message;
+        message
+          << std::scientific << std::setprecision(4)
+          << "Time stepping/Fixed time step = " << fixed_time_step
+          << " s exceeds the stable limit " << stable_step
+          << " s of grains and interfaces (interface spring estimate "
+          << limits
+               .interface << " s). Lower it, or leave it 0 for the automatic step.";
         require(fixed_time_step <= stable_step || allow_unstable_step,
-                "Time stepping/Fixed time step = " +
-                  std::to_string(fixed_time_step) +
-                  " s exceeds the stable limit " + std::to_string(stable_step) +
-                  " s of grains and interfaces (interface spring estimate " +
-                  std::to_string(limits.interface) +
-                  " s). Lower it, or leave it 0 for the automatic step.");
+                message.str());
       }
     else
       dt = time_step_scale * stable_step;
@@ -334,13 +346,13 @@ namespace GrainFrac
           << "  stable step: bulk limit h_e/c_p = " << limits.bulk
           << " s, interface limit = "
           << limits.interface << " s, eigenvalue limit (grains + interfaces) = "
-          << limits.eigenvalue << " s (" << limits.iterations
+          << limits.eigenvalue_step << " s (" << limits.iterations
           << " power iterations, last relative change " << limits.last_change
           << ")\n"
           << "  time step used: " << dt << " s"
           << (fixed_time_step > 0
                 ? " (fixed)"
-                : " (scale factor " + std::to_string(time_step_scale) + ")")
+                : " (scale factor " + to_text(time_step_scale) + ")")
           << ", " << static_cast<unsigned long>(std::ceil(end_time / dt))
           << " steps to " << end_time << " s" << std::endl;
     std::cout.unsetf(std::ios_base::floatfield);
@@ -369,11 +381,17 @@ namespace GrainFrac
   void
   Simulator::compute_velocity_at_step(const double half_velocity_step)
   {
-    // v holds v_{n-1/2}; half a kick with the force of step n gives v_n.
+    // v holds v_{n-1/2}; v_n is the midpoint of v_{n-1/2} and v_{n+1/2},
+    // which with the midpoint damping of CentralDifference is
+    // (v_{n-1/2} + dt/2 M^{-1} f_n) / (1 + alpha dt/2). Prescribed components
+    // are set by BoundaryConditions::prescribed_velocity_at_step().
+    const double damping =
+      1. / (1 + 0.5 * integrator.damping_coefficient() * dt);
     const std::size_t n =
       std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
     for (std::size_t i = 0; i < n; ++i)
-      velocity_at_step[i] = v[i] + half_velocity_step * inverse_mass[i] * f[i];
+      velocity_at_step[i] =
+        damping * (v[i] + half_velocity_step * inverse_mass[i] * f[i]);
   }
 
   void
@@ -407,7 +425,7 @@ namespace GrainFrac
       << " (t = " << current_time << " s): " << message.str()
       << ". The time step " << dt
       << " s is above what the grains and interfaces "
-      << "allow (estimated stable limit " << limits.eigenvalue
+      << "allow (estimated stable limit " << limits.eigenvalue_step
       << " s). Lower Time stepping/Fixed time step or Time step scale factor. "
       << "Output of this step was not written.";
     throw InputError(full.str());
@@ -417,24 +435,29 @@ namespace GrainFrac
   Simulator::run(const std::string &used_parameters)
   {
     const auto wall_start = std::chrono::steady_clock::now();
-    setup();
+    // Every check of the input happens here, on all ranks together, before
+    // anything is written: a failure on one rank ends all of them with its
+    // message.
+    run_collectively(mpi_communicator, [&]() {
+      setup();
+      for (auto &postprocessor : postprocessors)
+        postprocessor->initialize(*this);
+    });
 
-    if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
-      {
-        std::filesystem::create_directories(output_folder);
-        std::ofstream parameters(output_folder + "/parameters.prm");
-        require(static_cast<bool>(parameters),
-                "Output directory: cannot write to `" + output_folder + "'.");
-        parameters << used_parameters;
-      }
-    MPI_Barrier(mpi_communicator);
-
+    run_collectively(mpi_communicator, [&]() {
+      if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+        {
+          std::filesystem::create_directories(output_folder);
+          std::ofstream parameters(output_folder + "/parameters.prm");
+          require(static_cast<bool>(parameters),
+                  "Output directory: cannot write to `" + output_folder + "'.");
+          parameters << used_parameters;
+        }
+      history = std::make_unique<HistoryFile>(output_folder + "/history.csv",
+                                              mpi_communicator);
+    });
     solution_output =
       std::make_unique<SolutionOutput>(output_folder, mpi_communicator);
-    history = std::make_unique<HistoryFile>(output_folder + "/history.csv",
-                                            mpi_communicator);
-    for (auto &postprocessor : postprocessors)
-      postprocessor->initialize(*this);
 
     const std::size_t n_owned =
       std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
@@ -476,7 +499,7 @@ namespace GrainFrac
           current_time >= end_time * (1 - 1e-12) ||
           (maximum_steps > 0 && step_number >= maximum_steps);
         const bool do_output =
-          output_interval >= 0 &&
+          write_solution &&
           (is_last || current_time >= next_output * (1 - 1e-12));
         const bool do_history =
           is_last || current_time >= next_history * (1 - 1e-12);
@@ -490,6 +513,8 @@ namespace GrainFrac
                         velocity_at_step.begin());
             else
               compute_velocity_at_step(0.5 * dt);
+            loads.prescribed_velocity_at_step(step_number == 0,
+                                              velocity_at_step);
             const auto [kinetic, speed] =
               kinetic_energy_and_speed(velocity_at_step);
             if (step_number == 0)
@@ -600,7 +625,8 @@ namespace GrainFrac
          << "  \"end_time\": " << current_time << ",\n"
          << "  \"bulk_time_step_limit\": " << limits.bulk << ",\n"
          << "  \"interface_time_step_limit\": " << limits.interface << ",\n"
-         << "  \"eigenvalue_time_step_limit\": " << limits.eigenvalue << ",\n"
+         << "  \"eigenvalue_time_step_limit\": " << limits.eigenvalue_step
+         << ",\n"
          << "  \"wall_time\": " << wall_time << ",\n"
          << "  \"ns_per_cell_step\": "
          << 1e9 * loop_time / (std::max(1u, step_number) * cells) << ",\n"

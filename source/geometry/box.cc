@@ -45,7 +45,7 @@ namespace GrainFrac
       for (unsigned int d = 0; d < 3; ++d)
         {
           require(length_values[d] > 0,
-                  "Geometry/Box/Lengths: every length must be positive (m).");
+                  "Geometry/box/Lengths: every length must be positive (m).");
           origin[d] = origin_values[d];
           extent[d] = origin_values[d] + length_values[d];
         }

@@ -36,8 +36,8 @@ namespace GrainFrac
         "Disc refinements",
         "3",
         dealii::Patterns::Integer(0, 8),
-        "Refinements of the five-cell disc cross-section before "
-        "extrusion: 5 * 4^n cells per slice.");
+        "Refinements of the 12-cell disc cross-section (deal.II's balanced "
+        "ball) before extrusion: 12 * 4^n cells per slice.");
       prm.declare_entry("Cells through thickness",
                         "2",
                         dealii::Patterns::Integer(1),
@@ -53,7 +53,7 @@ namespace GrainFrac
       disc_refinements        = prm.get_integer("Disc refinements");
       cells_through_thickness = prm.get_integer("Cells through thickness");
       require(diameter > 0 && thickness > 0,
-              "Geometry/Brazilian disc: Diameter and Thickness must be "
+              "Geometry/brazilian disc: Diameter and Thickness must be "
               "positive (m).");
     }
 
@@ -110,7 +110,7 @@ namespace GrainFrac
                 }
             }
       require(faces_on_upper_arc > 0 && faces_on_lower_arc > 0,
-              "Geometry/Brazilian disc/Loading arc angle is too small for the "
+              "Geometry/brazilian disc/Loading arc angle is too small for the "
               "mesh: no boundary face centre lies within the arcs. Increase "
               "the angle or the Disc refinements.");
     }

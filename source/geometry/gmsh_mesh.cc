@@ -33,8 +33,8 @@ namespace GrainFrac
       file_name = resolve_input_path(prm.get("Mesh file"));
       scale     = prm.get_double("Scale");
       require(!prm.get("Mesh file").empty(),
-              "Geometry/Gmsh/Mesh file is empty: name a .msh file.");
-      require(scale > 0, "Geometry/Gmsh/Scale must be positive.");
+              "Geometry/gmsh/Mesh file is empty: name a .msh file.");
+      require(scale > 0, "Geometry/gmsh/Scale must be positive.");
     }
 
     void
@@ -42,7 +42,7 @@ namespace GrainFrac
     {
       std::ifstream input(file_name);
       require(static_cast<bool>(input),
-              "Geometry/Gmsh/Mesh file: cannot open `" + file_name + "'.");
+              "Geometry/gmsh/Mesh file: cannot open `" + file_name + "'.");
       dealii::GridIn<3> grid_in(coarse_mesh);
       try
         {
@@ -50,14 +50,12 @@ namespace GrainFrac
         }
       catch (const dealii::ExceptionBase &error)
         {
-          std::ostringstream reason;
-          error.print_info(reason);
-          throw InputError("Geometry/Gmsh/Mesh file: cannot read `" +
-                           file_name +
-                           "' as a hexahedral Gmsh mesh: " + reason.str());
+          throw InputError(
+            "Geometry/gmsh/Mesh file: cannot read `" + file_name +
+            "' as a hexahedral Gmsh mesh: " + exception_message(error));
         }
       require(coarse_mesh.all_reference_cells_are_hyper_cube(),
-              "Geometry/Gmsh/Mesh file: `" + file_name +
+              "Geometry/gmsh/Mesh file: `" + file_name +
                 "' contains cells that are not hexahedra; GrainFrac needs an "
                 "all-hexahedral mesh (Gmsh: Recombine and transfinite or "
                 "subdivision algorithm 2).");

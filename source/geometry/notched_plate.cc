@@ -62,10 +62,10 @@ namespace GrainFrac
       cells_y     = prm.get_integer("Cells along height");
       cells_z     = prm.get_integer("Cells through thickness");
       require(width > 0 && height > 0 && thickness > 0,
-              "Geometry/Notched plate: Width, Height and Thickness must be "
+              "Geometry/notched plate: Width, Height and Thickness must be "
               "positive (m).");
       require(notch_depth < width,
-              "Geometry/Notched plate/Notch depth must be smaller than the "
+              "Geometry/notched plate/Notch depth must be smaller than the "
               "Width.");
     }
 
@@ -90,16 +90,17 @@ namespace GrainFrac
             notch_cells.insert(cell);
         }
       require(!notch_cells.empty(),
-              "Geometry/Notched plate: no cell centre lies inside the notch; "
+              "Geometry/notched plate: no cell centre lies inside the notch; "
               "increase Notch width or Notch depth, or use more cells.");
 
       dealii::GridGenerator::create_triangulation_with_removed_cells(
         full_plate, notch_cells, coarse_mesh);
 
-      // The new faces of the notch are boundary faces with the default id 0;
-      // give them their own id so that they are not mistaken for x = 0.
+      // colorize also numbers the cells by region; all grains are material 0.
       for (const auto &cell : coarse_mesh.active_cell_iterators())
         cell->set_material_id(0);
+      // The new faces of the notch are boundary faces with the default id 0;
+      // give them their own id so that they are not mistaken for x = 0.
       for (const auto &cell : coarse_mesh.active_cell_iterators())
         for (const auto &face : cell->face_iterators())
           if (face->at_boundary())

@@ -75,15 +75,15 @@ namespace GrainFrac
         require(material.youngs_modulus > 0 &&
                   std::isfinite(material.youngs_modulus),
                 "Grains/Young's modulus must be positive (Pa), got " +
-                  std::to_string(material.youngs_modulus) + " for material " +
+                  to_text(material.youngs_modulus) + " for material " +
                   std::to_string(m) + ".");
         require(material.poissons_ratio > -1 && material.poissons_ratio < 0.5,
                 "Grains/Poisson's ratio must lie in (-1, 0.5), got " +
-                  std::to_string(material.poissons_ratio) + " for material " +
+                  to_text(material.poissons_ratio) + " for material " +
                   std::to_string(m) + ".");
         require(material.density > 0 && std::isfinite(material.density),
                 "Grains/Density must be positive (kg/m^3), got " +
-                  std::to_string(material.density) + " for material " +
+                  to_text(material.density) + " for material " +
                   std::to_string(m) + ".");
         materials.push_back(material);
       }

@@ -1,6 +1,7 @@
 #include <deal.II/base/geometry_info.h>
 
 #include <grainfrac/core/error.h>
+#include <grainfrac/core/gauss_points.h>
 #include <grainfrac/core/trilinear_geometry.h>
 #include <grainfrac/interfaces/interface_kernel.h>
 #include <grainfrac/interfaces/interface_set.h>
@@ -134,9 +135,20 @@ namespace GrainFrac
     faces.assign(
       std::size_t(batch_count) * W,
       FaceInfo{0, 0, 0, dealii::Point<3>(), dealii::Tensor<1, 3>(), 0., false});
+    // Lanes without a face get zero weight but a unit normal and unit
+    // stiffness, so that a law sees finite input there and its (zero-
+    // weighted) traction cannot be NaN.
+    for (std::size_t i = 0; i < std::size_t(batch_count) * 4; ++i)
+      for (unsigned int l = 0; l < W; ++l)
+        normals[(i * 3) * W + l] = 1.;
+    std::fill(stiffnesses.begin(), stiffnesses.end(), 1.);
+    // The kernel gathers with 32-bit offsets.
+    require(
+      layout.vector_size() < (std::size_t(1) << 31),
+      "InterfaceSet: more than 2^31 values per rank; use more MPI ranks.");
     time_step_limit = std::numeric_limits<double>::max();
 
-    const double g[2] = {0.21132486540518711775, 0.78867513459481288225};
+    const auto &g = GaussPoints::both;
 
     const auto place = [&](const Candidate  &candidate,
                            const std::size_t index) {
@@ -253,8 +265,8 @@ namespace GrainFrac
     for (std::size_t i = 0; i < on_partition_boundary.size(); ++i)
       place(on_partition_boundary[i], std::size_t(inner_batch_count) * W + i);
 
-    // Padding lanes keep zero weight and stiffness: they read and add zeros
-    // at offset 0, which every rank has.
+    // Padding lanes keep zero weight: they read and add zeros at offset 0,
+    // which every rank has.
   }
 
   void

@@ -3,6 +3,7 @@
 #include <deal.II/base/utilities.h>
 
 #include <grainfrac/core/error.h>
+#include <grainfrac/core/gauss_points.h>
 #include <grainfrac/core/trilinear_geometry.h>
 #include <grainfrac/loading/boundary_conditions.h>
 
@@ -79,7 +80,7 @@ namespace GrainFrac
                   std::to_string(id) + " (it has " + available + ").");
 
     std::vector<bool> taken(layout.vector_size(), false);
-    const double      g[2] = {0.21132486540518711775, 0.78867513459481288225};
+    const auto       &g = GaussPoints::both;
 
     for (auto &load : loads)
       {

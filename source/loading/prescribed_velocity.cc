@@ -30,6 +30,10 @@ namespace GrainFrac
       for (const auto &c :
            dealii::Utilities::split_string_list(prm.get("Components")))
         components[c == "x" ? 0 : (c == "y" ? 1 : 2)] = true;
+      require(components[0] || components[1] || components[2],
+              "Boundary conditions/" + name +
+                "/Components is empty: name the velocity components to "
+                "prescribe (x, y, z).");
       value.parse_parameters(prm, "Velocity", "Boundary conditions/" + name);
     }
 

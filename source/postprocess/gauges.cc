@@ -45,7 +45,11 @@ namespace GrainFrac
                   "Postprocess/gauges/Points: gauge `" + parts[0] +
                     "' needs three coordinates.");
           Gauge gauge;
+          // Column names have no spaces, as those of the boundary forces.
           gauge.name = parts[0];
+          for (auto &character : gauge.name)
+            if (character == ' ')
+              character = '_';
           for (unsigned int d = 0; d < 3; ++d)
             {
               try

@@ -21,6 +21,8 @@ namespace GrainFrac
     }
   } // namespace
 
+  const double eigenvalue_margin = 0.05;
+
   TimeStepLimits
   estimate_stable_time_step(const DofLayout            &layout,
                             const ElasticGrainOperator &grains,
@@ -82,8 +84,10 @@ namespace GrainFrac
         for (std::size_t i = n_owned; i < kx.size(); ++i)
           kx[i] = 0.;
       }
-    limits.max_eigenvalue = lambda;
-    limits.eigenvalue     = 2. / std::sqrt(lambda);
+    // The Rayleigh quotient approaches lambda_max from below; raise it by a
+    // margin so that the step it gives errs on the stable side.
+    limits.max_eigenvalue  = lambda * (1 + eigenvalue_margin);
+    limits.eigenvalue_step = 2. / std::sqrt(limits.max_eigenvalue);
     return limits;
   }
 } // namespace GrainFrac

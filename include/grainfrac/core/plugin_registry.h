@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 namespace GrainFrac
 {
@@ -47,7 +48,22 @@ namespace GrainFrac
         const Declarer    &declare_parameters,
         const Factory     &create)
     {
+      if (entries.count(name) > 0)
+        duplicates.push_back(name);
       entries[name] = Entry{description, declare_parameters, create};
+    }
+
+    /**
+     * Fails if two plugins registered the same name (a user library that
+     * reuses a built-in name), which would otherwise replace one silently.
+     */
+    void
+    check_unique_names(const std::string &what) const
+    {
+      require(duplicates.empty(),
+              "two " + what + " plugins are registered as `" +
+                (duplicates.empty() ? std::string() : duplicates.front()) +
+                "'; rename the one in your plugin library.");
     }
 
     /** Names separated by '|', for a Patterns::Selection or MultipleSelection.
@@ -102,6 +118,7 @@ namespace GrainFrac
 
   private:
     std::map<std::string, Entry> entries;
+    std::vector<std::string>     duplicates;
   };
 
   /**

@@ -195,6 +195,7 @@ namespace GrainFrac
     bool         allow_unstable_step;
     unsigned int power_iterations;
     unsigned int maximum_steps;
+    bool         write_solution;
     double       output_interval;
     double       history_interval;
     double       progress_interval;

@@ -4,6 +4,8 @@
 #include <deal.II/base/point.h>
 #include <deal.II/base/tensor.h>
 
+#include <grainfrac/core/gauss_points.h>
+
 #include <array>
 
 namespace GrainFrac
@@ -68,8 +70,8 @@ namespace GrainFrac
     inline double
     face_area(const FaceVertices &x)
     {
-      const double g[2] = {0.21132486540518711775, 0.78867513459481288225};
-      double       area = 0;
+      const auto &g    = GaussPoints::both;
+      double      area = 0;
       for (const double s : g)
         for (const double t : g)
           area += 0.25 * face_area_vector(x, s, t).norm();

@@ -1,6 +1,7 @@
 #ifndef grainfrac_grains_elastic_kernel_h
 #define grainfrac_grains_elastic_kernel_h
 
+#include <grainfrac/core/gauss_points.h>
 #include <grainfrac/core/simd.h>
 
 #include <cmath>
@@ -28,8 +29,8 @@ namespace GrainFrac
      */
     struct GaussTable
     {
-      static constexpr double g0          = 0.21132486540518711775;
-      static constexpr double g1          = 0.78867513459481288225;
+      static constexpr double g0          = GaussPoints::low;
+      static constexpr double g1          = GaussPoints::high;
       static constexpr double shape[2][2] = {{1 - g0, g0}, {1 - g1, g1}};
     };
 

@@ -2,6 +2,7 @@
 #define grainfrac_interfaces_interface_kernel_h
 
 #include <grainfrac/core/dof_layout.h>
+#include <grainfrac/core/gauss_points.h>
 #include <grainfrac/core/simd.h>
 #include <grainfrac/interfaces/interface_set.h>
 
@@ -30,8 +31,8 @@ namespace GrainFrac
     template <bool nodal>
     struct FaceShape
     {
-      static constexpr double b0          = 0.78867513459481288225;
-      static constexpr double b1          = 0.21132486540518711775;
+      static constexpr double b0          = GaussPoints::high;
+      static constexpr double b1          = GaussPoints::low;
       static constexpr double gauss[4][4] = {{b0 * b0, b1 *b0, b0 *b1, b1 *b1},
                                              {b1 * b0, b0 *b0, b1 *b1, b0 *b1},
                                              {b0 * b1, b1 *b1, b0 *b0, b1 *b0},

@@ -16,7 +16,8 @@ namespace GrainFrac
      * Displacement (m), velocity (m/s) and stress (Pa) at named points, read
      * from the cell that contains the point (the one with the smallest cell
      * key if the point lies on a face, so that the result does not depend
-     * on the partition). Columns <name>_ux ... <name>_vx ... <name>_sxx ...
+     * on the partition). Columns gauge_<name>_ux ... _vx ... _sxx ..., with
+     * spaces in the name replaced by underscores.
      */
     class Gauges : public Postprocessor
     {

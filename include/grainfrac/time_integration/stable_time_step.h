@@ -18,9 +18,11 @@ namespace GrainFrac
     double interface = 0;
     /**
      * 2 / sqrt(lambda_max) of M^{-1} K, grains and interfaces together,
-     * from a power iteration: the honest limit of the central difference.
+     * from a power iteration (with a margin of eigenvalue_margin on
+     * lambda_max): the honest limit of the central difference.
      */
-    double       eigenvalue     = 0;
+    double eigenvalue_step = 0;
+    /** The estimate of lambda_max(M^{-1} K), margin included (1/s^2). */
     double       max_eigenvalue = 0;
     unsigned int iterations     = 0;
     /** Relative change of lambda_max in the last iteration. */
@@ -35,6 +37,9 @@ namespace GrainFrac
    * count an iteration earlier than another). The Rayleigh quotient
    * approaches lambda_max from below.
    */
+  /** Relative margin added to the power-method estimate of lambda_max. */
+  extern const double eigenvalue_margin;
+
   TimeStepLimits
   estimate_stable_time_step(const DofLayout            &layout,
                             const ElasticGrainOperator &grains,
