@@ -490,9 +490,15 @@ main(int argc, char **argv)
   for (std::size_t i = 0; i < inverse_mass.size(); ++i)
     inverse_mass[i] =
       grains.lumped_mass()[i] > 0 ? 1. / grains.lumped_mass()[i] : 0.;
-  const auto our_step = [&]() {
-    grains.apply(displacement, force);
-    law.add_forces(interfaces, displacement, force, 0, interfaces.n_batches());
+  // Seconds per cell and step of @p step, run @p n times, best of three.
+  const auto per_cell_step = [&](const unsigned int n, const auto &step) {
+    return best_of_three([&]() {
+             for (unsigned int i = 0; i < n; ++i)
+               step();
+           }) /
+           (n * n_cells);
+  };
+  const auto update = [&]() {
     integrator.update(layout,
                       force,
                       inverse_mass,
@@ -502,35 +508,17 @@ main(int argc, char **argv)
                       velocity,
                       displacement);
   };
-  const double ours = best_of_three([&]() {
-                        for (unsigned int step = 0; step < steps; ++step)
-                          our_step();
-                      }) /
-                      (steps * n_cells);
-  const double bulk_only = best_of_three([&]() {
-                             for (unsigned int step = 0; step < steps; ++step)
-                               grains.apply(displacement, force);
-                           }) /
-                           (steps * n_cells);
-  const double interfaces_only =
-    best_of_three([&]() {
-      for (unsigned int step = 0; step < steps; ++step)
-        law.add_forces(
-          interfaces, displacement, force, 0, interfaces.n_batches());
-    }) /
-    (steps * n_cells);
-  const double update_only = best_of_three([&]() {
-                               for (unsigned int step = 0; step < steps; ++step)
-                                 integrator.update(layout,
-                                                   force,
-                                                   inverse_mass,
-                                                   grains.lumped_mass(),
-                                                   dt,
-                                                   dt,
-                                                   velocity,
-                                                   displacement);
-                             }) /
-                             (steps * n_cells);
+  const double ours = per_cell_step(steps, [&]() {
+    grains.apply(displacement, force);
+    law.add_forces(interfaces, displacement, force, 0, interfaces.n_batches());
+    update();
+  });
+  const double bulk_only =
+    per_cell_step(steps, [&]() { grains.apply(displacement, force); });
+  const double interfaces_only = per_cell_step(steps, [&]() {
+    law.add_forces(interfaces, displacement, force, 0, interfaces.n_batches());
+  });
+  const double update_only     = per_cell_step(steps, update);
 
   // Memory bandwidth in the same run: a triad over arrays as large as the
   // state, the limit that a step streaming its data can reach.
@@ -555,26 +543,14 @@ main(int argc, char **argv)
         for (unsigned int n = 0; n < 8; ++n)
           inverse_mass_dealii[layout.dof_index(s, comp, n)] =
             inverse_mass[layout.offset(s, comp, n)];
-  const unsigned int reference_steps = std::max(1u, steps / 50);
-  const double       reference =
-    best_of_three([&]() {
-      for (unsigned int step = 0; step < reference_steps; ++step)
-        {
-          textbook.vmult(ku, u_dealii);
-          update_dealii(ku, inverse_mass_dealii, dt, v_dealii, u_dealii);
-        }
-    }) /
-    (reference_steps * n_cells);
-  const unsigned int sparse_steps = std::max(1u, steps / 5);
-  const double       sparse =
-    best_of_three([&]() {
-      for (unsigned int step = 0; step < sparse_steps; ++step)
-        {
-          matrix.vmult(ku, u_dealii);
-          update_dealii(ku, inverse_mass_dealii, dt, v_dealii, u_dealii);
-        }
-    }) /
-    (sparse_steps * n_cells);
+  const double reference = per_cell_step(std::max(1u, steps / 50), [&]() {
+    textbook.vmult(ku, u_dealii);
+    update_dealii(ku, inverse_mass_dealii, dt, v_dealii, u_dealii);
+  });
+  const double sparse    = per_cell_step(std::max(1u, steps / 5), [&]() {
+    matrix.vmult(ku, u_dealii);
+    update_dealii(ku, inverse_mass_dealii, dt, v_dealii, u_dealii);
+  });
 
   const auto ns = [](const double seconds) { return 1e9 * seconds; };
   std::cout << "{\"case\": \"elastic\", \"cells\": " << mesh.n_active_cells()

@@ -4,7 +4,7 @@
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 clang_format="${CLANG_FORMAT:-clang-format}"
-mapfile -t files < <(git ls-files '*.h' '*.cc' 2>/dev/null || find include source applications benchmarks tests -name '*.h' -o -name '*.cc')
+mapfile -t files < <(git ls-files --cached --others --exclude-standard '*.h' '*.cc' 2>/dev/null || find include source applications benchmarks tests contrib \( -name '*.h' -o -name '*.cc' \))
 if [ "${1:-}" = "--check" ]; then
   unformatted=()
   for file in "${files[@]}"; do

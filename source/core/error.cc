@@ -26,8 +26,8 @@ namespace GrainFrac
         character = ' ';
     const auto first = text.find_first_not_of(' ');
     const auto last  = text.find_last_not_of(' ');
-    return first == std::string::npos ? std::string(error.get_exc_name()) :
-                                        text.substr(first, last - first + 1);
+    return first == std::string::npos ? std::string(error.get_exc_name())
+                                      : text.substr(first, last - first + 1);
   }
 
   void

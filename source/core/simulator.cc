@@ -517,6 +517,7 @@ namespace GrainFrac
                                               velocity_at_step);
             const auto [kinetic, speed] =
               kinetic_energy_and_speed(velocity_at_step);
+            kinetic_energy_at_step = kinetic;
             if (step_number == 0)
               reference_energy = kinetic;
             check_stability(kinetic, speed);

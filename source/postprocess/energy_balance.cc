@@ -18,18 +18,8 @@ namespace GrainFrac
     void
     EnergyBalance::evaluate(const Simulator &simulator, HistoryColumns &columns)
     {
-      const auto        comm   = simulator.communicator();
-      const auto       &layout = simulator.dof_layout();
-      const auto       &v      = simulator.velocity();
-      const auto       &m      = simulator.mass();
-      const std::size_t n =
-        std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
-      double kinetic = 0;
-      for (std::size_t i = 0; i < n; ++i)
-        kinetic += 0.5 * m[i] * v[i] * v[i];
-
+      const auto          comm  = simulator.communicator();
       std::vector<double> local = {
-        kinetic,
         simulator.grains().strain_energy(simulator.displacement()),
         simulator.boundary_conditions().local_external_work()};
       const auto law_energies =
@@ -40,12 +30,13 @@ namespace GrainFrac
       std::vector<double> global(local.size());
       dealii::Utilities::MPI::sum(local, comm, global);
 
-      const double kinetic_energy = global[0];
-      const double strain_energy  = global[1];
-      const double external_work  = global[2];
+      // The simulator has the kinetic energy of this step already.
+      const double kinetic_energy = simulator.kinetic_energy();
+      const double strain_energy  = global[0];
+      const double external_work  = global[1];
       const double damping        = simulator.damping_dissipation();
       double       interface_sum  = 0;
-      for (std::size_t i = 3; i < global.size(); ++i)
+      for (std::size_t i = 2; i < global.size(); ++i)
         interface_sum += global[i];
 
       const double accounted =
@@ -62,7 +53,7 @@ namespace GrainFrac
 
       columns.emplace_back("kinetic_energy", kinetic_energy);
       columns.emplace_back("grain_strain_energy", strain_energy);
-      std::size_t i = 3;
+      std::size_t i = 2;
       for (const auto &entry : law_energies)
         columns.emplace_back(entry.first, global[i++]);
       columns.emplace_back("damping_dissipation", damping);

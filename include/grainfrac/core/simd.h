@@ -64,11 +64,21 @@ namespace GrainFrac
   gather(const double *base, const std::uint32_t *index)
   {
 #if defined(__AVX512F__) && GRAINFRAC_SIMD_WIDTH == 8
-    return _mm512_i32gather_pd(
-      _mm256_loadu_si256(reinterpret_cast<const __m256i *>(index)), base, 8);
+    // The masked form with a zero source: the plain intrinsic leaves its
+    // source operand undefined, which GCC 12 warns about.
+    return _mm512_mask_i32gather_pd(_mm512_setzero_pd(),
+                                    0xFF,
+                                    _mm256_loadu_si256(
+                                      reinterpret_cast<const __m256i *>(index)),
+                                    base,
+                                    8);
 #elif defined(__AVX2__) && GRAINFRAC_SIMD_WIDTH == 4
-    return _mm256_i32gather_pd(
-      base, _mm_loadu_si128(reinterpret_cast<const __m128i *>(index)), 8);
+    return _mm256_mask_i32gather_pd(_mm256_setzero_pd(),
+                                    base,
+                                    _mm_loadu_si128(
+                                      reinterpret_cast<const __m128i *>(index)),
+                                    _mm256_castsi256_pd(_mm256_set1_epi64x(-1)),
+                                    8);
 #else
     VectorizedDouble result;
     for (unsigned int l = 0; l < simd_width; ++l)

@@ -133,6 +133,12 @@ namespace GrainFrac
     {
       return velocity_at_step;
     }
+    /** Kinetic energy at the whole step, all ranks (J). */
+    double
+    kinetic_energy() const
+    {
+      return kinetic_energy_at_step;
+    }
     /** Lumped nodal mass (kg). */
     const AlignedDoubles &
     mass() const
@@ -208,12 +214,13 @@ namespace GrainFrac
     TimeStepLimits       limits;
 
     AlignedDoubles d, v, f, inverse_mass, velocity_at_step;
-    double         dt               = 0;
-    double         current_time     = 0;
-    unsigned int   step_number      = 0;
-    double         local_damping    = 0;
-    double         reference_energy = 0;
-    double         max_wave_speed   = 0;
+    double         dt                     = 0;
+    double         current_time           = 0;
+    unsigned int   step_number            = 0;
+    double         local_damping          = 0;
+    double         reference_energy       = 0;
+    double         kinetic_energy_at_step = 0;
+    double         max_wave_speed         = 0;
 
     std::unique_ptr<SolutionOutput>             solution_output;
     std::unique_ptr<HistoryFile>                history;

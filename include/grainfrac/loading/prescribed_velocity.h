@@ -1,7 +1,7 @@
 #ifndef grainfrac_loading_prescribed_velocity_h
 #define grainfrac_loading_prescribed_velocity_h
 
-#include <grainfrac/loading/expression_load.h>
+#include <grainfrac/loading/expression_value.h>
 
 namespace GrainFrac
 {

@@ -1,7 +1,7 @@
 #ifndef grainfrac_loading_traction_boundary_h
 #define grainfrac_loading_traction_boundary_h
 
-#include <grainfrac/loading/expression_load.h>
+#include <grainfrac/loading/expression_value.h>
 
 namespace GrainFrac
 {

@@ -1,5 +1,5 @@
-#ifndef grainfrac_loading_expression_load_h
-#define grainfrac_loading_expression_load_h
+#ifndef grainfrac_loading_expression_value_h
+#define grainfrac_loading_expression_value_h
 
 #include <deal.II/base/function_parser.h>
 

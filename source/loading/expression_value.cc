@@ -1,6 +1,6 @@
 #include <grainfrac/core/error.h>
 #include <grainfrac/core/expression.h>
-#include <grainfrac/loading/expression_load.h>
+#include <grainfrac/loading/expression_value.h>
 
 #include <regex>
 
