@@ -10,7 +10,8 @@ add_executable(grainfrac-unit-tests unit_tests.cc)
 target_link_libraries(grainfrac-unit-tests grainfrac_library)
 deal_ii_setup_target(grainfrac-unit-tests)
 
-foreach(unit_test patch_test pulse_shapes parameter_defaults face_orientation)
+foreach(unit_test patch_test pulse_shapes parameter_defaults face_orientation
+                  cohesive_law)
   add_test(NAME unit/${unit_test} COMMAND grainfrac-unit-tests ${unit_test})
 endforeach()
 
@@ -23,7 +24,8 @@ set(GRAINFRAC_TEST_ENVIRONMENT
   "OMPI_MCA_rmaps_base_oversubscribe=1")
 
 foreach(case wave_in_bar energy_conservation stability mpi_consistency
-             parameter_files bad_input user_plugin static_reaction)
+             parameter_files bad_input user_plugin static_reaction
+             fracture_energy)
   add_test(NAME run/${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${case}.py)
   set_tests_properties(run/${case} PROPERTIES

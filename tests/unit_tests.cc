@@ -22,6 +22,7 @@
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/grains/elastic_grain_operator.h>
 #include <grainfrac/interfaces/interface_set.h>
+#include <grainfrac/interfaces/mixed_mode_cohesive_law.h>
 #include <grainfrac/loading/pulse_shape.h>
 
 #include <cmath>
@@ -55,16 +56,15 @@ namespace
     DofLayout                                       layout;
     ElasticGrainOperator                            grains;
 
-    explicit Assembly(const bool distorted)
+    explicit Assembly(const bool                       distorted,
+                      const std::vector<unsigned int> &cells = {4, 3, 3},
+                      const dealii::Point<3> &extent = {0.04, 0.03, 0.03})
         : mesh(MPI_COMM_WORLD)
         , fe(dealii::FE_DGQ<3>(1), 3)
     {
       dealii::Triangulation<3> coarse;
       dealii::GridGenerator::subdivided_hyper_rectangle(
-        coarse,
-        {4, 3, 3},
-        dealii::Point<3>(0, 0, 0),
-        dealii::Point<3>(0.04, 0.03, 0.03));
+        coarse, cells, dealii::Point<3>(0, 0, 0), extent);
       if (distorted)
         dealii::GridTools::distort_random(0.25, coarse, true, 42);
       mesh.copy_triangulation(coarse);
@@ -358,6 +358,170 @@ namespace
     check(std::abs(area - expected) < 0.1 * expected,
           "distorted interface area is plausible");
   }
+
+  /**
+   * Two grains, one interface, driven through the real face loop: the plus
+   * grain is moved rigidly by a jump history, and the traction is read back
+   * from the nodal forces, T = -sum F_plus / A. Checks the single-interface
+   * facts of the mixed-mode law.
+   */
+  void
+  cohesive_law()
+  {
+    const double E = 50e9, h = 0.01; // Assembly's grains: E = 50 GPa, nu = 0.2
+    Assembly     assembly(false, {2, 1, 1}, dealii::Point<3>(2 * h, h, h));
+    dealii::ParameterHandler prm;
+    InterfaceSet::StiffnessParameters::declare_parameters(prm);
+    InterfaceLaws::MixedModeCohesiveLaw::declare_parameters(prm);
+    InterfaceSet::StiffnessParameters stiffness;
+    stiffness.parse_parameters(prm);
+    InterfaceSet interfaces;
+    interfaces.reinit(assembly.layout,
+                      assembly.grains,
+                      assembly.materials,
+                      GrainMap(),
+                      stiffness);
+    check(interfaces.n_faces() == 1, "two grains share one interface");
+    const auto &face   = interfaces.face(0, 0);
+    const auto &layout = assembly.layout;
+
+    const double t_c = 10e6, c_c = 30e6, G_I = 50, G_II = 250;
+    const double tan_phi = std::tan(35 * dealii::numbers::PI / 180);
+    const double k_t = 20 * E / h, k_s = 20 * (E / 2.4) / h, area = face.area;
+    check(std::abs(interfaces.stiffness(0, 0)[0] - k_t) < 1e-6 * k_t &&
+            std::abs(interfaces.stiffness(0, 1)[0] - k_s) < 1e-6 * k_s,
+          "k_t = 20 E / h and k_s = 20 mu / h");
+
+    // A fresh law, then the traction at each jump of a history.
+    InterfaceLaws::MixedModeCohesiveLaw law;
+    const auto                          restart = [&]() {
+      law = InterfaceLaws::MixedModeCohesiveLaw();
+      law.parse_parameters(prm);
+      law.initialize(interfaces);
+    };
+    const auto traction_at = [&](const dealii::Tensor<1, 3> &jump) {
+      AlignedDoubles u = layout.make_vector(), force = layout.make_vector();
+      for (unsigned int c = 0; c < 3; ++c)
+        for (unsigned int n = 0; n < 8; ++n)
+          u[layout.offset(face.plus_slot, c, n)] = jump[c];
+      law.add_forces(interfaces, u, force, 0, interfaces.n_batches());
+      dealii::Tensor<1, 3> t;
+      for (unsigned int c = 0; c < 3; ++c)
+        for (unsigned int n = 0; n < 8; ++n)
+          t[c] -= force[layout.offset(face.plus_slot, c, n)] / area;
+      return t;
+    };
+    const auto energy = [&](const std::string &name) {
+      return law.energies(interfaces, layout.make_vector()).at(name);
+    };
+    const auto close =
+      [](const double a, const double b, const double tolerance) {
+        return std::abs(a - b) <= tolerance * std::max(std::abs(b), 1e-300);
+      };
+    const dealii::Tensor<1, 3> n = face.normal;
+    dealii::Tensor<1, 3>       tangent({0., 1., 0.});
+    tangent -= (tangent * n) * n;
+    tangent /= tangent.norm();
+
+    // Pure opening.
+    restart();
+    const double       delta_ct = t_c / k_t, delta_ut = 2 * G_I / t_c;
+    double             peak = 0, work = 0, previous_t = 0, previous_s = 0;
+    bool               monotone_damage = true;
+    double             previous_damage = 0;
+    const unsigned int steps           = 4000;
+    for (unsigned int i = 0; i <= steps; ++i)
+      {
+        const double s = (i == 0 ? delta_ct : 1.2 * delta_ut * i / steps);
+        const double t = traction_at(s * n) * n;
+        if (i == 0)
+          {
+            peak = t;
+            restart();
+            continue;
+          }
+        work += 0.5 * (t + previous_t) * (s - previous_s);
+        previous_t = t;
+        previous_s = s;
+        const double D =
+          law.state(0, 0, InterfaceLaws::MixedModeCohesiveLaw::damage, 0);
+        monotone_damage = monotone_damage && D >= previous_damage;
+        previous_damage = D;
+      }
+    check(close(peak, t_c, 1e-9),
+          "pure opening: the traction peaks at t_c at delta_ct");
+    check(close(energy("fracture_dissipation_tension"), G_I * area, 1e-6),
+          "pure opening dissipates G_I (law's account)");
+    check(close(work, G_I, 1e-3),
+          "the work of the traction-separation curve is G_I");
+    check(monotone_damage, "damage never decreases while opening");
+
+    restart();
+    const double near_end = 0.999 * delta_ut;
+    check(close(traction_at(near_end * n) * n,
+                t_c * (delta_ut - near_end) / (delta_ut - delta_ct),
+                1e-6),
+          "pure opening: linear softening to zero at delta_ut = 2 G_I / t_c");
+
+    // Unloading is secant and does not change the damage.
+    restart();
+    const double s1 = 0.3 * delta_ut;
+    traction_at(s1 * n);
+    const double D1 =
+      law.state(0, 0, InterfaceLaws::MixedModeCohesiveLaw::damage, 0);
+    const double t_half = traction_at(0.5 * s1 * n) * n;
+    check(D1 > 0 && D1 < 1 && close(t_half, (1 - D1) * k_t * 0.5 * s1, 1e-9) &&
+            law.state(0, 0, InterfaceLaws::MixedModeCohesiveLaw::damage, 0) ==
+              D1,
+          "unloading follows the secant (1 - D) k_t and keeps D");
+
+    // Compression never damages.
+    restart();
+    const dealii::Tensor<1, 3> squeezed = traction_at(-50 * delta_ct * n);
+    check(law.state(0, 0, InterfaceLaws::MixedModeCohesiveLaw::damage, 0) ==
+              0 &&
+            close(squeezed * n, -k_t * 50 * delta_ct, 1e-12),
+          "compression: penalty contact, no damage");
+
+    // Pure shear under a normal stress.
+    restart();
+    const double sigma_n = 20e6, closing = sigma_n / k_t;
+    const double tau_max = c_c + sigma_n * tan_phi;
+    const double delta_c = tau_max / k_s, delta_us = 2 * G_II / tau_max;
+    double       shear_peak = 0, shear_work = 0;
+    previous_t = previous_s = 0;
+    for (unsigned int i = 1; i <= steps; ++i)
+      {
+        const double s = 1.5 * delta_us * i / steps;
+        const double t = traction_at(-closing * n + s * tangent) * tangent;
+        shear_peak     = std::max(shear_peak, t);
+        if (s <= delta_us)
+          shear_work += 0.5 * (t + previous_t) * (s - previous_s);
+        previous_t = t;
+        previous_s = s;
+      }
+    const double at_peak = [&]() {
+      restart();
+      return traction_at(-closing * n + delta_c * tangent) * tangent;
+    }();
+    check(close(at_peak, tau_max, 1e-9) && shear_peak <= tau_max * (1 + 1e-9),
+          "shear under sigma_n peaks at c_c + sigma_n tan(phi_c)");
+    check(close(shear_work, G_II, 1e-3),
+          "the work of the shear traction-separation curve is G_II");
+    restart();
+    for (unsigned int i = 1; i <= steps; ++i)
+      traction_at(-closing * n + 1.5 * delta_us * i / steps * tangent);
+    check(close(energy("fracture_dissipation_shear"), G_II * area, 1e-6),
+          "pure shear dissipates G_II (law's account)");
+    check(law.state(
+            0, 0, InterfaceLaws::MixedModeCohesiveLaw::failure_mode, 0) == 2,
+          "the failed point is classified as a shear crack");
+    const double sliding =
+      traction_at(-closing * n + 2 * delta_us * tangent) * tangent;
+    check(close(sliding, tan_phi * sigma_n, 1e-9),
+          "after failure the shear traction is tan(phi_r) sigma_n");
+    check(energy("friction_dissipation") > 0, "sliding dissipates by friction");
+  }
 } // namespace
 
 int
@@ -368,11 +532,12 @@ main(int argc, char **argv)
     {"patch_test", patch_test},
     {"pulse_shapes", pulse_shapes},
     {"parameter_defaults", parameter_defaults},
-    {"face_orientation", face_orientation}};
+    {"face_orientation", face_orientation},
+    {"cohesive_law", cohesive_law}};
   if (argc != 2 || cases.count(argv[1]) == 0)
     {
       std::cerr << "usage: grainfrac-unit-tests patch_test|pulse_shapes|"
-                   "parameter_defaults|face_orientation"
+                   "parameter_defaults|face_orientation|cohesive_law"
                 << std::endl;
       return 2;
     }

@@ -1,0 +1,348 @@
+#include <deal.II/base/numbers.h>
+
+#include <grainfrac/core/error.h>
+#include <grainfrac/interfaces/mixed_mode_cohesive_law.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace GrainFrac
+{
+  namespace InterfaceLaws
+  {
+    namespace
+    {
+      double
+      tan_degrees(const double angle)
+      {
+        return std::tan(angle * dealii::numbers::PI / 180.);
+      }
+    } // namespace
+
+    void
+    MixedModeCohesiveLaw::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.declare_entry(
+        "Tensile strength",
+        "10e6",
+        dealii::Patterns::Double(0),
+        "t_c, the normal traction at which damage starts in pure "
+        "opening (Pa).");
+      prm.declare_entry("Cohesion",
+                        "30e6",
+                        dealii::Patterns::Double(0),
+                        "c_c of the Mohr-Coulomb shear strength "
+                        "c_c + sigma_n tan(phi_c) (Pa).");
+      prm.declare_entry("Friction angle",
+                        "35",
+                        dealii::Patterns::Double(0, 89),
+                        "phi_c of the shear strength (degrees).");
+      prm.declare_entry("Residual friction angle",
+                        "35",
+                        dealii::Patterns::Double(0, 89),
+                        "phi_r of the Coulomb friction on a failed interface "
+                        "(degrees).");
+      prm.declare_entry("Mode I fracture energy",
+                        "50",
+                        dealii::Patterns::Double(0),
+                        "G_I, the energy per area that pure opening dissipates "
+                        "(J/m^2).");
+      prm.declare_entry("Mode II fracture energy",
+                        "250",
+                        dealii::Patterns::Double(0),
+                        "G_II, the energy per area that pure shear dissipates "
+                        "(J/m^2).");
+      prm.declare_entry("Propagation criterion",
+                        "power law",
+                        dealii::Patterns::Selection(
+                          "power law|benzeggagh-kenane"),
+                        "How the final separation of a mixed mode interpolates "
+                        "between G_I and G_II: the power law (G_I/G_Ic)^a + "
+                        "(G_II/G_IIc)^a = 1, or Benzeggagh-Kenane.");
+      prm.declare_entry("Propagation exponent",
+                        "1",
+                        dealii::Patterns::Double(0),
+                        "a of the power law, or eta of Benzeggagh-Kenane "
+                        "(dimensionless).");
+    }
+
+    void
+    MixedModeCohesiveLaw::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      tensile_strength = prm.get_double("Tensile strength");
+      cohesion         = prm.get_double("Cohesion");
+      tan_friction     = tan_degrees(prm.get_double("Friction angle"));
+      tan_residual_friction =
+        tan_degrees(prm.get_double("Residual friction angle"));
+      mode_I_energy  = prm.get_double("Mode I fracture energy");
+      mode_II_energy = prm.get_double("Mode II fracture energy");
+      benzeggagh_kenane =
+        prm.get("Propagation criterion") == "benzeggagh-kenane";
+      propagation_exponent    = prm.get_double("Propagation exponent");
+      const std::string where = "Interfaces/cohesive mixed mode/";
+      require(tensile_strength > 0,
+              where + "Tensile strength must be positive (Pa).");
+      require(cohesion > 0, where + "Cohesion must be positive (Pa).");
+      require(mode_I_energy > 0 && mode_II_energy > 0,
+              where +
+                "Mode I and Mode II fracture energy must be positive (J/m^2).");
+      require(propagation_exponent > 0,
+              where + "Propagation exponent must be positive.");
+    }
+
+    void
+    MixedModeCohesiveLaw::initialize(const InterfaceSet &interfaces)
+    {
+      interface_set = &interfaces;
+      state_values.assign(std::size_t(interfaces.n_batches()) *
+                            InterfaceSet::points_per_face * n_state_variables *
+                            simd_width,
+                          0.);
+      fracture_dissipation_tension = V{};
+      fracture_dissipation_shear   = V{};
+      friction_dissipation         = V{};
+    }
+
+    void
+    MixedModeCohesiveLaw::traction(
+      const unsigned int                      batch,
+      const unsigned int                      q,
+      const InterfaceKernel::PointKinematics &point,
+      V                                       result[3])
+    {
+      double *const state      = state_values.data() + state_index(batch, q, 0);
+      const double *jxw        = interface_set->jxw(batch, q);
+      const double *count      = interface_set->count_weight(batch);
+      constexpr unsigned int W = simd_width;
+
+      // The law is a handful of branches per point; it runs lane by lane.
+      for (unsigned int l = 0; l < W; ++l)
+        {
+          const double k_t = point.k_t[l], k_s = point.k_s[l],
+                       k_p     = point.k_penalty[l];
+          const double n[3]    = {point.normal[0][l],
+                                  point.normal[1][l],
+                                  point.normal[2][l]};
+          const double jump[3] = {point.jump[0][l],
+                                  point.jump[1][l],
+                                  point.jump[2][l]};
+          const double normal_jump =
+            jump[0] * n[0] + jump[1] * n[1] + jump[2] * n[2];
+          double shear[3];
+          for (unsigned int c = 0; c < 3; ++c)
+            shear[c] = jump[c] - normal_jump * n[c];
+          const double shear_jump = std::sqrt(
+            shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
+          const double opening = std::max(normal_jump, 0.);
+          const double contact = k_p * std::max(-normal_jump, 0.); // sigma_n
+          double      &kappa_value  = state[kappa * W + l];
+          double      &damage_value = state[damage * W + l];
+          double      *slip         = state + slip_x * W + l;
+          const double area         = jxw[l] * count[l];
+
+          if (damage_value < 1)
+            {
+              // Pure-mode critical and final separations.
+              const double shear_strength  = cohesion + contact * tan_friction;
+              const double critical_normal = tensile_strength / k_t;
+              const double critical_shear  = shear_strength / k_s;
+              const double final_shear = 2 * mode_II_energy / shear_strength;
+              double       onset, final_separation, k_effective;
+              if (opening > 0)
+                {
+                  const double beta  = shear_jump / opening;
+                  const double beta2 = beta * beta;
+                  onset =
+                    critical_normal * critical_shear *
+                    std::sqrt((1 + beta2) /
+                              (critical_shear * critical_shear +
+                               beta2 * critical_normal * critical_normal));
+                  if (benzeggagh_kenane)
+                    {
+                      const double ratio = beta2 * k_s / (k_t + beta2 * k_s);
+                      final_separation =
+                        2 * (1 + beta2) / (onset * (k_t + beta2 * k_s)) *
+                        (mode_I_energy +
+                         (mode_II_energy - mode_I_energy) *
+                           std::pow(ratio, propagation_exponent));
+                    }
+                  else
+                    final_separation =
+                      2 * (1 + beta2) / onset *
+                      std::pow(std::pow(k_t / mode_I_energy,
+                                        propagation_exponent) +
+                                 std::pow(k_s * beta2 / mode_II_energy,
+                                          propagation_exponent),
+                               -1. / propagation_exponent);
+                  k_effective = (k_t + beta2 * k_s) / (1 + beta2);
+                }
+              else
+                {
+                  onset            = critical_shear;
+                  final_separation = final_shear;
+                  k_effective      = k_s;
+                }
+              // Under very high confinement the softening branch vanishes:
+              // the point then fails as soon as it reaches the onset.
+              final_separation =
+                std::max(final_separation, onset * (1 + 1e-12));
+
+              const double effective =
+                std::sqrt(opening * opening + shear_jump * shear_jump);
+              const double old_kappa = kappa_value;
+              const double new_kappa = std::max(old_kappa, effective);
+              if (new_kappa > onset)
+                {
+                  const double candidate =
+                    std::min(1.,
+                             final_separation * (new_kappa - onset) /
+                               (new_kappa * (final_separation - onset)));
+                  // Energy released as kappa grows within the softening branch.
+                  const double grown = std::min(new_kappa, final_separation) -
+                                       std::max(old_kappa, onset);
+                  if (grown > 0 && candidate > damage_value)
+                    {
+                      const double released =
+                        0.5 * k_effective * onset * final_separation /
+                        (final_separation - onset) * grown * area;
+                      const double tension_share =
+                        k_t * opening * opening /
+                        std::max(k_t * opening * opening +
+                                   k_s * shear_jump * shear_jump,
+                                 1e-300);
+                      fracture_dissipation_tension[l] +=
+                        tension_share * released;
+                      fracture_dissipation_shear[l] +=
+                        (1 - tension_share) * released;
+                    }
+                  damage_value = std::max(damage_value, candidate);
+                  if (damage_value >= 1)
+                    {
+                      damage_value = 1;
+                      state[failure_mode * W + l] =
+                        opening >= shear_jump ? 1. : 2.;
+                      // Friction starts from the current shear separation.
+                      for (unsigned int c = 0; c < 3; ++c)
+                        slip[c * W] = shear[c];
+                    }
+                }
+              kappa_value = new_kappa;
+            }
+
+          double traction[3];
+          if (damage_value < 1)
+            {
+              const double intact          = 1 - damage_value;
+              const double normal_traction = intact * k_t * opening - contact;
+              for (unsigned int c = 0; c < 3; ++c)
+                traction[c] = intact * k_s * shear[c] + normal_traction * n[c];
+            }
+          else
+            {
+              // A crack: contact in compression, Coulomb friction in shear,
+              // by an elastic predictor and a return to the friction cone.
+              double trial[3], trial_size = 0;
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  // The slip stays in the current tangent plane.
+                  trial[c] = k_s * (shear[c] - slip[c * W]);
+                }
+              const double slip_normal =
+                slip[0] * n[0] + slip[W] * n[1] + slip[2 * W] * n[2];
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  trial[c] += k_s * slip_normal * n[c];
+                  trial_size += trial[c] * trial[c];
+                }
+              trial_size         = std::sqrt(trial_size);
+              const double limit = tan_residual_friction * contact;
+              if (trial_size > limit)
+                {
+                  const double excess = (trial_size - limit) / k_s;
+                  for (unsigned int c = 0; c < 3; ++c)
+                    {
+                      slip[c * W] += excess * trial[c] / trial_size;
+                      trial[c] *= limit / trial_size;
+                    }
+                  friction_dissipation[l] += limit * excess * area;
+                }
+              for (unsigned int c = 0; c < 3; ++c)
+                traction[c] = trial[c] - contact * n[c];
+            }
+          for (unsigned int c = 0; c < 3; ++c)
+            result[c][l] = traction[c];
+        }
+    }
+
+    std::map<std::string, double>
+    MixedModeCohesiveLaw::energies(const InterfaceSet   &interfaces,
+                                   const AlignedDoubles &u) const
+    {
+      // Recoverable energy from the state as it is, without advancing it.
+      V stored = {};
+      InterfaceKernel::dispatch(
+        interfaces,
+        u,
+        nullptr,
+        0,
+        interfaces.n_batches(),
+        [&](const unsigned int                      batch,
+            const unsigned int                      q,
+            const InterfaceKernel::PointKinematics &point,
+            V                                       t[3]) {
+          const double *state = state_values.data() + state_index(batch, q, 0);
+          for (unsigned int l = 0; l < simd_width; ++l)
+            {
+              double normal_jump = 0, shear2 = 0, relative2 = 0,
+                     slip_normal = 0;
+              for (unsigned int c = 0; c < 3; ++c)
+                normal_jump += point.jump[c][l] * point.normal[c][l];
+              for (unsigned int c = 0; c < 3; ++c)
+                slip_normal +=
+                  state[(slip_x + c) * simd_width + l] * point.normal[c][l];
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  const double s =
+                    point.jump[c][l] - normal_jump * point.normal[c][l];
+                  const double r = s - (state[(slip_x + c) * simd_width + l] -
+                                        slip_normal * point.normal[c][l]);
+                  shear2 += s * s;
+                  relative2 += r * r;
+                }
+              const double opening = std::max(normal_jump, 0.),
+                           closing = std::max(-normal_jump, 0.);
+              const double D       = state[damage * simd_width + l];
+              const double energy =
+                D < 1
+                  ? 0.5 * (1 - D) *
+                      (point.k_t[l] * opening * opening + point.k_s[l] * shear2)
+                  : 0.5 * point.k_s[l] * relative2;
+              stored[l] +=
+                (energy + 0.5 * point.k_penalty[l] * closing * closing) *
+                interfaces.jxw(batch, q)[l] * interfaces.count_weight(batch)[l];
+            }
+          for (unsigned int c = 0; c < 3; ++c)
+            t[c] = V{};
+        });
+      const auto sum = [](const V &value) {
+        double total = 0;
+        for (unsigned int l = 0; l < simd_width; ++l)
+          total += value[l];
+        return total;
+      };
+      return {{"interface_energy", sum(stored)},
+              {"fracture_dissipation_tension",
+               sum(fracture_dissipation_tension)},
+              {"fracture_dissipation_shear", sum(fracture_dissipation_shear)},
+              {"friction_dissipation", sum(friction_dissipation)}};
+    }
+  } // namespace InterfaceLaws
+} // namespace GrainFrac
+
+GRAINFRAC_REGISTER_INTERFACE_LAW(
+  GrainFrac::InterfaceLaws::MixedModeCohesiveLaw,
+  "cohesive mixed mode",
+  "The mixed-mode cohesive law of the paper: bilinear tension (t_c, G_I) and "
+  "Mohr-Coulomb shear (c_c, phi_c, G_II) softening with Camanho-Davila "
+  "interpolation, irreversible damage, penalty contact and Coulomb friction "
+  "(phi_r) after failure.")

@@ -1,0 +1,39 @@
+"""A run that fractures closes its energy account. A bar of cohesive grains
+is held at x = 0 and its end x = L pulled at 2 m/s, so that a crack runs
+through a cross-section. The external work must equal kinetic + grain
+strain + interface energy + fracture and friction dissipation within 1 %
+at every history row, and at least one whole cross-section must have
+broken: the fracture dissipation reaches G_I times the section area."""
+
+from grainfrac_testing import check, history, run
+
+G_I, width = 50.0, 0.01
+_, output = run(settings=[
+    "Interfaces/Law=cohesive mixed mode",
+    "Interfaces/cohesive mixed mode/Mode I fracture energy=%g" % G_I,
+    "Geometry/Model=box",
+    "Geometry/box/Lengths=0.04, %g, %g" % (width, width),
+    "Geometry/box/Cells per direction=16, 4, 4",
+    "Boundary conditions/Active loads=fixed, velocity",
+    "Boundary conditions/fixed/Boundary ids=0",
+    "Boundary conditions/velocity/Boundary ids=1",
+    "Boundary conditions/velocity/Components=x",
+    "Boundary conditions/velocity/Velocity=2; 0; 0",
+    "Boundary conditions/velocity/Pulse/Shape=ramp",
+    "Boundary conditions/velocity/Pulse/Rise time=2e-6",
+    "Postprocess/List of postprocessors=energy, boundary forces",
+    "Output/Write solution=false",
+    "Output/History interval=2e-7",
+    "End time=4e-5",
+])
+h = history(output)
+worst = max(abs(e) for e in h["energy_balance_error"][5:])
+check(worst < 0.01, "energy balance error of the fracturing run stays below "
+      "1 %% of the work (largest %.2e)" % worst)
+dissipated = h["fracture_dissipation_tension"][-1] + h["fracture_dissipation_shear"][-1]
+check(dissipated >= G_I * width * width,
+      "fracture dissipated %.3e J, at least G_I A = %.3e J (a section broke)"
+      % (dissipated, G_I * width * width))
+check(h["fracture_dissipation_tension"][-1] > 10 * h["fracture_dissipation_shear"][-1],
+      "the pulled bar breaks in tension (tension %.3e J, shear %.3e J)"
+      % (h["fracture_dissipation_tension"][-1], h["fracture_dissipation_shear"][-1]))
