@@ -50,7 +50,7 @@ namespace GrainFrac
                  unsigned int          end) = 0;
 
       /**
-       * Energies per unit of the law at @p u: named values (J), summed over
+       * The energies of the law at @p u: named values (J), summed over
        * the faces this rank counts. Every law reports "interface_energy", the
        * recoverable elastic energy; laws that dissipate add their own names.
        */
