@@ -16,26 +16,20 @@ namespace GrainFrac
     {
       using V  = VectorizedDouble;
       V energy = {};
-      InterfaceKernel::dispatch(
+      InterfaceKernel::visit_points(
         interfaces,
         u,
-        nullptr,
-        0,
-        interfaces.n_batches(),
         [&](const unsigned int                      batch,
             const unsigned int                      q,
-            const InterfaceKernel::PointKinematics &point,
-            V                                       t[3]) {
+            const InterfaceKernel::PointKinematics &point) {
+          V t[3];
           traction(batch, q, point, t);
           const V work =
             t[0] * point.jump[0] + t[1] * point.jump[1] + t[2] * point.jump[2];
           energy += 0.5 * work * load(interfaces.jxw(batch, q)) *
                     load(interfaces.count_weight(batch));
         });
-      double sum = 0;
-      for (unsigned int l = 0; l < simd_width; ++l)
-        sum += energy[l];
-      return {{"interface_energy", sum}};
+      return {{"interface_energy", sum_lanes(energy)}};
     }
   } // namespace InterfaceLaws
 } // namespace GrainFrac

@@ -280,16 +280,12 @@ namespace GrainFrac
     {
       // Recoverable energy from the state as it is, without advancing it.
       V stored = {};
-      InterfaceKernel::dispatch(
+      InterfaceKernel::visit_points(
         interfaces,
         u,
-        nullptr,
-        0,
-        interfaces.n_batches(),
         [&](const unsigned int                      batch,
             const unsigned int                      q,
-            const InterfaceKernel::PointKinematics &point,
-            V                                       t[3]) {
+            const InterfaceKernel::PointKinematics &point) {
           const double *state = state_values.data() + state_index(batch, q, 0);
           for (unsigned int l = 0; l < simd_width; ++l)
             {
@@ -321,20 +317,13 @@ namespace GrainFrac
                 (energy + 0.5 * point.k_penalty[l] * closing * closing) *
                 interfaces.jxw(batch, q)[l] * interfaces.count_weight(batch)[l];
             }
-          for (unsigned int c = 0; c < 3; ++c)
-            t[c] = V{};
         });
-      const auto sum = [](const V &value) {
-        double total = 0;
-        for (unsigned int l = 0; l < simd_width; ++l)
-          total += value[l];
-        return total;
-      };
-      return {{"interface_energy", sum(stored)},
+      return {{"interface_energy", sum_lanes(stored)},
               {"fracture_dissipation_tension",
-               sum(fracture_dissipation_tension)},
-              {"fracture_dissipation_shear", sum(fracture_dissipation_shear)},
-              {"friction_dissipation", sum(friction_dissipation)}};
+               sum_lanes(fracture_dissipation_tension)},
+              {"fracture_dissipation_shear",
+               sum_lanes(fracture_dissipation_shear)},
+              {"friction_dissipation", sum_lanes(friction_dissipation)}};
     }
   } // namespace InterfaceLaws
 } // namespace GrainFrac

@@ -118,6 +118,17 @@ namespace GrainFrac
         }
     }
 
+    /**
+     * Calls @p visitor(batch, q, kinematics) at every integration point of
+     * every batch, without forces: for energies and output, which read the
+     * laws' state but must not advance it.
+     */
+    template <typename Visitor>
+    inline void
+    visit_points(const InterfaceSet   &interfaces,
+                 const AlignedDoubles &u,
+                 Visitor             &&visitor);
+
     /** loop() with the integration rule chosen at run time. */
     template <typename TractionFunction>
     inline void
@@ -132,6 +143,27 @@ namespace GrainFrac
         loop<true>(interfaces, u, force, begin, end, traction_at);
       else
         loop<false>(interfaces, u, force, begin, end, traction_at);
+    }
+
+    template <typename Visitor>
+    inline void
+    visit_points(const InterfaceSet   &interfaces,
+                 const AlignedDoubles &u,
+                 Visitor             &&visitor)
+    {
+      dispatch(interfaces,
+               u,
+               nullptr,
+               0,
+               interfaces.n_batches(),
+               [&](const unsigned int     batch,
+                   const unsigned int     q,
+                   const PointKinematics &point,
+                   V                      traction[3]) {
+                 visitor(batch, q, point);
+                 for (unsigned int c = 0; c < 3; ++c)
+                   traction[c] = V{};
+               });
     }
   } // namespace InterfaceKernel
 } // namespace GrainFrac
