@@ -1,4 +1,5 @@
 #include <deal.II/base/numbers.h>
+#include <deal.II/base/utilities.h>
 
 #include <grainfrac/core/error.h>
 #include <grainfrac/interfaces/mixed_mode_cohesive_law.h>
@@ -59,6 +60,15 @@ namespace GrainFrac
                         "How the final separation of a mixed mode interpolates "
                         "between G_I and G_II: the power law (G_I/G_Ic)^a + "
                         "(G_II/G_IIc)^a = 1, or Benzeggagh-Kenane.");
+      prm.declare_entry(
+        "Initial cracks",
+        "",
+        dealii::Patterns::Anything(),
+        "Regions whose interfaces start as cracks (D = 1: contact and "
+        "friction only), for notched and pre-cracked specimens: boxes `x0, y0, "
+        "z0, x1, y1, z1' (m, two opposite corners) separated by `;'. An "
+        "interface belongs to a box when its centre does; a thin box around a "
+        "plane makes a crack segment.");
       prm.declare_entry("Propagation exponent",
                         "1",
                         dealii::Patterns::Double(0),
@@ -80,6 +90,31 @@ namespace GrainFrac
         prm.get("Propagation criterion") == "benzeggagh-kenane";
       propagation_exponent    = prm.get_double("Propagation exponent");
       const std::string where = "Interfaces/cohesive mixed mode/";
+      initial_crack_boxes.clear();
+      for (const auto &box :
+           dealii::Utilities::split_string_list(prm.get("Initial cracks"), ';'))
+        {
+          std::vector<double> corners;
+          try
+            {
+              corners = dealii::Utilities::string_to_double(
+                dealii::Utilities::split_string_list(box));
+            }
+          catch (...)
+            {
+              corners.clear();
+            }
+          require(corners.size() == 6,
+                  where + "Initial cracks: `" + box +
+                    "' is not a box `x0, y0, z0, x1, y1, z1'.");
+          dealii::Point<3> low, high;
+          for (unsigned int d = 0; d < 3; ++d)
+            {
+              low[d]  = std::min(corners[d], corners[d + 3]);
+              high[d] = std::max(corners[d], corners[d + 3]);
+            }
+          initial_crack_boxes.emplace_back(low, high);
+        }
       require(tensile_strength > 0,
               where + "Tensile strength must be positive (Pa).");
       require(cohesion > 0, where + "Cohesion must be positive (Pa).");
@@ -98,6 +133,30 @@ namespace GrainFrac
                             InterfaceSet::points_per_face * n_state_variables *
                             simd_width,
                           0.);
+      constexpr unsigned int W = simd_width;
+      for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+        for (unsigned int l = 0; l < W; ++l)
+          {
+            const auto &face = interfaces.face(b, l);
+            if (face.area == 0)
+              continue;
+            bool cracked = false;
+            for (const auto &[low, high] : initial_crack_boxes)
+              {
+                bool inside = true;
+                for (unsigned int d = 0; d < 3; ++d)
+                  inside = inside && face.centre[d] >= low[d] &&
+                           face.centre[d] <= high[d];
+                cracked = cracked || inside;
+              }
+            if (cracked)
+              for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
+                {
+                  state_values[state_index(b, q, damage) + l] = 1.;
+                  state_values[state_index(b, q, failure_mode) + l] =
+                    initial_crack;
+                }
+          }
       fracture_dissipation_tension = V{};
       fracture_dissipation_shear   = V{};
       friction_dissipation         = V{};
@@ -220,7 +279,7 @@ namespace GrainFrac
                     {
                       damage_value = 1;
                       state[failure_mode * W + l] =
-                        opening >= shear_jump ? 1. : 2.;
+                        opening >= shear_jump ? tensile_crack : shear_crack;
                       // Friction starts from the current shear separation.
                       for (unsigned int c = 0; c < 3; ++c)
                         slip[c * W] = shear[c];

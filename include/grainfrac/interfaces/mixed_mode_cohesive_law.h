@@ -3,7 +3,11 @@
 
 #include <grainfrac/interfaces/interface_law.h>
 
+#include <deal.II/base/point.h>
+
 #include <cmath>
+#include <utility>
+#include <vector>
 
 namespace GrainFrac
 {
@@ -44,6 +48,10 @@ namespace GrainFrac
         failure_mode,
         n_state_variables
       };
+
+      /** Values of the failure_mode state. */
+      static constexpr double intact = 0, tensile_crack = 1, shear_crack = 2,
+                              initial_crack = 3;
 
       static void
       declare_parameters(dealii::ParameterHandler &prm);
@@ -96,6 +104,10 @@ namespace GrainFrac
       double mode_II_energy;
       bool   benzeggagh_kenane;
       double propagation_exponent;
+
+      /** Boxes (min and max corner, m) whose faces start broken. */
+      std::vector<std::pair<dealii::Point<3>, dealii::Point<3>>>
+        initial_crack_boxes;
 
       AlignedDoubles      state_values;
       const InterfaceSet *interface_set                = nullptr;
