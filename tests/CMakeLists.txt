@@ -11,7 +11,7 @@ target_link_libraries(grainfrac-unit-tests grainfrac_library)
 deal_ii_setup_target(grainfrac-unit-tests)
 
 foreach(unit_test patch_test pulse_shapes parameter_defaults face_orientation
-                  cohesive_law)
+                  cohesive_law weibull_field)
   add_test(NAME unit/${unit_test} COMMAND grainfrac-unit-tests ${unit_test})
 endforeach()
 
@@ -25,7 +25,7 @@ set(GRAINFRAC_TEST_ENVIRONMENT
 
 foreach(case wave_in_bar energy_conservation stability mpi_consistency
              parameter_files bad_input user_plugin static_reaction
-             fracture_energy initial_crack)
+             fracture_energy initial_crack weibull_partition)
   add_test(NAME run/${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${case}.py)
   set_tests_properties(run/${case} PROPERTIES
@@ -33,7 +33,7 @@ foreach(case wave_in_bar energy_conservation stability mpi_consistency
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     TIMEOUT 600)
 endforeach()
-set_tests_properties(run/mpi_consistency PROPERTIES PROCESSORS 2)
+set_tests_properties(run/mpi_consistency run/weibull_partition PROPERTIES PROCESSORS 2)
 set_property(TEST run/user_plugin APPEND PROPERTY
   ENVIRONMENT "GRAINFRAC_PLUGIN=$<TARGET_FILE:grainfrac-momentum>")
 

@@ -25,6 +25,7 @@
 #include <grainfrac/interfaces/mixed_mode_cohesive_law.h>
 #include <grainfrac/loading/pulse_shape.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -522,6 +523,81 @@ namespace
           "after failure the shear traction is tan(phi_r) sigma_n");
     check(energy("friction_dissipation") > 0, "sliding dissipates by friction");
   }
+
+  /**
+   * The Weibull strength field over 13,480 interfaces passes a
+   * Kolmogorov-Smirnov test against the target distribution at the 1 %
+   * level, in both conventions.
+   */
+  void
+  weibull_field()
+  {
+    Assembly assembly(false, {24, 20, 10}, dealii::Point<3>(0.024, 0.02, 0.01));
+    dealii::ParameterHandler prm;
+    InterfaceSet::StiffnessParameters::declare_parameters(prm);
+    InterfaceLaws::MixedModeCohesiveLaw::declare_parameters(prm);
+    InterfaceSet::StiffnessParameters stiffness;
+    stiffness.parse_parameters(prm);
+    InterfaceSet interfaces;
+    interfaces.reinit(assembly.layout,
+                      assembly.grains,
+                      assembly.materials,
+                      GrainMap(),
+                      stiffness);
+    check(interfaces.n_faces() >= 10000,
+          "the field has " + std::to_string(interfaces.n_faces()) +
+            " interfaces");
+
+    const double lambda = 3;
+    for (const std::string convention : {"scale", "mean"})
+      {
+        prm.enter_subsection("Weibull");
+        prm.set("Homogeneity index", "3");
+        prm.set("Seed", "7");
+        prm.set("Convention", convention);
+        prm.leave_subsection();
+        InterfaceLaws::MixedModeCohesiveLaw law;
+        law.parse_parameters(prm);
+        law.initialize(interfaces);
+        std::vector<double> factors;
+        bool                same_on_all_points = true;
+        for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+          for (unsigned int l = 0; l < simd_width; ++l)
+            if (interfaces.face(b, l).area > 0)
+              {
+                factors.push_back(law.strength_factor(b, 0, l));
+                for (unsigned int q = 1; q < 4; ++q)
+                  same_on_all_points =
+                    same_on_all_points &&
+                    law.strength_factor(b, q, l) == factors.back();
+              }
+        std::sort(factors.begin(), factors.end());
+        const double n = factors.size();
+        const double scale =
+          convention == "mean" ? std::tgamma(1 + 1 / lambda) : 1.;
+        double ks = 0;
+        for (std::size_t i = 0; i < factors.size(); ++i)
+          {
+            const double F =
+              1 - std::exp(-std::pow(factors[i] * scale, lambda));
+            ks = std::max({ks, std::abs(F - i / n), std::abs(F - (i + 1) / n)});
+          }
+        const double critical = 1.628 / std::sqrt(n);
+        check(ks < critical,
+              convention +
+                " convention: Kolmogorov-Smirnov D = " + std::to_string(ks) +
+                " below the 1 % value " + std::to_string(critical));
+        double mean = 0;
+        for (const double f : factors)
+          mean += f / n;
+        const double expected_mean =
+          convention == "mean" ? 1. : std::tgamma(1 + 1 / lambda);
+        check(std::abs(mean - expected_mean) < 0.01,
+              convention + " convention: mean factor " + std::to_string(mean) +
+                " (expected " + std::to_string(expected_mean) + ")");
+        check(same_on_all_points, "one strength per interface by default");
+      }
+  }
 } // namespace
 
 int
@@ -533,11 +609,13 @@ main(int argc, char **argv)
     {"pulse_shapes", pulse_shapes},
     {"parameter_defaults", parameter_defaults},
     {"face_orientation", face_orientation},
-    {"cohesive_law", cohesive_law}};
+    {"cohesive_law", cohesive_law},
+    {"weibull_field", weibull_field}};
   if (argc != 2 || cases.count(argv[1]) == 0)
     {
       std::cerr << "usage: grainfrac-unit-tests patch_test|pulse_shapes|"
-                   "parameter_defaults|face_orientation|cohesive_law"
+                   "parameter_defaults|face_orientation|cohesive_law|"
+                   "weibull_field"
                 << std::endl;
       return 2;
     }

@@ -455,6 +455,7 @@ namespace GrainFrac
         }
       history = std::make_unique<HistoryFile>(output_folder + "/history.csv",
                                               mpi_communicator);
+      law->write_initial_output(output_folder, mpi_communicator);
     });
     solution_output =
       std::make_unique<SolutionOutput>(output_folder, mpi_communicator);

@@ -13,5 +13,10 @@ namespace GrainFrac
     InterfaceLaw::initialize(const InterfaceSet &)
     {
     }
+
+    void
+    InterfaceLaw::write_initial_output(const std::string &, MPI_Comm) const
+    {
+    }
   } // namespace InterfaceLaws
 } // namespace GrainFrac

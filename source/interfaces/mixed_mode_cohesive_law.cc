@@ -4,8 +4,12 @@
 #include <grainfrac/core/error.h>
 #include <grainfrac/interfaces/mixed_mode_cohesive_law.h>
 
+#include <deal.II/base/mpi.h>
+
 #include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <vector>
 
 namespace GrainFrac
 {
@@ -13,6 +17,17 @@ namespace GrainFrac
   {
     namespace
     {
+      /** A number in (0, 1) from a seed and a key (splitmix64). */
+      double
+      uniform_from_key(const std::uint64_t seed, const std::uint64_t key)
+      {
+        std::uint64_t x = key + 0x9e3779b97f4a7c15ULL * (seed + 1);
+        x               = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+        x               = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+        x               = x ^ (x >> 31);
+        return (double(x >> 11) + 0.5) / double(1ULL << 53);
+      }
+
       double
       tan_degrees(const double angle)
       {
@@ -69,6 +84,48 @@ namespace GrainFrac
         "z0, x1, y1, z1' (m, two opposite corners) separated by `;'. An "
         "interface belongs to a box when its centre does; a thin box around a "
         "plane makes a crack segment.");
+      prm.enter_subsection("Weibull");
+      prm.declare_entry(
+        "Homogeneity index",
+        "0",
+        dealii::Patterns::Double(0),
+        "lambda, the Weibull shape parameter of the micro-strength "
+        "eta of each interface (dimensionless); 0 means "
+        "homogeneous. eta scales t_c (and c_c) of the interface by "
+        "eta / eta_0.");
+      prm.declare_entry(
+        "Seed",
+        "1",
+        dealii::Patterns::Integer(0),
+        "Seed of the strength field; with the interface keys it "
+        "gives the same field for any number of ranks.");
+      prm.declare_entry(
+        "Convention",
+        "scale",
+        dealii::Patterns::Selection("scale|mean"),
+        "`scale': eta_0 is the Weibull scale, so the mean factor "
+        "is Gamma(1 + 1/lambda) (0.89 at lambda = 2). `mean': the "
+        "factors are normalised to mean 1 (the paper calls eta_0 "
+        "the average).");
+      prm.declare_entry("Scaled strengths",
+                        "tensile strength and cohesion",
+                        dealii::Patterns::Selection(
+                          "tensile strength and cohesion|tensile strength"),
+                        "Which strengths the factor scales.");
+      prm.declare_entry(
+        "Fracture energies",
+        "scale with strength",
+        dealii::Patterns::Selection("scale with strength|fixed"),
+        "`scale with strength': G_I and G_II scale with the factor, "
+        "so the final separations stay fixed. `fixed': the energies "
+        "do not change.");
+      prm.declare_entry(
+        "Draw per",
+        "interface",
+        dealii::Patterns::Selection("interface|point"),
+        "One strength per interface (cohesive element), or one per "
+        "integration point.");
+      prm.leave_subsection();
       prm.declare_entry("Propagation exponent",
                         "1",
                         dealii::Patterns::Double(0),
@@ -90,6 +147,15 @@ namespace GrainFrac
         prm.get("Propagation criterion") == "benzeggagh-kenane";
       propagation_exponent    = prm.get_double("Propagation exponent");
       const std::string where = "Interfaces/cohesive mixed mode/";
+      prm.enter_subsection("Weibull");
+      homogeneity_index = prm.get_double("Homogeneity index");
+      seed              = prm.get_integer("Seed");
+      normalise_to_mean = prm.get("Convention") == "mean";
+      scale_cohesion =
+        prm.get("Scaled strengths") == "tensile strength and cohesion";
+      scale_energies = prm.get("Fracture energies") == "scale with strength";
+      draw_per_point = prm.get("Draw per") == "point";
+      prm.leave_subsection();
       initial_crack_boxes.clear();
       for (const auto &box :
            dealii::Utilities::split_string_list(prm.get("Initial cracks"), ';'))
@@ -157,6 +223,35 @@ namespace GrainFrac
                     initial_crack;
                 }
           }
+      // Weibull factors: the inverse CDF of a uniform number derived from the
+      // seed and the interface key (and the point), never from a stream
+      // consumed in loop order, so the field does not depend on the partition.
+      strength_factors.assign(std::size_t(interfaces.n_batches()) *
+                                InterfaceSet::points_per_face * W,
+                              1.);
+      if (homogeneity_index > 0)
+        {
+          const double mean_scale =
+            normalise_to_mean ? 1. / std::tgamma(1 + 1 / homogeneity_index)
+                              : 1.;
+          for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+            for (unsigned int l = 0; l < W; ++l)
+              {
+                const auto &face = interfaces.face(b, l);
+                if (face.area == 0)
+                  continue;
+                for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
+                  {
+                    const double uniform = uniform_from_key(
+                      seed, draw_per_point ? 4 * face.key + q : face.key);
+                    strength_factors
+                      [(std::size_t(b) * InterfaceSet::points_per_face + q) *
+                         W +
+                       l] = mean_scale * std::pow(-std::log1p(-uniform),
+                                                  1 / homogeneity_index);
+                  }
+              }
+        }
       fracture_dissipation_tension = V{};
       fracture_dissipation_shear   = V{};
       friction_dissipation         = V{};
@@ -169,9 +264,11 @@ namespace GrainFrac
       const InterfaceKernel::PointKinematics &point,
       V                                       result[3])
     {
-      double *const state      = state_values.data() + state_index(batch, q, 0);
-      const double *jxw        = interface_set->jxw(batch, q);
-      const double *count      = interface_set->count_weight(batch);
+      double *const     state = state_values.data() + state_index(batch, q, 0);
+      const double     *jxw   = interface_set->jxw(batch, q);
+      const double     *count = interface_set->count_weight(batch);
+      const std::size_t factor_offset =
+        (std::size_t(batch) * InterfaceSet::points_per_face + q) * simd_width;
       constexpr unsigned int W = simd_width;
 
       // The law is a handful of branches per point; it runs lane by lane.
@@ -201,11 +298,21 @@ namespace GrainFrac
 
           if (damage_value < 1)
             {
+              // This point's strengths and energies, scaled by its Weibull
+              // factor (1 for a homogeneous material).
+              const double factor = strength_factors[factor_offset + l];
+              const double tensile_strength_here = tensile_strength * factor;
+              const double cohesion_here =
+                cohesion * (scale_cohesion ? factor : 1.);
+              const double energy_scale = scale_energies ? factor : 1.;
+              const double mode_I_here  = mode_I_energy * energy_scale;
+              const double mode_II_here = mode_II_energy * energy_scale;
               // Pure-mode critical and final separations.
-              const double shear_strength  = cohesion + contact * tan_friction;
-              const double critical_normal = tensile_strength / k_t;
+              const double shear_strength =
+                cohesion_here + contact * tan_friction;
+              const double critical_normal = tensile_strength_here / k_t;
               const double critical_shear  = shear_strength / k_s;
-              const double final_shear = 2 * mode_II_energy / shear_strength;
+              const double final_shear     = 2 * mode_II_here / shear_strength;
               double       onset, final_separation, k_effective;
               if (opening > 0)
                 {
@@ -221,16 +328,15 @@ namespace GrainFrac
                       const double ratio = beta2 * k_s / (k_t + beta2 * k_s);
                       final_separation =
                         2 * (1 + beta2) / (onset * (k_t + beta2 * k_s)) *
-                        (mode_I_energy +
-                         (mode_II_energy - mode_I_energy) *
-                           std::pow(ratio, propagation_exponent));
+                        (mode_I_here + (mode_II_here - mode_I_here) *
+                                         std::pow(ratio, propagation_exponent));
                     }
                   else
                     final_separation =
                       2 * (1 + beta2) / onset *
-                      std::pow(std::pow(k_t / mode_I_energy,
+                      std::pow(std::pow(k_t / mode_I_here,
                                         propagation_exponent) +
-                                 std::pow(k_s * beta2 / mode_II_energy,
+                                 std::pow(k_s * beta2 / mode_II_here,
                                           propagation_exponent),
                                -1. / propagation_exponent);
                   k_effective = (k_t + beta2 * k_s) / (1 + beta2);
@@ -330,6 +436,50 @@ namespace GrainFrac
             }
           for (unsigned int c = 0; c < 3; ++c)
             result[c][l] = traction[c];
+        }
+    }
+
+    void
+    MixedModeCohesiveLaw::write_initial_output(const std::string &directory,
+                                               MPI_Comm communicator) const
+    {
+      // Counts of the realised factors in bins of width 0.05 up to 5 (the
+      // last bin takes the rest), next to the counts the Weibull law expects.
+      constexpr unsigned int n_bins = 100;
+      constexpr double       width  = 0.05;
+      std::vector<double>    local(n_bins, 0.), counts(n_bins, 0.);
+      const unsigned int     points =
+        draw_per_point ? InterfaceSet::points_per_face : 1;
+      for (unsigned int b = 0; b < interface_set->n_batches(); ++b)
+        for (unsigned int l = 0; l < simd_width; ++l)
+          if (interface_set->count_weight(b)[l] > 0)
+            for (unsigned int q = 0; q < points; ++q)
+              local[std::min<unsigned int>(strength_factor(b, q, l) / width,
+                                           n_bins - 1)] += 1;
+      dealii::Utilities::MPI::sum(local, communicator, counts);
+      if (dealii::Utilities::MPI::this_mpi_process(communicator) != 0)
+        return;
+      double total = 0;
+      for (const double c : counts)
+        total += c;
+      const double scale = normalise_to_mean && homogeneity_index > 0
+                             ? std::tgamma(1 + 1 / homogeneity_index)
+                             : 1.;
+      const auto   cdf   = [&](const double factor) {
+        if (homogeneity_index == 0)
+          return factor >= 1 ? 1. : 0.;
+        return 1 - std::exp(-std::pow(factor * scale, homogeneity_index));
+      };
+      std::ofstream csv(directory + "/interface_strengths.csv");
+      csv << "factor_low,factor_high,count,expected\n";
+      for (unsigned int i = 0; i < n_bins; ++i)
+        {
+          const double low  = i * width,
+                       high = (i + 1 == n_bins) ? 1e300 : (i + 1) * width;
+          csv << low << ','
+              << (i + 1 == n_bins ? std::string("inf") : std::to_string(high))
+              << ',' << counts[i] << ',' << total * (cdf(high) - cdf(low))
+              << '\n';
         }
     }
 

@@ -50,6 +50,14 @@ namespace GrainFrac
                  unsigned int          end) = 0;
 
       /**
+       * Writes what the law wants to record once at the start of a run into
+       * @p directory (all ranks call it); nothing by default.
+       */
+      virtual void
+      write_initial_output(const std::string &directory,
+                           MPI_Comm           communicator) const;
+
+      /**
        * The energies of the law at @p u: named values (J), summed over
        * the faces this rank counts. Every law reports "interface_energy", the
        * recoverable elastic energy; laws that dissipate add their own names.

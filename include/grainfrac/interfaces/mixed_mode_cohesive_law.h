@@ -6,6 +6,7 @@
 #include <deal.II/base/point.h>
 
 #include <cmath>
+#include <cstdint>
 #include <utility>
 #include <vector>
 
@@ -66,6 +67,26 @@ namespace GrainFrac
       energies(const InterfaceSet   &interfaces,
                const AlignedDoubles &u) const override;
 
+      /** interface_strengths.csv: the histogram of the strength factors. */
+      void
+      write_initial_output(const std::string &directory,
+                           MPI_Comm           communicator) const override;
+
+      /**
+       * The Weibull factor eta / eta_0 (or eta / mean) of a point, which
+       * scales its strengths (1 for a homogeneous material).
+       */
+      double
+      strength_factor(const unsigned int batch,
+                      const unsigned int q,
+                      const unsigned int lane) const
+      {
+        return strength_factors
+          [(std::size_t(batch) * InterfaceSet::points_per_face + q) *
+             simd_width +
+           lane];
+      }
+
       /** The traction at a batch of points; advances their state. */
       void
       traction(unsigned int                            batch,
@@ -104,6 +125,15 @@ namespace GrainFrac
       double mode_II_energy;
       bool   benzeggagh_kenane;
       double propagation_exponent;
+
+      // Weibull heterogeneity (METHOD 4).
+      double         homogeneity_index = 0; // 0: homogeneous
+      std::uint64_t  seed              = 0;
+      bool           normalise_to_mean = false;
+      bool           scale_cohesion    = true;
+      bool           scale_energies    = true;
+      bool           draw_per_point    = false;
+      AlignedDoubles strength_factors;
 
       /** Boxes (min and max corner, m) whose faces start broken. */
       std::vector<std::pair<dealii::Point<3>, dealii::Point<3>>>
