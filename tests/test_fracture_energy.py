@@ -3,7 +3,9 @@ is held at x = 0 and its end x = L pulled at 2 m/s, so that a crack runs
 through a cross-section. The external work must equal kinetic + grain
 strain + interface energy + fracture and friction dissipation within 1 %
 at every history row, and at least one whole cross-section must have
-broken: the fracture dissipation reaches G_I times the section area."""
+broken: the fracture dissipation reaches G_I times the section area, and
+the crack statistics count at least the 4 x 4 interfaces of a section as
+tensile cracks."""
 
 from grainfrac_testing import check, history, run
 
@@ -21,7 +23,7 @@ _, output = run(settings=[
     "Boundary conditions/velocity/Velocity=2; 0; 0",
     "Boundary conditions/velocity/Pulse/Shape=ramp",
     "Boundary conditions/velocity/Pulse/Rise time=2e-6",
-    "Postprocess/List of postprocessors=energy, boundary forces",
+    "Postprocess/List of postprocessors=energy, boundary forces, crack statistics",
     "Output/Write solution=false",
     "Output/History interval=2e-7",
     "End time=4e-5",
@@ -37,3 +39,8 @@ check(dissipated >= G_I * width * width,
 check(h["fracture_dissipation_tension"][-1] > 10 * h["fracture_dissipation_shear"][-1],
       "the pulled bar breaks in tension (tension %.3e J, shear %.3e J)"
       % (h["fracture_dissipation_tension"][-1], h["fracture_dissipation_shear"][-1]))
+check(h["tensile_cracks"][-1] >= 16,
+      "%d tensile cracks: at least one whole section of 16 interfaces"
+      % h["tensile_cracks"][-1])
+check(h["tensile_cracks"][0] == 0 and h["damaged_interfaces"][0] == 0,
+      "nothing is damaged at the start")

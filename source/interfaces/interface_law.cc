@@ -14,6 +14,18 @@ namespace GrainFrac
     {
     }
 
+    std::map<std::string, double>
+    InterfaceLaw::statistics(const InterfaceSet &) const
+    {
+      return {};
+    }
+
+    std::vector<double>
+    InterfaceLaw::face_damage(const InterfaceSet &) const
+    {
+      return {};
+    }
+
     void
     InterfaceLaw::write_initial_output(const std::string &, MPI_Comm) const
     {

@@ -439,6 +439,51 @@ namespace GrainFrac
         }
     }
 
+    std::map<std::string, double>
+    MixedModeCohesiveLaw::statistics(const InterfaceSet &interfaces) const
+    {
+      // A face counts once, by its most advanced point: broken before
+      // damaged, and a broken face by the mode of its first failed point.
+      double damaged = 0, counts[4] = {0, 0, 0, 0};
+      for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+        for (unsigned int l = 0; l < simd_width; ++l)
+          {
+            if (interfaces.count_weight(b)[l] == 0)
+              continue;
+            double largest = 0, mode = intact;
+            for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
+              {
+                const double D = state(b, q, damage, l);
+                largest        = std::max(largest, D);
+                if (mode == intact && D >= 1)
+                  mode = state(b, q, failure_mode, l);
+              }
+            if (largest >= 1)
+              counts[static_cast<unsigned int>(mode)] += 1;
+            else if (largest > 0)
+              damaged += 1;
+          }
+      return {{"damaged_interfaces", damaged},
+              {"tensile_cracks", counts[1]},
+              {"shear_cracks", counts[2]},
+              {"initial_cracks", counts[3]}};
+    }
+
+    std::vector<double>
+    MixedModeCohesiveLaw::face_damage(const InterfaceSet &interfaces) const
+    {
+      std::vector<double> result(std::size_t(interfaces.n_batches()) *
+                                   simd_width,
+                                 0.);
+      for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+        for (unsigned int l = 0; l < simd_width; ++l)
+          for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
+            result[std::size_t(b) * simd_width + l] =
+              std::max(result[std::size_t(b) * simd_width + l],
+                       state(b, q, damage, l));
+      return result;
+    }
+
     void
     MixedModeCohesiveLaw::write_initial_output(const std::string &directory,
                                                MPI_Comm communicator) const

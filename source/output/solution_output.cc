@@ -8,6 +8,7 @@
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/output/solution_output.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
@@ -62,6 +63,28 @@ namespace GrainFrac
           rank[i]     = this_rank;
         }
 
+    // The largest damage of each owned cell's faces (laws with damage).
+    const auto &interfaces = simulator.interfaces();
+    const auto  damage     = simulator.interface_law().face_damage(interfaces);
+    dealii::Vector<float> cell_damage(mesh.n_active_cells());
+    if (!damage.empty())
+      for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+        for (unsigned int l = 0; l < simd_width; ++l)
+          {
+            const auto &face = interfaces.face(b, l);
+            if (face.area == 0)
+              continue;
+            for (const unsigned int slot : {face.minus_slot, face.plus_slot})
+              if (!layout.is_ghost(slot))
+                {
+                  float &value =
+                    cell_damage[layout.cell(slot)->active_cell_index()];
+                  value =
+                    std::max<float>(value,
+                                    damage[std::size_t(b) * simd_width + l]);
+                }
+          }
+
     dealii::DataOut<3> data_out;
     data_out.attach_dof_handler(dofs);
     const std::vector<
@@ -83,6 +106,10 @@ namespace GrainFrac
     data_out.add_data_vector(von_mises,
                              "von_mises_stress",
                              dealii::DataOut<3>::type_cell_data);
+    if (!damage.empty())
+      data_out.add_data_vector(cell_damage,
+                               "max_interface_damage",
+                               dealii::DataOut<3>::type_cell_data);
     data_out.add_data_vector(material,
                              "material_id",
                              dealii::DataOut<3>::type_cell_data);

@@ -10,6 +10,7 @@
 
 #include <map>
 #include <string>
+#include <vector>
 
 namespace GrainFrac
 {
@@ -48,6 +49,22 @@ namespace GrainFrac
                  AlignedDoubles       &force,
                  unsigned int          begin,
                  unsigned int          end) = 0;
+
+      /**
+       * Counts the law reports at a history time (damaged points, cracks by
+       * mode...), summed over the faces this rank counts: history.csv columns
+       * of the `crack statistics' postprocessor. None by default.
+       */
+      virtual std::map<std::string, double>
+      statistics(const InterfaceSet &interfaces) const;
+
+      /**
+       * The damage (0 intact, 1 broken) of each face, the largest over its
+       * points, indexed [batch * simd_width + lane]; empty for laws without
+       * damage. solution.pvd shows the largest of each cell's faces.
+       */
+      virtual std::vector<double>
+      face_damage(const InterfaceSet &interfaces) const;
 
       /**
        * Writes what the law wants to record once at the start of a run into

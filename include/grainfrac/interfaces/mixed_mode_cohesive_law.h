@@ -67,6 +67,17 @@ namespace GrainFrac
       energies(const InterfaceSet   &interfaces,
                const AlignedDoubles &u) const override;
 
+      /**
+       * `damaged_interfaces' (some point with 0 < D < 1), `tensile_cracks',
+       * `shear_cracks' and `initial_cracks' (faces with a failed point, by the
+       * mode of its failure).
+       */
+      std::map<std::string, double>
+      statistics(const InterfaceSet &interfaces) const override;
+
+      std::vector<double>
+      face_damage(const InterfaceSet &interfaces) const override;
+
       /** interface_strengths.csv: the histogram of the strength factors. */
       void
       write_initial_output(const std::string &directory,
