@@ -361,6 +361,26 @@ namespace
   }
 
   /**
+   * Declares the interface and cohesive-law entries in @p prm (defaults) and
+   * sets up the interfaces of @p assembly with them.
+   */
+  void
+  cohesive_interfaces(const Assembly           &assembly,
+                      dealii::ParameterHandler &prm,
+                      InterfaceSet             &interfaces)
+  {
+    InterfaceSet::StiffnessParameters::declare_parameters(prm);
+    InterfaceLaws::MixedModeCohesiveLaw::declare_parameters(prm);
+    InterfaceSet::StiffnessParameters stiffness;
+    stiffness.parse_parameters(prm);
+    interfaces.reinit(assembly.layout,
+                      assembly.grains,
+                      assembly.materials,
+                      GrainMap(),
+                      stiffness);
+  }
+
+  /**
    * Two grains, one interface, driven through the real face loop: the plus
    * grain is moved rigidly by a jump history, and the traction is read back
    * from the nodal forces, T = -sum F_plus / A. Checks the single-interface
@@ -372,16 +392,8 @@ namespace
     const double E = 50e9, h = 0.01; // Assembly's grains: E = 50 GPa, nu = 0.2
     Assembly     assembly(false, {2, 1, 1}, dealii::Point<3>(2 * h, h, h));
     dealii::ParameterHandler prm;
-    InterfaceSet::StiffnessParameters::declare_parameters(prm);
-    InterfaceLaws::MixedModeCohesiveLaw::declare_parameters(prm);
-    InterfaceSet::StiffnessParameters stiffness;
-    stiffness.parse_parameters(prm);
-    InterfaceSet interfaces;
-    interfaces.reinit(assembly.layout,
-                      assembly.grains,
-                      assembly.materials,
-                      GrainMap(),
-                      stiffness);
+    InterfaceSet             interfaces;
+    cohesive_interfaces(assembly, prm, interfaces);
     check(interfaces.n_faces() == 1, "two grains share one interface");
     const auto &face   = interfaces.face(0, 0);
     const auto &layout = assembly.layout;
@@ -534,16 +546,8 @@ namespace
   {
     Assembly assembly(false, {24, 20, 10}, dealii::Point<3>(0.024, 0.02, 0.01));
     dealii::ParameterHandler prm;
-    InterfaceSet::StiffnessParameters::declare_parameters(prm);
-    InterfaceLaws::MixedModeCohesiveLaw::declare_parameters(prm);
-    InterfaceSet::StiffnessParameters stiffness;
-    stiffness.parse_parameters(prm);
-    InterfaceSet interfaces;
-    interfaces.reinit(assembly.layout,
-                      assembly.grains,
-                      assembly.materials,
-                      GrainMap(),
-                      stiffness);
+    InterfaceSet             interfaces;
+    cohesive_interfaces(assembly, prm, interfaces);
     check(interfaces.n_faces() >= 10000,
           "the field has " + std::to_string(interfaces.n_faces()) +
             " interfaces");
