@@ -48,7 +48,6 @@ namespace GrainFrac
         slot_cells.push_back(end_iterator);
     };
 
-    owned_cell_count = 0;
     for (unsigned int category = 0; category < n_categories; ++category)
       {
         category_batches[category].first = slot_cells.size() / simd_width;
@@ -59,7 +58,6 @@ namespace GrainFrac
               slot_of_active_cell[cell->active_cell_index()] =
                 slot_cells.size();
               slot_cells.push_back(cell);
-              ++owned_cell_count;
             }
         pad_to_batch();
         category_batches[category].second = slot_cells.size() / simd_width;

@@ -234,11 +234,6 @@ namespace GrainFrac
     prm.leave_subsection();
   }
 
-  Simulator::~Simulator()
-  {
-    dofs.clear();
-  }
-
   double
   Simulator::damping_dissipation() const
   {

@@ -134,8 +134,7 @@ namespace GrainFrac
     counted.assign(std::size_t(batch_count) * W, 0.);
     faces.assign(
       std::size_t(batch_count) * W,
-      FaceInfo{
-        0, 0, 0, dealii::Point<3>(), dealii::Tensor<1, 3>(), 0., false, 0});
+      FaceInfo{0, 0, 0, dealii::Point<3>(), dealii::Tensor<1, 3>(), 0., 0});
     // Lanes without a face get zero weight but a unit normal and unit
     // stiffness, so that a law sees finite input there and its (zero-
     // weighted) traction cannot be NaN.
@@ -258,7 +257,6 @@ namespace GrainFrac
                               TrilinearGeometry::face_point(x, 0.5, 0.5),
                               centre_normal,
                               area,
-                              counts,
                               8 * layout.cell_key(candidate.minus_slot) +
                                 candidate.minus_face};
     };

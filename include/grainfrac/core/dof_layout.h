@@ -92,12 +92,6 @@ namespace GrainFrac
       return owned_slot_count / simd_width;
     }
 
-    /** Number of locally owned cells (without padding). */
-    unsigned int
-    n_owned_cells() const
-    {
-      return owned_cell_count;
-    }
 
     /** The batches [first, second) of the cells of one category. */
     std::pair<unsigned int, unsigned int>
@@ -198,7 +192,6 @@ namespace GrainFrac
     std::vector<dealii::types::global_dof_index>       slot_dof_indices;
     std::vector<std::uint64_t>                         slot_keys;
     unsigned int                                       owned_slot_count = 0;
-    unsigned int                                       owned_cell_count = 0;
     dealii::IndexSet                                   owned_dofs;
 
     // Pairs (index in the layout, local index in the exchange buffer).

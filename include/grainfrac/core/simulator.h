@@ -54,8 +54,6 @@ namespace GrainFrac
     /** Reads and checks the parameters; throws InputError naming an entry. */
     Simulator(dealii::ParameterHandler &prm, MPI_Comm communicator);
 
-    ~Simulator();
-
     /** Sets up the run, writes parameters.prm (given as text), and runs. */
     void
     run(const std::string &used_parameters);

@@ -59,7 +59,6 @@ namespace GrainFrac
       dealii::Point<3>     centre;
       dealii::Tensor<1, 3> normal;
       double               area;
-      bool                 counted_here;
       /** Partition-independent key: minus cell key * 8 + its face number. */
       std::uint64_t key;
     };
