@@ -5,30 +5,38 @@ strain + interface energy + fracture and friction dissipation within 1 %
 at every history row, and at least one whole cross-section must have
 broken: the fracture dissipation reaches G_I times the section area, and
 the crack statistics count at least the 4 x 4 interfaces of a section as
-tensile cracks."""
+tensile cracks. The same bar with Weibull strengths (lambda = 1.5), where
+weak points break within a single step, must close its account as well."""
 
 from grainfrac_testing import check, history, run
 
 G_I, width = 50.0, 0.01
-_, output = run(settings=[
-    "Interfaces/Law=cohesive mixed mode",
-    "Interfaces/cohesive mixed mode/Mode I fracture energy=%g" % G_I,
-    "Geometry/Model=box",
-    "Geometry/box/Lengths=0.04, %g, %g" % (width, width),
-    "Geometry/box/Cells per direction=16, 4, 4",
-    "Boundary conditions/Active loads=fixed, velocity",
-    "Boundary conditions/fixed/Boundary ids=0",
-    "Boundary conditions/velocity/Boundary ids=1",
-    "Boundary conditions/velocity/Components=x",
-    "Boundary conditions/velocity/Velocity=2; 0; 0",
-    "Boundary conditions/velocity/Pulse/Shape=ramp",
-    "Boundary conditions/velocity/Pulse/Rise time=2e-6",
-    "Postprocess/List of postprocessors=energy, boundary forces, crack statistics",
-    "Output/Write solution=false",
-    "Output/History interval=2e-7",
-    "End time=4e-5",
-])
-h = history(output)
+
+
+def pulled_bar(homogeneity_index):
+    _, output = run(settings=[
+        "Interfaces/Law=cohesive mixed mode",
+        "Interfaces/cohesive mixed mode/Weibull/Homogeneity index=%g" % homogeneity_index,
+        "Interfaces/cohesive mixed mode/Mode I fracture energy=%g" % G_I,
+        "Geometry/Model=box",
+        "Geometry/box/Lengths=0.04, %g, %g" % (width, width),
+        "Geometry/box/Cells per direction=16, 4, 4",
+        "Boundary conditions/Active loads=fixed, velocity",
+        "Boundary conditions/fixed/Boundary ids=0",
+        "Boundary conditions/velocity/Boundary ids=1",
+        "Boundary conditions/velocity/Components=x",
+        "Boundary conditions/velocity/Velocity=2; 0; 0",
+        "Boundary conditions/velocity/Pulse/Shape=ramp",
+        "Boundary conditions/velocity/Pulse/Rise time=2e-6",
+        "Postprocess/List of postprocessors=energy, boundary forces, crack statistics",
+        "Output/Write solution=false",
+        "Output/History interval=2e-7",
+        "End time=4e-5",
+    ])
+    return history(output)
+
+
+h = pulled_bar(0)
 worst = max(abs(e) for e in h["energy_balance_error"][5:])
 check(worst < 0.01, "energy balance error of the fracturing run stays below "
       "1 %% of the work (largest %.2e)" % worst)
@@ -44,3 +52,11 @@ check(h["tensile_cracks"][-1] >= 16,
       % h["tensile_cracks"][-1])
 check(h["tensile_cracks"][0] == 0 and h["damaged_interfaces"][0] == 0,
       "nothing is damaged at the start")
+
+heterogeneous = pulled_bar(1.5)
+worst = max(abs(e) for e in heterogeneous["energy_balance_error"][5:])
+check(worst < 0.01, "with Weibull strengths (lambda = 1.5) the balance error "
+      "stays below 1 %% of the work (largest %.2e)" % worst)
+check(heterogeneous["tensile_cracks"][-1] >= 16,
+      "the heterogeneous bar breaks too (%d tensile, %d shear cracks)"
+      % (heterogeneous["tensile_cracks"][-1], heterogeneous["shear_cracks"][-1]))

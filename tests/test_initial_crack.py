@@ -27,9 +27,13 @@ behind = max(abs(v) for v in tension["gauge_%s_vx" % far])
 check(behind < 0.02 * amplitude,
       "a tensile pulse does not cross the crack: largest speed behind it "
       "%.2e m/s (pulse %.2f m/s)" % (behind, amplitude))
-check(tension["fracture_dissipation_tension"][-1] == 0 and
-      tension["fracture_dissipation_shear"][-1] == 0,
-      "the sub-critical pulse breaks nothing new")
+# The law books work minus stored energy per step, so an elastic step adds
+# round-off only.
+fracture = abs(tension["fracture_dissipation_tension"][-1]) + \
+    abs(tension["fracture_dissipation_shear"][-1])
+check(fracture < 1e-9 * max(tension["external_work"]),
+      "the sub-critical pulse breaks nothing new: fracture dissipation "
+      "%.1e J of %.1e J work" % (fracture, max(tension["external_work"])))
 
 compression = run_pulse(+1)
 crossed = max(compression["gauge_%s_vx" % far])

@@ -436,23 +436,31 @@ namespace
     tangent -= (tangent * n) * n;
     tangent /= tangent.norm();
 
+    // Jumps 0 < s_1 < ... up to @p last in @p steps equal increments, with
+    // the kinks of the traction-separation curve added: the law books the
+    // trapezoidal work of each increment, exact on the linear pieces.
+    const auto path = [](const double               last,
+                         const unsigned int         steps,
+                         const std::vector<double> &kinks) {
+      std::vector<double> jumps(kinks);
+      for (unsigned int i = 1; i <= steps; ++i)
+        jumps.push_back(last * i / steps);
+      std::sort(jumps.begin(), jumps.end());
+      return jumps;
+    };
+
     // Pure opening.
     restart();
     const double       delta_ct = t_c / k_t, delta_ut = 2 * G_I / t_c;
-    double             peak = 0, work = 0, previous_t = 0, previous_s = 0;
+    const double       peak = traction_at(delta_ct * n) * n;
+    double             work = 0, previous_t = 0, previous_s = 0;
     bool               monotone_damage = true;
     double             previous_damage = 0;
     const unsigned int steps           = 4000;
-    for (unsigned int i = 0; i <= steps; ++i)
+    restart();
+    for (const double s : path(1.2 * delta_ut, steps, {delta_ct, delta_ut}))
       {
-        const double s = (i == 0 ? delta_ct : 1.2 * delta_ut * i / steps);
         const double t = traction_at(s * n) * n;
-        if (i == 0)
-          {
-            peak = t;
-            restart();
-            continue;
-          }
         work += 0.5 * (t + previous_t) * (s - previous_s);
         previous_t = t;
         previous_s = s;
@@ -522,8 +530,8 @@ namespace
     check(close(shear_work, G_II, 1e-3),
           "the work of the shear traction-separation curve is G_II");
     restart();
-    for (unsigned int i = 1; i <= steps; ++i)
-      traction_at(-closing * n + 1.5 * delta_us * i / steps * tangent);
+    for (const double s : path(1.5 * delta_us, steps, {delta_c, delta_us}))
+      traction_at(-closing * n + s * tangent);
     check(close(energy("fracture_dissipation_shear"), G_II * area, 1e-6),
           "pure shear dissipates G_II (law's account)");
     check(law.state(
@@ -534,6 +542,94 @@ namespace
     check(close(sliding, tan_phi * sigma_n, 1e-9),
           "after failure the shear traction is tan(phi_r) sigma_n");
     check(energy("friction_dissipation") > 0, "sliding dissipates by friction");
+  }
+
+  /**
+   * Interface types chosen by the materials of the two grains: three grains
+   * in a row with materials 0, 0, 1 and a weaker type for the pair 0-1. An
+   * opening of 1.5 times the critical separation of the weak type damages
+   * the 0-1 interface and leaves the 0-0 one intact, and the 0-1 interface
+   * peaks at its own tensile strength.
+   */
+  void
+  interface_types()
+  {
+    const double h = 0.01;
+    Assembly     assembly(false, {3, 1, 1}, dealii::Point<3>(3 * h, h, h));
+    for (const auto &cell : assembly.mesh.active_cell_iterators())
+      cell->set_material_id(cell->center()[0] > 2 * h ? 1 : 0);
+    dealii::ParameterHandler prm;
+    InterfaceSet             interfaces;
+    cohesive_interfaces(assembly, prm, interfaces);
+    prm.set("Tensile strength", "10e6, 4e6");
+    prm.set("Interface types", "1-0: 1");
+    check(interfaces.n_faces() == 2, "three grains in a row share two faces");
+
+    const auto  &layout      = assembly.layout;
+    const double k_t         = interfaces.stiffness(0, 0)[0];
+    const auto   open_beyond = [&](InterfaceLaws::MixedModeCohesiveLaw &law,
+                                 const double                         x,
+                                 const double                         jump) {
+      AlignedDoubles u = layout.make_vector(), force = layout.make_vector();
+      for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+        if (!layout.is_padding(s) && layout.cell(s)->center()[0] > x)
+          for (unsigned int n = 0; n < 8; ++n)
+            u[layout.offset(s, 0, n)] = jump;
+      law.add_forces(interfaces, u, force, 0, interfaces.n_batches());
+      double pulled = 0; // force on the moved part, opposing the opening
+      for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+        if (!layout.is_padding(s) && layout.cell(s)->center()[0] > x)
+          for (unsigned int n = 0; n < 8; ++n)
+            pulled -= force[layout.offset(s, 0, n)];
+      return pulled / (h * h);
+    };
+    unsigned int weak_lane = 0, strong_lane = 0;
+    for (unsigned int l = 0; l < 2; ++l)
+      (interfaces.face(0, l).plus_material !=
+           interfaces.face(0, l).minus_material
+         ? weak_lane
+         : strong_lane) = l;
+
+    for (const double x : {h, 2 * h})
+      {
+        InterfaceLaws::MixedModeCohesiveLaw law;
+        law.parse_parameters(prm);
+        law.initialize(interfaces);
+        const bool weak = x > 1.5 * h;
+        check(law.interface_type(0, weak ? weak_lane : strong_lane) ==
+                (weak ? 1u : 0u),
+              std::string("the ") + (weak ? "0-1" : "0-0") +
+                " interface has type " + (weak ? "1" : "0"));
+        const double peak = open_beyond(law, x, 4e6 / k_t);
+        if (weak)
+          check(std::abs(peak - 4e6) < 1e-9 * 4e6,
+                "the 0-1 interface peaks at its own t_c = 4 MPa (" +
+                  std::to_string(peak) + " Pa)");
+        open_beyond(law, x, 1.5 * 4e6 / k_t);
+        const double D = law.state(0,
+                                   0,
+                                   InterfaceLaws::MixedModeCohesiveLaw::damage,
+                                   weak ? weak_lane : strong_lane);
+        check(weak ? D > 0 : D == 0,
+              std::string("1.5 delta_c of the weak type ") +
+                (weak
+                   ? "damages the 0-1 interface (D = " + std::to_string(D) + ")"
+                   : "leaves the 0-0 interface intact"));
+      }
+
+    prm.set("Interface types", "0-1: 2");
+    bool refused = false;
+    try
+      {
+        InterfaceLaws::MixedModeCohesiveLaw law;
+        law.parse_parameters(prm);
+      }
+    catch (const InputError &error)
+      {
+        refused =
+          std::string(error.what()).find("names type 2") != std::string::npos;
+      }
+    check(refused, "a pair mapped to an undefined type is refused by name");
   }
 
   /**
@@ -614,13 +710,15 @@ main(int argc, char **argv)
     {"parameter_defaults", parameter_defaults},
     {"face_orientation", face_orientation},
     {"cohesive_law", cohesive_law},
+    {"interface_types", interface_types},
     {"weibull_field", weibull_field}};
   if (argc != 2 || cases.count(argv[1]) == 0)
     {
-      std::cerr << "usage: grainfrac-unit-tests patch_test|pulse_shapes|"
-                   "parameter_defaults|face_orientation|cohesive_law|"
-                   "weibull_field"
-                << std::endl;
+      std::cerr
+        << "usage: grainfrac-unit-tests patch_test|pulse_shapes|"
+           "parameter_defaults|face_orientation|cohesive_law|interface_types|"
+           "weibull_field"
+        << std::endl;
       return 2;
     }
   try

@@ -134,7 +134,8 @@ namespace GrainFrac
     counted.assign(std::size_t(batch_count) * W, 0.);
     faces.assign(
       std::size_t(batch_count) * W,
-      FaceInfo{0, 0, 0, dealii::Point<3>(), dealii::Tensor<1, 3>(), 0., 0});
+      FaceInfo{
+        0, 0, 0, dealii::Point<3>(), dealii::Tensor<1, 3>(), 0., 0, 0, 0});
     // Lanes without a face get zero weight but a unit normal and unit
     // stiffness, so that a law sees finite input there and its (zero-
     // weighted) traction cannot be NaN.
@@ -258,7 +259,9 @@ namespace GrainFrac
                               centre_normal,
                               area,
                               8 * layout.cell_key(candidate.minus_slot) +
-                                candidate.minus_face};
+                                candidate.minus_face,
+                              minus_cell->material_id(),
+                              plus_cell->material_id()};
     };
 
     for (std::size_t i = 0; i < inner.size(); ++i)

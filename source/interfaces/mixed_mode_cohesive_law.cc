@@ -38,36 +38,54 @@ namespace GrainFrac
     void
     MixedModeCohesiveLaw::declare_parameters(dealii::ParameterHandler &prm)
     {
-      prm.declare_entry(
-        "Tensile strength",
-        "10e6",
-        dealii::Patterns::Double(0),
-        "t_c, the normal traction at which damage starts in pure "
-        "opening (Pa).");
+      const dealii::Patterns::List positive_values(dealii::Patterns::Double(0),
+                                                   1);
+      const dealii::Patterns::List angles(dealii::Patterns::Double(0, 89), 1);
+      const std::string            per_type =
+        " One value, or a comma-separated list with one per interface type.";
+      prm.declare_entry("Tensile strength",
+                        "10e6",
+                        positive_values,
+                        "t_c, the normal traction at which damage starts in "
+                        "pure opening (Pa)." +
+                          per_type);
       prm.declare_entry("Cohesion",
                         "30e6",
-                        dealii::Patterns::Double(0),
+                        positive_values,
                         "c_c of the Mohr-Coulomb shear strength "
-                        "c_c + sigma_n tan(phi_c) (Pa).");
+                        "c_c + sigma_n tan(phi_c) (Pa)." +
+                          per_type);
       prm.declare_entry("Friction angle",
                         "35",
-                        dealii::Patterns::Double(0, 89),
-                        "phi_c of the shear strength (degrees).");
+                        angles,
+                        "phi_c of the shear strength (degrees)." + per_type);
       prm.declare_entry("Residual friction angle",
                         "35",
-                        dealii::Patterns::Double(0, 89),
+                        angles,
                         "phi_r of the Coulomb friction on a failed interface "
-                        "(degrees).");
+                        "(degrees)." +
+                          per_type);
       prm.declare_entry("Mode I fracture energy",
                         "50",
-                        dealii::Patterns::Double(0),
-                        "G_I, the energy per area that pure opening dissipates "
-                        "(J/m^2).");
+                        positive_values,
+                        "G_I, the energy per area that pure opening "
+                        "dissipates (J/m^2)." +
+                          per_type);
       prm.declare_entry("Mode II fracture energy",
                         "250",
-                        dealii::Patterns::Double(0),
+                        positive_values,
                         "G_II, the energy per area that pure shear dissipates "
-                        "(J/m^2).");
+                        "(J/m^2)." +
+                          per_type);
+      prm.declare_entry(
+        "Interface types",
+        "",
+        dealii::Patterns::Anything(),
+        "The interface type of each pair of grain materials, as `m1-m2: type' "
+        "separated by commas, e.g. `0-0: 0, 0-1: 1, 1-1: 2' (material ids and "
+        "type indices into the lists above; the order of m1 and m2 does not "
+        "matter). Pairs not named are type 0. Empty: every interface is type "
+        "0.");
       prm.declare_entry("Propagation criterion",
                         "power law",
                         dealii::Patterns::Selection(
@@ -136,17 +154,94 @@ namespace GrainFrac
     void
     MixedModeCohesiveLaw::parse_parameters(dealii::ParameterHandler &prm)
     {
-      tensile_strength = prm.get_double("Tensile strength");
-      cohesion         = prm.get_double("Cohesion");
-      tan_friction     = tan_degrees(prm.get_double("Friction angle"));
-      tan_residual_friction =
-        tan_degrees(prm.get_double("Residual friction angle"));
-      mode_I_energy  = prm.get_double("Mode I fracture energy");
-      mode_II_energy = prm.get_double("Mode II fracture energy");
+      const std::string where = "Interfaces/cohesive mixed mode/";
+      // Every list has one value or one per type; the longest sets the count.
+      const std::vector<std::string>   names = {"Tensile strength",
+                                                "Cohesion",
+                                                "Friction angle",
+                                                "Residual friction angle",
+                                                "Mode I fracture energy",
+                                                "Mode II fracture energy"};
+      std::vector<std::vector<double>> lists;
+      std::size_t                      n_types = 1;
+      for (const auto &name : names)
+        {
+          lists.push_back(dealii::Utilities::string_to_double(
+            dealii::Utilities::split_string_list(prm.get(name))));
+          n_types = std::max(n_types, lists.back().size());
+        }
+      require(n_types <= 256,
+              where + "at most 256 interface types are supported.");
+      for (std::size_t i = 0; i < names.size(); ++i)
+        require(lists[i].size() == 1 || lists[i].size() == n_types,
+                where + names[i] + " has " + std::to_string(lists[i].size()) +
+                  " values; give one, or one per interface type (" +
+                  std::to_string(n_types) + ").");
+      types.clear();
+      for (std::size_t t = 0; t < n_types; ++t)
+        {
+          const auto value = [&](const std::size_t i) {
+            return lists[i].size() == 1 ? lists[i][0] : lists[i][t];
+          };
+          types.push_back(InterfaceType{value(0),
+                                        value(1),
+                                        tan_degrees(value(2)),
+                                        tan_degrees(value(3)),
+                                        value(4),
+                                        value(5)});
+          const std::string type_name =
+            n_types == 1 ? "" : " (interface type " + std::to_string(t) + ")";
+          require(types.back().tensile_strength > 0,
+                  where + "Tensile strength must be positive (Pa)" + type_name +
+                    ".");
+          require(types.back().cohesion > 0,
+                  where + "Cohesion must be positive (Pa)" + type_name + ".");
+          require(types.back().mode_I_energy > 0 &&
+                    types.back().mode_II_energy > 0,
+                  where +
+                    "Mode I and Mode II fracture energy must be positive "
+                    "(J/m^2)" +
+                    type_name + ".");
+        }
+
+      type_of_material_pair.clear();
+      for (const auto &entry :
+           dealii::Utilities::split_string_list(prm.get("Interface types")))
+        {
+          const auto pair_and_type =
+            dealii::Utilities::split_string_list(entry, ':');
+          const auto materials =
+            pair_and_type.size() == 2
+              ? dealii::Utilities::split_string_list(pair_and_type[0], '-')
+              : std::vector<std::string>();
+          int first = -1, second = -1, type = -1;
+          try
+            {
+              if (materials.size() == 2)
+                {
+                  first  = dealii::Utilities::string_to_int(materials[0]);
+                  second = dealii::Utilities::string_to_int(materials[1]);
+                  type   = dealii::Utilities::string_to_int(pair_and_type[1]);
+                }
+            }
+          catch (...)
+            {
+              type = -1;
+            }
+          require(first >= 0 && second >= 0 && type >= 0,
+                  where + "Interface types: `" + entry +
+                    "' is not `material-material: type'.");
+          require(static_cast<std::size_t>(type) < n_types,
+                  where + "Interface types: `" + entry + "' names type " +
+                    std::to_string(type) + ", but the parameter lists define " +
+                    std::to_string(n_types) + " type(s).");
+          type_of_material_pair[{std::min(first, second),
+                                 std::max(first, second)}] = type;
+        }
+
       benzeggagh_kenane =
         prm.get("Propagation criterion") == "benzeggagh-kenane";
-      propagation_exponent    = prm.get_double("Propagation exponent");
-      const std::string where = "Interfaces/cohesive mixed mode/";
+      propagation_exponent = prm.get_double("Propagation exponent");
       prm.enter_subsection("Weibull");
       homogeneity_index = prm.get_double("Homogeneity index");
       seed              = prm.get_integer("Seed");
@@ -181,12 +276,6 @@ namespace GrainFrac
             }
           initial_crack_boxes.emplace_back(low, high);
         }
-      require(tensile_strength > 0,
-              where + "Tensile strength must be positive (Pa).");
-      require(cohesion > 0, where + "Cohesion must be positive (Pa).");
-      require(mode_I_energy > 0 && mode_II_energy > 0,
-              where +
-                "Mode I and Mode II fracture energy must be positive (J/m^2).");
       require(propagation_exponent > 0,
               where + "Propagation exponent must be positive.");
     }
@@ -200,12 +289,18 @@ namespace GrainFrac
                             simd_width,
                           0.);
       constexpr unsigned int W = simd_width;
+      face_types.assign(std::size_t(interfaces.n_batches()) * W, 0);
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
         for (unsigned int l = 0; l < W; ++l)
           {
             const auto &face = interfaces.face(b, l);
             if (face.area == 0)
               continue;
+            const auto type = type_of_material_pair.find(
+              {std::min(face.minus_material, face.plus_material),
+               std::max(face.minus_material, face.plus_material)});
+            if (type != type_of_material_pair.end())
+              face_types[std::size_t(b) * W + l] = type->second;
             bool cracked = false;
             for (const auto &[low, high] : initial_crack_boxes)
               {
@@ -264,6 +359,73 @@ namespace GrainFrac
       const InterfaceKernel::PointKinematics &point,
       V                                       result[3])
     {
+      constexpr unsigned int W = simd_width;
+      double *const state      = state_values.data() + state_index(batch, q, 0);
+
+      // The elastic path: every lane intact and inside the onset surface
+      // (<delta_n> / delta_n0)^2 + (delta_s / delta_s0)^2 <= 1, which is
+      // kappa <= onset for the current mode mix, since onset^2 =
+      // delta_eff^2 / that sum. The largest separation so far must be inside
+      // it too, or an unloaded point would miss damage at a new mode mix.
+      if (all_lanes(load(state + damage * W) == 0.))
+        {
+          const V normal_jump = point.jump[0] * point.normal[0] +
+                                point.jump[1] * point.normal[1] +
+                                point.jump[2] * point.normal[2];
+          V shear[3];
+          for (unsigned int c = 0; c < 3; ++c)
+            shear[c] = point.jump[c] - normal_jump * point.normal[c];
+          const V shear2 =
+            shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2];
+          const V opening = max(normal_jump, V{}),
+                  contact = point.k_penalty * max(-normal_jump, V{});
+          V tensile_strength_here, cohesion_here, tan_friction_here;
+          for (unsigned int l = 0; l < W; ++l)
+            {
+              const auto &type = types[face_types[std::size_t(batch) * W + l]];
+              tensile_strength_here[l] = type.tensile_strength;
+              cohesion_here[l]         = type.cohesion;
+              tan_friction_here[l]     = type.tan_friction;
+            }
+          const V factor =
+            load(strength_factors.data() +
+                 (std::size_t(batch) * InterfaceSet::points_per_face + q) * W);
+          tensile_strength_here *= factor;
+          if (scale_cohesion)
+            cohesion_here *= factor;
+          const V shear_strength = cohesion_here + contact * tan_friction_here;
+          const V normal_ratio   = opening * point.k_t / tensile_strength_here;
+          const V shear_ratio2   = shear2 * (point.k_s * point.k_s) /
+                                 (shear_strength * shear_strength);
+          const V onset_measure = normal_ratio * normal_ratio + shear_ratio2;
+          const V effective2    = opening * opening + shear2;
+          const V kappa_old     = load(state + kappa * W);
+          const V kappa2        = max(kappa_old * kappa_old, effective2);
+          if (all_lanes((kappa2 * onset_measure <= effective2) &
+                        ((effective2 > 0.) | (kappa_old == 0.))))
+            {
+              store(state + kappa * W,
+                    effective2 > kappa_old * kappa_old ? sqrt(effective2)
+                                                       : kappa_old);
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  store(state + (previous_jump_x + c) * W, point.jump[c]);
+                  result[c] = point.k_s * shear[c] +
+                              (point.k_t * opening - contact) * point.normal[c];
+                }
+              return;
+            }
+        }
+      inelastic_traction(batch, q, point, result);
+    }
+
+    void
+    MixedModeCohesiveLaw::inelastic_traction(
+      const unsigned int                      batch,
+      const unsigned int                      q,
+      const InterfaceKernel::PointKinematics &point,
+      V                                       result[3])
+    {
       double *const     state = state_values.data() + state_index(batch, q, 0);
       const double     *jxw   = interface_set->jxw(batch, q);
       const double     *count = interface_set->count_weight(batch);
@@ -271,9 +433,10 @@ namespace GrainFrac
         (std::size_t(batch) * InterfaceSet::points_per_face + q) * simd_width;
       constexpr unsigned int W = simd_width;
 
-      // The law is a handful of branches per point; it runs lane by lane.
       for (unsigned int l = 0; l < W; ++l)
         {
+          const InterfaceType &type =
+            types[face_types[std::size_t(batch) * W + l]];
           const double k_t = point.k_t[l], k_s = point.k_s[l],
                        k_p     = point.k_penalty[l];
           const double n[3]    = {point.normal[0][l],
@@ -289,31 +452,67 @@ namespace GrainFrac
             shear[c] = jump[c] - normal_jump * n[c];
           const double shear_jump = std::sqrt(
             shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
-          const double opening = std::max(normal_jump, 0.);
-          const double contact = k_p * std::max(-normal_jump, 0.); // sigma_n
-          double      &kappa_value  = state[kappa * W + l];
-          double      &damage_value = state[damage * W + l];
-          double      *slip         = state + slip_x * W + l;
-          const double area         = jxw[l] * count[l];
+          const double opening       = std::max(normal_jump, 0.);
+          const double closing       = std::max(-normal_jump, 0.);
+          const double contact       = k_p * closing; // sigma_n
+          double      &kappa_value   = state[kappa * W + l];
+          double      &damage_value  = state[damage * W + l];
+          double      *slip          = state + slip_x * W + l;
+          double      *last_jump     = state + previous_jump_x * W + l;
+          double      *last_traction = state + previous_traction_x * W + l;
+          double      &last_energy   = state[previous_stored_energy * W + l];
+          const double area          = jxw[l] * count[l];
+
+          // Traction and stored energy of the last step. An intact point
+          // may have come through the elastic path, which keeps only the
+          // jump: both follow from it.
+          const double old_damage = damage_value;
+          double       old_traction[3], old_energy;
+          if (old_damage == 0)
+            {
+              const double old_normal = last_jump[0] * n[0] +
+                                        last_jump[W] * n[1] +
+                                        last_jump[2 * W] * n[2];
+              const double old_opening = std::max(old_normal, 0.),
+                           old_closing = std::max(-old_normal, 0.);
+              double old_shear2        = 0;
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  const double s = last_jump[c * W] - old_normal * n[c];
+                  old_shear2 += s * s;
+                  old_traction[c] =
+                    k_s * s + (k_t * old_opening - k_p * old_closing) * n[c];
+                }
+              old_energy =
+                0.5 * (k_t * old_opening * old_opening +
+                       k_p * old_closing * old_closing + k_s * old_shear2);
+            }
+          else
+            {
+              for (unsigned int c = 0; c < 3; ++c)
+                old_traction[c] = last_traction[c * W];
+              old_energy = last_energy;
+            }
 
           if (damage_value < 1)
             {
               // This point's strengths and energies, scaled by its Weibull
               // factor (1 for a homogeneous material).
               const double factor = strength_factors[factor_offset + l];
-              const double tensile_strength_here = tensile_strength * factor;
+              const double tensile_strength_here =
+                type.tensile_strength * factor;
               const double cohesion_here =
-                cohesion * (scale_cohesion ? factor : 1.);
+                type.cohesion * (scale_cohesion ? factor : 1.);
               const double energy_scale = scale_energies ? factor : 1.;
-              const double mode_I_here  = mode_I_energy * energy_scale;
-              const double mode_II_here = mode_II_energy * energy_scale;
+              const double mode_I_here  = type.mode_I_energy * energy_scale;
+              const double mode_II_here = type.mode_II_energy * energy_scale;
               // Pure-mode critical and final separations.
               const double shear_strength =
-                cohesion_here + contact * tan_friction;
+                cohesion_here + contact * type.tan_friction;
               const double critical_normal = tensile_strength_here / k_t;
               const double critical_shear  = shear_strength / k_s;
               const double final_shear     = 2 * mode_II_here / shear_strength;
-              double       onset, final_separation, k_effective;
+              double       onset, final_separation;
               if (opening > 0)
                 {
                   const double beta  = shear_jump / opening;
@@ -339,13 +538,11 @@ namespace GrainFrac
                                  std::pow(k_s * beta2 / mode_II_here,
                                           propagation_exponent),
                                -1. / propagation_exponent);
-                  k_effective = (k_t + beta2 * k_s) / (1 + beta2);
                 }
               else
                 {
                   onset            = critical_shear;
                   final_separation = final_shear;
-                  k_effective      = k_s;
                 }
               // Under very high confinement the softening branch vanishes:
               // the point then fails as soon as it reaches the onset.
@@ -354,32 +551,13 @@ namespace GrainFrac
 
               const double effective =
                 std::sqrt(opening * opening + shear_jump * shear_jump);
-              const double old_kappa = kappa_value;
-              const double new_kappa = std::max(old_kappa, effective);
+              const double new_kappa = std::max(kappa_value, effective);
               if (new_kappa > onset)
                 {
                   const double candidate =
                     std::min(1.,
                              final_separation * (new_kappa - onset) /
                                (new_kappa * (final_separation - onset)));
-                  // Energy released as kappa grows within the softening branch.
-                  const double grown = std::min(new_kappa, final_separation) -
-                                       std::max(old_kappa, onset);
-                  if (grown > 0 && candidate > damage_value)
-                    {
-                      const double released =
-                        0.5 * k_effective * onset * final_separation /
-                        (final_separation - onset) * grown * area;
-                      const double tension_share =
-                        k_t * opening * opening /
-                        std::max(k_t * opening * opening +
-                                   k_s * shear_jump * shear_jump,
-                                 1e-300);
-                      fracture_dissipation_tension[l] +=
-                        tension_share * released;
-                      fracture_dissipation_shear[l] +=
-                        (1 - tension_share) * released;
-                    }
                   damage_value = std::max(damage_value, candidate);
                   if (damage_value >= 1)
                     {
@@ -394,13 +572,17 @@ namespace GrainFrac
               kappa_value = new_kappa;
             }
 
-          double traction[3];
+          double traction[3], energy;
           if (damage_value < 1)
             {
               const double intact          = 1 - damage_value;
               const double normal_traction = intact * k_t * opening - contact;
               for (unsigned int c = 0; c < 3; ++c)
                 traction[c] = intact * k_s * shear[c] + normal_traction * n[c];
+              energy =
+                0.5 * intact *
+                  (k_t * opening * opening + k_s * shear_jump * shear_jump) +
+                0.5 * k_p * closing * closing;
             }
           else
             {
@@ -408,10 +590,8 @@ namespace GrainFrac
               // by an elastic predictor and a return to the friction cone.
               double trial[3], trial_size = 0;
               for (unsigned int c = 0; c < 3; ++c)
-                {
-                  // The slip stays in the current tangent plane.
-                  trial[c] = k_s * (shear[c] - slip[c * W]);
-                }
+                trial[c] = k_s * (shear[c] - slip[c * W]);
+              // The slip stays in the current tangent plane.
               const double slip_normal =
                 slip[0] * n[0] + slip[W] * n[1] + slip[2 * W] * n[2];
               for (unsigned int c = 0; c < 3; ++c)
@@ -420,7 +600,7 @@ namespace GrainFrac
                   trial_size += trial[c] * trial[c];
                 }
               trial_size         = std::sqrt(trial_size);
-              const double limit = tan_residual_friction * contact;
+              const double limit = type.tan_residual_friction * contact;
               if (trial_size > limit)
                 {
                   const double excess = (trial_size - limit) / k_s;
@@ -429,13 +609,43 @@ namespace GrainFrac
                       slip[c * W] += excess * trial[c] / trial_size;
                       trial[c] *= limit / trial_size;
                     }
-                  friction_dissipation[l] += limit * excess * area;
+                  trial_size = limit;
                 }
               for (unsigned int c = 0; c < 3; ++c)
                 traction[c] = trial[c] - contact * n[c];
+              energy = 0.5 * trial_size * trial_size / k_s +
+                       0.5 * k_p * closing * closing;
             }
+
+          // Dissipation of the step: the work of the traction over the jump
+          // increment less the change of stored energy (zero to round-off
+          // while the point is elastic).
+          double work = 0;
           for (unsigned int c = 0; c < 3; ++c)
-            result[c][l] = traction[c];
+            work += 0.5 * (old_traction[c] + traction[c]) *
+                    (jump[c] - last_jump[c * W]);
+          const double dissipated = (work - (energy - old_energy)) * area;
+          if (old_damage >= 1)
+            friction_dissipation[l] += dissipated;
+          else
+            {
+              const double elastic_normal = k_t * opening * opening,
+                           elastic_shear  = k_s * shear_jump * shear_jump;
+              const double tension_share =
+                elastic_normal + elastic_shear > 0
+                  ? elastic_normal / (elastic_normal + elastic_shear)
+                  : 0.;
+              fracture_dissipation_tension[l] += tension_share * dissipated;
+              fracture_dissipation_shear[l] += (1 - tension_share) * dissipated;
+            }
+
+          for (unsigned int c = 0; c < 3; ++c)
+            {
+              last_jump[c * W]     = jump[c];
+              last_traction[c * W] = traction[c];
+              result[c][l]         = traction[c];
+            }
+          last_energy = energy;
         }
     }
 
@@ -533,7 +743,7 @@ namespace GrainFrac
                                    const AlignedDoubles &u) const
     {
       // Recoverable energy from the state as it is, without advancing it.
-      V stored = {};
+      V stored = {}, contact = {};
       InterfaceKernel::visit_points(
         interfaces,
         u,
@@ -567,12 +777,14 @@ namespace GrainFrac
                   ? 0.5 * (1 - D) *
                       (point.k_t[l] * opening * opening + point.k_s[l] * shear2)
                   : 0.5 * point.k_s[l] * relative2;
-              stored[l] +=
-                (energy + 0.5 * point.k_penalty[l] * closing * closing) *
+              const double area =
                 interfaces.jxw(batch, q)[l] * interfaces.count_weight(batch)[l];
+              stored[l] += energy * area;
+              contact[l] += 0.5 * point.k_penalty[l] * closing * closing * area;
             }
         });
       return {{"interface_energy", sum_lanes(stored)},
+              {"contact_energy", sum_lanes(contact)},
               {"fracture_dissipation_tension",
                sum_lanes(fracture_dissipation_tension)},
               {"fracture_dissipation_shear",

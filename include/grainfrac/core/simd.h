@@ -117,6 +117,36 @@ namespace GrainFrac
     return a < b ? a : b;
   }
 
+  /** The square root of each lane (the hardware instruction where known). */
+  inline VectorizedDouble
+  sqrt(const VectorizedDouble value)
+  {
+#if defined(__AVX512F__) && GRAINFRAC_SIMD_WIDTH == 8
+    return _mm512_sqrt_pd(value);
+#elif defined(__AVX__) && GRAINFRAC_SIMD_WIDTH == 4
+    return _mm256_sqrt_pd(value);
+#else
+    VectorizedDouble result;
+    for (unsigned int l = 0; l < simd_width; ++l)
+      result[l] = __builtin_sqrt(value[l]);
+    return result;
+#endif
+  }
+
+  /**
+   * Whether the lane-wise comparison @p mask (-1 where true, 0 where false,
+   * as vector comparisons give) holds in every lane.
+   */
+  template <typename Mask>
+  inline bool
+  all_lanes(const Mask mask)
+  {
+    bool result = true;
+    for (unsigned int l = 0; l < simd_width; ++l)
+      result = result && mask[l] != 0;
+    return result;
+  }
+
   /**
    * Allocator that aligns to a cache line, so that every batch of
    * simd_width doubles in the state arrays can be loaded as one vector.

@@ -61,6 +61,9 @@ namespace GrainFrac
       double               area;
       /** Partition-independent key: minus cell key * 8 + its face number. */
       std::uint64_t key;
+      /** Material ids of the two grains. */
+      unsigned int minus_material;
+      unsigned int plus_material;
     };
 
     void

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <map>
 #include <utility>
 #include <vector>
 
@@ -24,14 +25,23 @@ namespace GrainFrac
      * compression, and Coulomb friction tan(phi_r) sigma_n once a point has
      * failed.
      *
+     * Parameters belong to interface types: each entry takes one value, or
+     * one per type, and `Interface types' chooses the type of each pair of
+     * grain materials (type 0 for pairs it does not name).
+     *
      * State per integration point: the largest effective separation kappa,
-     * the damage D, the frictional slip (a vector in the tangent plane), and
-     * the failure mode (0 intact, 1 tensile crack, 2 shear crack). The
-     * dissipated energies are integrated in the law: the fracture energy as
-     * kappa grows, with the rate 1/2 k_eff delta_0 delta_u / (delta_u -
-     * delta_0) of the bilinear law (exact for a fixed mode mix; pure mode I
-     * then dissipates G_I, pure mode II G_II), and the friction work
-     * tan(phi_r) sigma_n |d slip|.
+     * the damage D, the frictional slip (a vector in the tangent plane), the
+     * failure mode (0 intact, 1 tensile crack, 2 shear crack, 3 initial
+     * crack), and the jump, traction and stored energy of the last step. The
+     * dissipated energy of a step is the work of the traction over the jump
+     * increment (trapezoidal rule) less the change of stored energy: the
+     * account the discrete equations of motion see, so that the energy
+     * balance closes even when a point breaks within one step. Dissipation
+     * before failure is fracture energy (split into tension and shear by the
+     * share of k_t <delta_n>^2 in the elastic energy), after it friction.
+     *
+     * Points that are intact and below the onset surface, the bulk of every
+     * run, take a vectorised elastic path; the others run lane by lane.
      */
     class MixedModeCohesiveLaw : public LawWithKernel<MixedModeCohesiveLaw>
     {
@@ -47,6 +57,13 @@ namespace GrainFrac
         slip_y,
         slip_z,
         failure_mode,
+        previous_jump_x,
+        previous_jump_y,
+        previous_jump_z,
+        previous_traction_x,
+        previous_traction_y,
+        previous_traction_z,
+        previous_stored_energy,
         n_state_variables
       };
 
@@ -63,6 +80,12 @@ namespace GrainFrac
       void
       initialize(const InterfaceSet &interfaces) override;
 
+      /**
+       * interface_energy (recoverable energy of the cohesive springs and of
+       * the stuck friction springs), contact_energy (penalty springs in
+       * compression), the fracture energies dissipated in tension and shear,
+       * and the friction dissipation (J).
+       */
       std::map<std::string, double>
       energies(const InterfaceSet   &interfaces,
                const AlignedDoubles &u) const override;
@@ -115,7 +138,32 @@ namespace GrainFrac
         return state_values[state_index(batch, q, variable) + lane];
       }
 
+      /** The interface type of a face (an index into the parameter lists). */
+      unsigned int
+      interface_type(const unsigned int batch, const unsigned int lane) const
+      {
+        return face_types[std::size_t(batch) * simd_width + lane];
+      }
+
     private:
+      /** Strengths and energies of one interface type. */
+      struct InterfaceType
+      {
+        double tensile_strength;      // Pa
+        double cohesion;              // Pa
+        double tan_friction;          // tan(phi_c)
+        double tan_residual_friction; // tan(phi_r)
+        double mode_I_energy;         // J/m^2
+        double mode_II_energy;        // J/m^2
+      };
+
+      /** The law lane by lane, for points that damage, slide or are broken. */
+      void
+      inelastic_traction(unsigned int                            batch,
+                         unsigned int                            q,
+                         const InterfaceKernel::PointKinematics &point,
+                         V                                       traction[3]);
+
       std::size_t
       state_index(const unsigned int batch,
                   const unsigned int q,
@@ -127,15 +175,13 @@ namespace GrainFrac
                simd_width;
       }
 
-      // Parameters (Pa, J/m^2, dimensionless).
-      double tensile_strength;
-      double cohesion;
-      double tan_friction;
-      double tan_residual_friction;
-      double mode_I_energy;
-      double mode_II_energy;
-      bool   benzeggagh_kenane;
-      double propagation_exponent;
+      std::vector<InterfaceType> types;
+      /** (smaller material id, larger material id) -> interface type. */
+      std::map<std::pair<unsigned int, unsigned int>, unsigned int>
+                                type_of_material_pair;
+      std::vector<std::uint8_t> face_types; // [batch * W + lane]
+      bool                      benzeggagh_kenane;
+      double                    propagation_exponent;
 
       // Weibull heterogeneity (METHOD 4).
       double         homogeneity_index = 0; // 0: homogeneous
