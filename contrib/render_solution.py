@@ -5,10 +5,17 @@ Usage (headless):
     xvfb-run -a -s "-screen 0 1280x1024x24" \
         pvpython contrib/render_solution.py OUTPUT_DIR IMAGE.png \
         [--field NAME] [--time T] [--warp FACTOR] [--edges auto|on|off]
+        [--cracks CRACK_FIELD] [--opacity O]
 
 OUTPUT_DIR is the directory holding solution.pvd (the path of the .pvd file
 itself is accepted too). The mesh is warped by the displacement field and
 coloured by NAME; vector fields are coloured by their magnitude.
+
+With --cracks, the damaged interfaces of cracks.pvd (same directory) are
+drawn too, warped by the same factor and coloured by CRACK_FIELD (damage,
+failure_mode, normal_opening, shear_opening, strength_factor); the grains
+are then drawn translucent (--opacity, default 0.25) so that inner cracks
+show, and the scalar bar is the crack field's.
 """
 
 import argparse
@@ -48,6 +55,11 @@ def parse_arguments():
                         help="draw cell (grain) edges; 'auto' draws them "
                              "only if cells are large enough on screen "
                              "(default: %(default)s)")
+    parser.add_argument("--cracks", default=None, metavar="CRACK_FIELD",
+                        help="also draw cracks.pvd coloured by CRACK_FIELD")
+    parser.add_argument("--opacity", type=float, default=0.25,
+                        help="opacity of the grains when cracks are drawn "
+                             "(default: %(default)s)")
     return parser.parse_args()
 
 
@@ -59,6 +71,8 @@ def field_unit(name):
         return "m"
     if name == "velocity":
         return "m/s"
+    if name.endswith("opening"):
+        return "m"
     # material_id, grain_id, mpi_rank and anything unknown: no unit.
     return ""
 
@@ -273,6 +287,38 @@ def main():
         ColorBy(display, (association, args.field, "Magnitude"))
     else:
         ColorBy(display, (association, args.field))
+
+    # The cracks: their own reader, warped alike, and they own the colour bar.
+    if args.cracks is not None:
+        crack_file = os.path.join(os.path.dirname(pvd), "cracks.pvd")
+        if not os.path.isfile(crack_file):
+            fail("%s does not exist (a law without damage, or Output/Write "
+                 "cracks = false)" % crack_file)
+        cracks = PVDReader(FileName=crack_file)
+        if time is None:
+            cracks.UpdatePipeline()
+        else:
+            cracks.UpdatePipeline(time)
+        if args.cracks not in cracks.PointData.keys():
+            fail("crack field '%s' not found; available: %s"
+                 % (args.cracks, ", ".join(sorted(cracks.PointData.keys()))))
+        crack_source = cracks
+        if warp:
+            crack_source = WarpByVector(Input=cracks,
+                                        Vectors=["POINTS", "displacement"],
+                                        ScaleFactor=warp)
+        display.Opacity = args.opacity
+        ColorBy(display, None)
+        display.AmbientColor = display.DiffuseColor = [0.75, 0.75, 0.75]
+        crack_display = Show(crack_source, view)
+        crack_display.Representation = "Surface"
+        crack_display.Ambient = 0.6
+        crack_display.Diffuse = 0.5
+        ColorBy(crack_display, ("POINTS", args.cracks))
+        display = crack_display
+        association, info = "POINTS", cracks.PointData[args.cracks]
+        args.field = args.cracks
+        is_vector = False
 
     # Take the colour range from the displayed time step only, not from the
     # whole series, so a pulse that is weaker at this time is still visible.

@@ -101,6 +101,12 @@ namespace GrainFrac
                       "true",
                       dealii::Patterns::Bool(),
                       "Whether to write solution.pvd at all.");
+    prm.declare_entry("Write cracks",
+                      "true",
+                      dealii::Patterns::Bool(),
+                      "Whether to write cracks.pvd, the damaged and broken "
+                      "interfaces as surfaces, at the times of solution.pvd "
+                      "(laws with damage only).");
     prm.declare_entry("History interval",
                       "0",
                       dealii::Patterns::Double(0),
@@ -188,6 +194,7 @@ namespace GrainFrac
 
     prm.enter_subsection("Output");
     write_solution    = prm.get_bool("Write solution");
+    write_cracks      = prm.get_bool("Write cracks");
     output_interval   = prm.get_double("Solution interval");
     history_interval  = prm.get_double("History interval");
     progress_interval = prm.get_double("Progress interval");
@@ -454,6 +461,9 @@ namespace GrainFrac
     });
     solution_output =
       std::make_unique<SolutionOutput>(output_folder, mpi_communicator);
+    if (write_cracks && !law->face_damage(interface_set).empty())
+      crack_output =
+        std::make_unique<CrackOutput>(output_folder, mpi_communicator);
 
     const std::size_t n_owned =
       std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
@@ -545,6 +555,8 @@ namespace GrainFrac
         if (do_output)
           {
             solution_output->write(*this);
+            if (crack_output)
+              crack_output->write(*this);
             next_output =
               output_interval > 0
                 ? (std::floor(current_time / output_interval + 1e-9) + 1) *

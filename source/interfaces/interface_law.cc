@@ -26,6 +26,14 @@ namespace GrainFrac
       return {};
     }
 
+    InterfaceLaw::PointState
+    InterfaceLaw::point_state(const unsigned int,
+                              const unsigned int,
+                              const unsigned int) const
+    {
+      return {0., 0., 1.};
+    }
+
     void
     InterfaceLaw::write_initial_output(const std::string &, MPI_Comm) const
     {

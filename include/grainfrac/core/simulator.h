@@ -18,6 +18,7 @@
 #include <grainfrac/interfaces/interface_law.h>
 #include <grainfrac/interfaces/interface_set.h>
 #include <grainfrac/loading/boundary_conditions.h>
+#include <grainfrac/output/crack_output.h>
 #include <grainfrac/output/history_file.h>
 #include <grainfrac/output/solution_output.h>
 #include <grainfrac/postprocess/postprocessor.h>
@@ -200,6 +201,7 @@ namespace GrainFrac
     unsigned int power_iterations;
     unsigned int maximum_steps;
     bool         write_solution;
+    bool         write_cracks;
     double       output_interval;
     double       history_interval;
     double       progress_interval;
@@ -221,6 +223,7 @@ namespace GrainFrac
     double         max_wave_speed         = 0;
 
     std::unique_ptr<SolutionOutput>             solution_output;
+    std::unique_ptr<CrackOutput>                crack_output;
     std::unique_ptr<HistoryFile>                history;
     std::vector<std::pair<std::string, double>> peak_values;
   };

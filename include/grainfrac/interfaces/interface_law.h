@@ -66,6 +66,21 @@ namespace GrainFrac
       virtual std::vector<double>
       face_damage(const InterfaceSet &interfaces) const;
 
+      /** What cracks.pvd shows of an integration point. */
+      struct PointState
+      {
+        double damage;          // 0 intact ... 1 broken
+        double failure_mode;    // 0 intact, 1 tensile, 2 shear, 3 initial
+        double strength_factor; // Weibull eta / eta_0 (1 if homogeneous)
+      };
+
+      /**
+       * The state of point @p q of face @p lane of @p batch; laws without
+       * damage (face_damage() empty) need not override it.
+       */
+      virtual PointState
+      point_state(unsigned int batch, unsigned int q, unsigned int lane) const;
+
       /**
        * Writes what the law wants to record once at the start of a run into
        * @p directory (all ranks call it); nothing by default.

@@ -101,6 +101,16 @@ namespace GrainFrac
       std::vector<double>
       face_damage(const InterfaceSet &interfaces) const override;
 
+      PointState
+      point_state(const unsigned int batch,
+                  const unsigned int q,
+                  const unsigned int lane) const override
+      {
+        return {state(batch, q, damage, lane),
+                state(batch, q, failure_mode, lane),
+                strength_factor(batch, q, lane)};
+      }
+
       /** interface_strengths.csv: the histogram of the strength factors. */
       void
       write_initial_output(const std::string &directory,

@@ -1,0 +1,41 @@
+#ifndef grainfrac_output_crack_output_h
+#define grainfrac_output_crack_output_h
+
+#include <mpi.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace GrainFrac
+{
+  class Simulator;
+
+  /**
+   * The ParaView time series cracks.pvd: the damaged and broken interfaces
+   * as quadrilateral surfaces, one .pvtu record per output time with a .vtu
+   * piece per rank (each face written once, by the rank that counts it).
+   * Point fields at the face vertices, each from the integration point next
+   * to the vertex: damage D, failure mode (0 intact, 1 tensile, 2 shear,
+   * 3 initial crack), normal opening <[[u]].n> and shear opening |[[u]]_s|
+   * (m), the Weibull strength factor eta / eta_0, the opening vector [[u]]
+   * (m), and the mean displacement of the two sides (m), so that `Warp By
+   * Vector' moves the cracks with solution.pvd.
+   */
+  class CrackOutput
+  {
+  public:
+    CrackOutput(const std::string &directory, MPI_Comm communicator);
+
+    /** Writes a record of the faces whose largest point damage is > 0. */
+    void
+    write(const Simulator &simulator);
+
+  private:
+    std::string                                 directory;
+    MPI_Comm                                    communicator;
+    std::vector<std::pair<double, std::string>> records;
+  };
+} // namespace GrainFrac
+
+#endif

@@ -1,0 +1,201 @@
+#include <deal.II/base/data_out_base.h>
+#include <deal.II/base/geometry_info.h>
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/utilities.h>
+
+#include <deal.II/grid/reference_cell.h>
+
+#include <grainfrac/core/simulator.h>
+#include <grainfrac/interfaces/interface_kernel.h>
+#include <grainfrac/output/crack_output.h>
+
+#include <cmath>
+#include <fstream>
+#include <tuple>
+
+namespace GrainFrac
+{
+  namespace
+  {
+    // Components of the patch data, in this order.
+    enum CrackField : unsigned int
+    {
+      damage_field = 0,
+      mode_field,
+      normal_opening_field,
+      shear_opening_field,
+      strength_field,
+      opening_x,
+      displacement_x = opening_x + 3,
+      n_crack_fields = displacement_x + 3
+    };
+  } // namespace
+
+  CrackOutput::CrackOutput(const std::string &directory, MPI_Comm communicator)
+      : directory(directory)
+      , communicator(communicator)
+  {
+  }
+
+  void
+  CrackOutput::write(const Simulator &simulator)
+  {
+    constexpr unsigned int W          = simd_width;
+    constexpr unsigned int P          = InterfaceSet::points_per_face;
+    const auto            &interfaces = simulator.interfaces();
+    const auto            &law        = simulator.interface_law();
+    const auto            &layout     = simulator.dof_layout();
+    const auto            &u          = simulator.displacement();
+    const auto             damage     = law.face_damage(interfaces);
+
+    // Openings at the integration points, from the same kinematics the
+    // law sees.
+    std::vector<float> normal_opening(std::size_t(interfaces.n_batches()) * P *
+                                      W),
+      shear_opening(normal_opening.size());
+    InterfaceKernel::visit_points(
+      interfaces,
+      u,
+      [&](const unsigned int                      batch,
+          const unsigned int                      q,
+          const InterfaceKernel::PointKinematics &point) {
+        for (unsigned int l = 0; l < W; ++l)
+          {
+            double normal = 0, shear2 = 0;
+            for (unsigned int c = 0; c < 3; ++c)
+              normal += point.jump[c][l] * point.normal[c][l];
+            for (unsigned int c = 0; c < 3; ++c)
+              {
+                const double s = point.jump[c][l] - normal * point.normal[c][l];
+                shear2 += s * s;
+              }
+            const std::size_t i = (std::size_t(batch) * P + q) * W + l;
+            normal_opening[i]   = normal;
+            shear_opening[i]    = std::sqrt(shear2);
+          }
+      });
+
+    std::vector<dealii::DataOutBase::Patch<2, 3>> patches;
+    for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+      for (unsigned int l = 0; l < W; ++l)
+        {
+          if (interfaces.count_weight(b)[l] == 0 ||
+              damage[std::size_t(b) * W + l] <= 0)
+            continue;
+          const auto                      &face = interfaces.face(b, l);
+          const auto                      &cell = layout.cell(face.minus_slot);
+          dealii::DataOutBase::Patch<2, 3> patch;
+          patch.n_subdivisions = 1;
+          patch.reference_cell = dealii::ReferenceCells::Quadrilateral;
+          patch.patch_index    = patches.size();
+          patch.data.reinit(n_crack_fields, 4);
+          for (unsigned int v = 0; v < 4; ++v)
+            {
+              // Vertex v of the face is next to integration point q = v.
+              patch.vertices[v] =
+                cell->vertex(dealii::GeometryInfo<3>::face_to_cell_vertices(
+                  face.minus_face_no, v));
+              const auto        point_state = law.point_state(b, v, l);
+              const std::size_t i           = (std::size_t(b) * P + v) * W + l;
+              patch.data(damage_field, v)   = point_state.damage;
+              patch.data(mode_field, v)     = point_state.failure_mode;
+              patch.data(normal_opening_field, v) = normal_opening[i];
+              patch.data(shear_opening_field, v)  = shear_opening[i];
+              patch.data(strength_field, v)       = point_state.strength_factor;
+              const std::uint32_t minus =
+                                    interfaces.minus_offsets(b)[v * W + l],
+                                  plus = interfaces.plus_offsets(b)[v * W + l];
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  const double u_minus =
+                                 u[minus + c * DofLayout::component_stride],
+                               u_plus =
+                                 u[plus + c * DofLayout::component_stride];
+                  patch.data(opening_x + c, v)      = u_plus - u_minus;
+                  patch.data(displacement_x + c, v) = 0.5 * (u_plus + u_minus);
+                }
+            }
+          patches.push_back(std::move(patch));
+        }
+
+    const std::vector<std::string> names = {"damage",
+                                            "failure_mode",
+                                            "normal_opening",
+                                            "shear_opening",
+                                            "strength_factor",
+                                            "opening",
+                                            "opening",
+                                            "opening",
+                                            "displacement",
+                                            "displacement",
+                                            "displacement"};
+    const std::vector<std::tuple<
+      unsigned int,
+      unsigned int,
+      std::string,
+      dealii::DataComponentInterpretation::DataComponentInterpretation>>
+      vectors = {
+        {opening_x,
+         opening_x + 2,
+         "opening",
+         dealii::DataComponentInterpretation::component_is_part_of_vector},
+        {displacement_x,
+         displacement_x + 2,
+         "displacement",
+         dealii::DataComponentInterpretation::component_is_part_of_vector}};
+
+    dealii::DataOutBase::VtkFlags flags;
+    flags.time  = simulator.time();
+    flags.cycle = simulator.step();
+
+    const unsigned int rank =
+                         dealii::Utilities::MPI::this_mpi_process(communicator),
+                       n_ranks =
+                         dealii::Utilities::MPI::n_mpi_processes(communicator);
+    const std::string stem =
+      "cracks_" + dealii::Utilities::int_to_string(records.size(), 5);
+    const auto piece = [&](const unsigned int r) {
+      return stem + "." + dealii::Utilities::int_to_string(r, 4) + ".vtu";
+    };
+    std::ofstream vtu(directory + "/" + piece(rank));
+    if (!patches.empty())
+      dealii::DataOutBase::write_vtu(patches, names, vectors, flags, vtu);
+    else
+      {
+        // deal.II writes an empty patch list without the cell offsets that
+        // VTK readers require; an empty piece is written here instead.
+        vtu << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" "
+               "version=\"0.1\" byte_order=\"LittleEndian\">\n"
+               "<UnstructuredGrid><Piece NumberOfPoints=\"0\" "
+               "NumberOfCells=\"0\">\n<Points><DataArray type=\"Float32\" "
+               "NumberOfComponents=\"3\" format=\"ascii\"/></Points>\n"
+               "<Cells><DataArray type=\"Int32\" Name=\"connectivity\" "
+               "format=\"ascii\"/><DataArray type=\"Int32\" "
+               "Name=\"offsets\" format=\"ascii\"/><DataArray "
+               "type=\"UInt8\" Name=\"types\" format=\"ascii\"/></Cells>\n"
+               "<PointData>\n";
+        for (unsigned int i = 0; i < names.size(); ++i)
+          if (i < opening_x)
+            vtu << "<DataArray type=\"Float32\" Name=\"" << names[i]
+                << "\" format=\"ascii\"/>\n";
+          else if (i == opening_x || i == displacement_x)
+            vtu << "<DataArray type=\"Float32\" Name=\"" << names[i]
+                << "\" NumberOfComponents=\"3\" format=\"ascii\"/>\n";
+        vtu << "</PointData>\n</Piece></UnstructuredGrid>\n</VTKFile>\n";
+      }
+    vtu.close();
+    const std::string record = stem + ".pvtu";
+    records.emplace_back(simulator.time(), record);
+    if (rank == 0)
+      {
+        std::vector<std::string> pieces;
+        for (unsigned int r = 0; r < n_ranks; ++r)
+          pieces.push_back(piece(r));
+        std::ofstream pvtu(directory + "/" + record);
+        dealii::DataOutBase::write_pvtu_record(
+          pvtu, pieces, names, vectors, flags);
+        std::ofstream pvd(directory + "/cracks.pvd");
+        dealii::DataOutBase::write_pvd_record(pvd, records);
+      }
+  }
+} // namespace GrainFrac
