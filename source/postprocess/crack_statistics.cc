@@ -22,10 +22,11 @@ namespace GrainFrac
       for (const auto &entry : counts)
         local.push_back(entry.second);
 
-      // Where the damage is: the centroid of the faces weighted by area times
-      // damage, and the area of the broken faces.
+      // Where the damage is: the area of the broken faces and its centroid,
+      // and the centroid of the faces weighted by area times damage.
       const auto damage = simulator.interface_law().face_damage(interfaces);
-      double     weight = 0, moment[3] = {0, 0, 0}, broken_area = 0;
+      double     weight = 0, moment[3] = {0, 0, 0}, broken_area = 0,
+             broken_moment[3] = {0, 0, 0};
       if (!damage.empty())
         for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
           for (unsigned int l = 0; l < simd_width; ++l)
@@ -38,10 +39,20 @@ namespace GrainFrac
               for (unsigned int d = 0; d < 3; ++d)
                 moment[d] += face.area * D * face.centre[d];
               if (D >= 1)
-                broken_area += face.area;
+                {
+                  broken_area += face.area;
+                  for (unsigned int d = 0; d < 3; ++d)
+                    broken_moment[d] += face.area * face.centre[d];
+                }
             }
-      for (const double value :
-           {broken_area, weight, moment[0], moment[1], moment[2]})
+      for (const double value : {broken_area,
+                                 broken_moment[0],
+                                 broken_moment[1],
+                                 broken_moment[2],
+                                 weight,
+                                 moment[0],
+                                 moment[1],
+                                 moment[2]})
         local.push_back(value);
 
       std::vector<double> global(local.size());
@@ -49,12 +60,15 @@ namespace GrainFrac
       std::size_t i = 0;
       for (const auto &entry : counts)
         columns.emplace_back(entry.first, global[i++]);
-      columns.emplace_back("crack_area", global[i]);
-      const double total_weight = global[i + 1];
-      const char  *axes[3]      = {"x", "y", "z"};
+      const double area = global[i], total_weight = global[i + 4];
+      const char  *axes[3] = {"x", "y", "z"};
+      columns.emplace_back("crack_area", area);
+      for (unsigned int d = 0; d < 3; ++d)
+        columns.emplace_back(std::string("crack_centroid_") + axes[d],
+                             area > 0 ? global[i + 1 + d] / area : 0.);
       for (unsigned int d = 0; d < 3; ++d)
         columns.emplace_back(std::string("damage_centroid_") + axes[d],
-                             total_weight > 0 ? global[i + 2 + d] / total_weight
+                             total_weight > 0 ? global[i + 5 + d] / total_weight
                                               : 0.);
     }
   } // namespace Postprocessors
@@ -65,5 +79,6 @@ GRAINFRAC_REGISTER_POSTPROCESSOR(
   "crack statistics",
   "Counts reported by the interface law: with the cohesive law the numbers of "
   "damaged interfaces and of tensile, shear and initial cracks; the area of "
-  "the broken interfaces (m^2) and the centroid of the damage, weighted by "
-  "area times damage (m; 0 while nothing is damaged).")
+  "the broken interfaces (m^2) and its centroid (m), and the centroid of the "
+  "damage, weighted by area times damage (m); centroids are 0 while there is "
+  "nothing to weigh.")
