@@ -1,14 +1,16 @@
 // grainfrac-benchmark: the cost of one explicit step of elastic grains bonded
-// on every interior face, against two references measured in the same run on
-// the same mesh:
+// on every interior face, against references measured in the same run on the
+// same mesh. Two cases: "elastic" (the linear interface law) and "fracture"
+// (the mixed-mode cohesive law, interfaces damaging and breaking during the
+// run). References:
 //
 //  - "reference": the textbook deal.II way, forces evaluated each step by a
 //    loop over cells with FEValues and over interior faces with
 //    FEInterfaceValues (as step-74 assembles), applied to a vector;
 //  - "sparse": the assembled sparse stiffness (grains and interfaces) times
-//    the vector.
+//    the vector (elastic case only; null in the fracture case).
 //
-// All three compute the same forces; the benchmark checks it. Each case
+// All compute the same forces; the benchmark checks it. Each case
 // prints one JSON line. Times are the best of three repetitions; every
 // figure is a full step: force evaluation plus the central-difference
 // update of velocity and displacement.
@@ -41,6 +43,7 @@
 #include <grainfrac/grains/elastic_grain_operator.h>
 #include <grainfrac/interfaces/interface_set.h>
 #include <grainfrac/interfaces/linear_elastic_law.h>
+#include <grainfrac/interfaces/mixed_mode_cohesive_law.h>
 #include <grainfrac/time_integration/central_difference.h>
 
 #include <algorithm>
@@ -48,6 +51,7 @@
 #include <cmath>
 #include <cstdint>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 using namespace GrainFrac;
@@ -133,9 +137,32 @@ namespace
     {
     }
 
-    /** result = K u. */
+    /** result = K u with the linear interface law. */
     void
     vmult(dealii::Vector<double> &result, const dealii::Vector<double> &u)
+    {
+      vmult(result,
+            u,
+            [](const unsigned int,
+               const unsigned int,
+               const dealii::Tensor<1, 3> &normal,
+               const dealii::Tensor<1, 3> &opening,
+               const double                k_t,
+               const double                k_s) {
+              return interface_stiffness(normal, k_t, k_s) * opening;
+            });
+    }
+
+    /**
+     * result = internal force at u, with the interface traction given by
+     * @p traction_at(face, q, normal, opening, k_t, k_s), where face counts
+     * the interfaces in loop order and opening = u_neighbor - u_cell.
+     */
+    template <typename TractionFunction>
+    void
+    vmult(dealii::Vector<double>       &result,
+          const dealii::Vector<double> &u,
+          TractionFunction            &&traction_at)
     {
       result              = 0;
       const double lambda = youngs_modulus * poissons_ratio /
@@ -148,6 +175,7 @@ namespace
         local_f(fe.n_dofs_per_cell());
       const dealii::FEValuesExtractors::Vector displacement(0);
 
+      unsigned int face_number = 0;
       for (const auto &cell : dofs.active_cell_iterators())
         {
           fe_values.reinit(cell);
@@ -194,22 +222,24 @@ namespace
               for (const unsigned int q :
                    fe_interface.quadrature_point_indices())
                 {
-                  dealii::Tensor<1, 3> jump;
+                  // deal.II's jump is cell minus neighbour; the opening is
+                  // its negative.
+                  dealii::Tensor<1, 3> opening;
                   for (unsigned int j = 0; j < interface_dofs.size(); ++j)
                     for (unsigned int c = 0; c < 3; ++c)
-                      jump[c] += fe_interface.jump_in_shape_values(j, q, c) *
-                                 u[interface_dofs[j]];
-                  const dealii::Tensor<1, 3> traction =
-                    interface_stiffness(fe_interface.normal(q), k_t, k_s) *
-                    jump;
+                      opening[c] -= fe_interface.jump_in_shape_values(j, q, c) *
+                                    u[interface_dofs[j]];
+                  const dealii::Tensor<1, 3> traction = traction_at(
+                    face_number, q, fe_interface.normal(q), opening, k_t, k_s);
                   for (unsigned int i = 0; i < interface_dofs.size(); ++i)
                     for (unsigned int c = 0; c < 3; ++c)
-                      interface_force[i] +=
+                      interface_force[i] -=
                         fe_interface.jump_in_shape_values(i, q, c) *
                         traction[c] * fe_interface.JxW(q);
                 }
               for (unsigned int i = 0; i < interface_dofs.size(); ++i)
                 result[interface_dofs[i]] += interface_force[i];
+              ++face_number;
             }
         }
     }
@@ -431,7 +461,6 @@ main(int argc, char **argv)
   const CentralDifference integrator;
 
   const double n_cells = mesh.n_active_cells();
-  const double dt      = 1e-9; // Any value: the timing does not depend on it.
 
   // Forces of all three methods at one random displacement.
   AlignedDoubles         u = layout.make_vector(), force = layout.make_vector();
@@ -484,12 +513,18 @@ main(int argc, char **argv)
       return 1;
     }
 
-  // Our step: grain forces, interface forces, update.
-  AlignedDoubles velocity = layout.make_vector(), displacement = u;
   AlignedDoubles inverse_mass = layout.make_vector();
   for (std::size_t i = 0; i < inverse_mass.size(); ++i)
     inverse_mass[i] =
       grains.lumped_mass()[i] > 0 ? 1. / grains.lumped_mass()[i] : 0.;
+  dealii::Vector<double> inverse_mass_dealii(dofs.n_dofs());
+  for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+    if (!layout.is_padding(s))
+      for (unsigned int comp = 0; comp < 3; ++comp)
+        for (unsigned int n = 0; n < 8; ++n)
+          inverse_mass_dealii[layout.dof_index(s, comp, n)] =
+            inverse_mass[layout.offset(s, comp, n)];
+
   // Seconds per cell and step of @p step, run @p n times, best of three.
   const auto per_cell_step = [&](const unsigned int n, const auto &step) {
     return best_of_three([&]() {
@@ -498,27 +533,56 @@ main(int argc, char **argv)
            }) /
            (n * n_cells);
   };
-  const auto update = [&]() {
-    integrator.update(layout,
-                      force,
-                      inverse_mass,
-                      grains.lumped_mass(),
-                      dt,
-                      dt,
-                      velocity,
-                      displacement);
+
+  // Our step (grain forces, interface forces with @p law, update) from the
+  // displacement @p start, and its parts.
+  struct Timings
+  {
+    double full, bulk, interfaces, update;
   };
-  const double ours = per_cell_step(steps, [&]() {
-    grains.apply(displacement, force);
-    law.add_forces(interfaces, displacement, force, 0, interfaces.n_batches());
-    update();
-  });
-  const double bulk_only =
-    per_cell_step(steps, [&]() { grains.apply(displacement, force); });
-  const double interfaces_only = per_cell_step(steps, [&]() {
-    law.add_forces(interfaces, displacement, force, 0, interfaces.n_batches());
-  });
-  const double update_only     = per_cell_step(steps, update);
+  const auto time_our_step = [&](InterfaceLaws::InterfaceLaw &law,
+                                 const AlignedDoubles        &start,
+                                 const double                 dt) {
+    AlignedDoubles velocity = layout.make_vector(), displacement = start;
+    const auto     update = [&]() {
+      integrator.update(layout,
+                        force,
+                        inverse_mass,
+                        grains.lumped_mass(),
+                        dt,
+                        dt,
+                        velocity,
+                        displacement);
+    };
+    Timings timings;
+    timings.full = per_cell_step(steps, [&]() {
+      grains.apply(displacement, force);
+      law.add_forces(
+        interfaces, displacement, force, 0, interfaces.n_batches());
+      update();
+    });
+    timings.bulk =
+      per_cell_step(steps, [&]() { grains.apply(displacement, force); });
+    timings.interfaces = per_cell_step(steps, [&]() {
+      law.add_forces(
+        interfaces, displacement, force, 0, interfaces.n_batches());
+    });
+    timings.update     = per_cell_step(steps, update);
+    return timings;
+  };
+
+  // A step on deal.II vectors with @p forces(ku, u) = internal force.
+  const auto time_dealii_step = [&](const unsigned int            n,
+                                    const dealii::Vector<double> &start,
+                                    const double                  dt,
+                                    const auto                   &forces) {
+    dealii::Vector<double> velocity(dofs.n_dofs()), displacement(start),
+      ku(dofs.n_dofs());
+    return per_cell_step(n, [&]() {
+      forces(ku, displacement);
+      update_dealii(ku, inverse_mass_dealii, dt, velocity, displacement);
+    });
+  };
 
   // Memory bandwidth in the same run: a triad over arrays as large as the
   // state, the limit that a step streaming its data can reach.
@@ -534,44 +598,207 @@ main(int argc, char **argv)
                        20;
   const double bandwidth = 3 * a.size() * sizeof(double) / triad;
 
-  // Textbook and sparse steps on deal.II vectors.
-  dealii::Vector<double> v_dealii(dofs.n_dofs()),
-    inverse_mass_dealii(dofs.n_dofs()), ku(dofs.n_dofs());
-  for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
-    if (!layout.is_padding(s))
-      for (unsigned int comp = 0; comp < 3; ++comp)
-        for (unsigned int n = 0; n < 8; ++n)
-          inverse_mass_dealii[layout.dof_index(s, comp, n)] =
-            inverse_mass[layout.offset(s, comp, n)];
-  const double reference = per_cell_step(std::max(1u, steps / 50), [&]() {
-    textbook.vmult(ku, u_dealii);
-    update_dealii(ku, inverse_mass_dealii, dt, v_dealii, u_dealii);
-  });
-  const double sparse    = per_cell_step(std::max(1u, steps / 5), [&]() {
-    matrix.vmult(ku, u_dealii);
-    update_dealii(ku, inverse_mass_dealii, dt, v_dealii, u_dealii);
-  });
+  const auto ns    = [](const double seconds) { return 1e9 * seconds; };
+  const auto print = [&](const std::string &name,
+                         const Timings     &ours,
+                         const double       reference,
+                         const double       sparse,
+                         const double       difference_reference,
+                         const double       difference_sparse,
+                         const std::string &extra) {
+    // The sparse product exists only for the linear law: null otherwise.
+    const bool has_sparse = sparse > 0;
+    const auto or_null    = [&](const double value) {
+      std::ostringstream text;
+      text << value;
+      return has_sparse ? text.str() : std::string("null");
+    };
+    std::cout << "{\"case\": \"" << name
+              << "\", \"cells\": " << mesh.n_active_cells()
+              << ", \"interfaces\": " << interfaces.n_faces()
+              << ", \"interface_batches\": " << interfaces.n_batches()
+              << ", \"steps\": " << steps
+              << ", \"ranks\": 1, \"simd_width\": " << simd_width
+              << ", \"ns_per_cell_step\": " << ns(ours.full)
+              << ", \"reference_ns_per_cell_step\": " << ns(reference)
+              << ", \"sparse_ns_per_cell_step\": " << or_null(ns(sparse))
+              << ", \"speedup_over_reference\": " << reference / ours.full
+              << ", \"speedup_over_sparse\": " << or_null(sparse / ours.full)
+              << ", \"bulk_ns_per_cell_step\": " << ns(ours.bulk)
+              << ", \"interface_ns_per_cell_step\": " << ns(ours.interfaces)
+              << ", \"update_ns_per_cell_step\": " << ns(ours.update)
+              << ", \"triad_bandwidth_GBps\": " << bandwidth * 1e-9
+              << ", \"sparse_nonzeros_per_row\": "
+              << or_null(double(matrix.n_nonzero_elements()) / dofs.n_dofs())
+              << ", \"sparse_assembly_s\": " << or_null(assembly_time)
+              << ", \"force_difference_reference\": " << difference_reference
+              << ", \"force_difference_sparse\": " << or_null(difference_sparse)
+              << extra << "}" << std::endl;
+  };
 
-  const auto ns = [](const double seconds) { return 1e9 * seconds; };
-  std::cout << "{\"case\": \"elastic\", \"cells\": " << mesh.n_active_cells()
-            << ", \"interfaces\": " << interfaces.n_faces()
-            << ", \"interface_batches\": " << interfaces.n_batches()
-            << ", \"steps\": " << steps
-            << ", \"ranks\": 1, \"simd_width\": " << simd_width
-            << ", \"ns_per_cell_step\": " << ns(ours)
-            << ", \"reference_ns_per_cell_step\": " << ns(reference)
-            << ", \"sparse_ns_per_cell_step\": " << ns(sparse)
-            << ", \"speedup_over_reference\": " << reference / ours
-            << ", \"speedup_over_sparse\": " << sparse / ours
-            << ", \"bulk_ns_per_cell_step\": " << ns(bulk_only)
-            << ", \"interface_ns_per_cell_step\": " << ns(interfaces_only)
-            << ", \"update_ns_per_cell_step\": " << ns(update_only)
-            << ", \"triad_bandwidth_GBps\": " << bandwidth * 1e-9
-            << ", \"sparse_nonzeros_per_row\": "
-            << double(matrix.n_nonzero_elements()) / dofs.n_dofs()
-            << ", \"sparse_assembly_s\": " << assembly_time
-            << ", \"force_difference_reference\": " << difference_reference
-            << ", \"force_difference_sparse\": " << difference_sparse << "}"
-            << std::endl;
+  // The elastic case. The time step does not change the cost here.
+  {
+    const double dt   = 1e-9;
+    const auto   ours = time_our_step(law, u, dt);
+    const double reference =
+      time_dealii_step(std::max(1u, steps / 50),
+                       u_dealii,
+                       dt,
+                       [&](auto &ku, const auto &x) { textbook.vmult(ku, x); });
+    const double sparse =
+      time_dealii_step(std::max(1u, steps / 5),
+                       u_dealii,
+                       dt,
+                       [&](auto &ku, const auto &x) { matrix.vmult(ku, x); });
+    print("elastic",
+          ours,
+          reference,
+          sparse,
+          difference_reference,
+          difference_sparse,
+          "");
+  }
+
+  // The fracture case: the mixed-mode cohesive law (default parameters) on
+  // every interface, advanced with a stable time step from a random
+  // displacement that makes a process zone: in the middle tenth of the bar
+  // the jumps reach four times the tensile onset separation (those faces
+  // damage and break), elsewhere half of it (elastic, all modes mixed). The
+  // textbook reference evaluates the same law point by point (the law's own
+  // scalar evaluate_point(), state kept per point) inside the FEValues /
+  // FEInterfaceValues loop. A second timing starts with the whole bar at
+  // twice the onset, so that every face damages: the cost when no batch can
+  // take the elastic path.
+  {
+    dealii::ParameterHandler law_prm;
+    InterfaceLaws::MixedModeCohesiveLaw::declare_parameters(law_prm);
+    InterfaceLaws::MixedModeCohesiveLaw cohesive;
+    cohesive.parse_parameters(law_prm);
+    cohesive.initialize(interfaces);
+    const double onset = law_prm.get_double("Tensile strength") /
+                         (stiffness_factor * youngs_modulus / h);
+    const double bar_length = cells_along_bar * h;
+
+    const auto random_field = [&](const auto &amplitude_at) {
+      AlignedDoubles field = layout.make_vector();
+      for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+        if (!layout.is_padding(s))
+          for (unsigned int c = 0; c < 3; ++c)
+            for (unsigned int n = 0; n < 8; ++n)
+              field[layout.offset(s, c, n)] =
+                amplitude_at(layout.cell(s)->center()[0]) *
+                hashed_value(layout.dof_index(s, c, n) + 91);
+      return field;
+    };
+    const AlignedDoubles u_fracture = random_field([&](const double x) {
+      return std::abs(x / bar_length - 0.5) < 0.05 ? 4 * onset : 0.5 * onset;
+    });
+    const AlignedDoubles u_everywhere =
+      random_field([&](const double) { return 2 * onset; });
+    dealii::Vector<double> u_fracture_dealii(dofs.n_dofs()),
+      reference_force(dofs.n_dofs());
+    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+      if (!layout.is_padding(s))
+        for (unsigned int c = 0; c < 3; ++c)
+          for (unsigned int n = 0; n < 8; ++n)
+            u_fracture_dealii[layout.dof_index(s, c, n)] =
+              u_fracture[layout.offset(s, c, n)];
+
+    constexpr unsigned int n_state =
+      InterfaceLaws::MixedModeCohesiveLaw::n_state_variables;
+    std::vector<double> textbook_state(std::size_t(interfaces.n_faces()) *
+                                         InterfaceSet::points_per_face *
+                                         n_state,
+                                       0.);
+    const auto          textbook_cohesive = [&](auto &ku, const auto &x) {
+      textbook.vmult(
+        ku,
+        x,
+        [&](const unsigned int          face,
+            const unsigned int          q,
+            const dealii::Tensor<1, 3> &normal,
+            const dealii::Tensor<1, 3> &opening,
+            const double                k_t,
+            const double                k_s) {
+          InterfaceLaws::MixedModeCohesiveLaw::PointInput input;
+          for (unsigned int c = 0; c < 3; ++c)
+            {
+              input.jump[c]   = opening[c];
+              input.normal[c] = normal[c];
+            }
+          input.k_t             = k_t;
+          input.k_s             = k_s;
+          input.k_penalty       = k_t;
+          input.strength_factor = 1;
+          input.type            = 0;
+          double traction[3];
+          cohesive.evaluate_point(
+            input,
+            textbook_state.data() +
+              (std::size_t(face) * InterfaceSet::points_per_face + q) * n_state,
+            1,
+            traction);
+          return dealii::Tensor<1, 3>({traction[0], traction[1], traction[2]});
+        });
+    };
+
+    // Both from a fresh state: the first step's forces agree.
+    grains.apply(u_fracture, force);
+    cohesive.add_forces(
+      interfaces, u_fracture, force, 0, interfaces.n_batches());
+    const auto fresh_statistics = cohesive.statistics(interfaces);
+    textbook_cohesive(reference_force, u_fracture_dealii);
+    double fracture_scale = 0, fracture_difference = 0;
+    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+      if (!layout.is_padding(s))
+        for (unsigned int c = 0; c < 3; ++c)
+          for (unsigned int n = 0; n < 8; ++n)
+            {
+              const auto i = layout.dof_index(s, c, n);
+              fracture_scale =
+                std::max(fracture_scale, std::abs(reference_force[i]));
+              fracture_difference =
+                std::max(fracture_difference,
+                         std::abs(force[layout.offset(s, c, n)] +
+                                  reference_force[i]));
+            }
+    fracture_difference /= fracture_scale;
+    if (fracture_difference > 1e-10)
+      {
+        std::cerr << "grainfrac-benchmark: the fracture-law forces disagree "
+                     "with the textbook reference (relative "
+                  << fracture_difference << ")" << std::endl;
+        return 1;
+      }
+
+    cohesive.initialize(interfaces);
+    std::fill(textbook_state.begin(), textbook_state.end(), 0.);
+    const double dt         = 0.5 * interfaces.local_time_step_limit();
+    const auto   ours       = time_our_step(cohesive, u_fracture, dt);
+    const auto   statistics = cohesive.statistics(interfaces);
+    const double reference  = time_dealii_step(std::max(1u, steps / 50),
+                                              u_fracture_dealii,
+                                              dt,
+                                              textbook_cohesive);
+    const auto   share      = [&](const std::map<std::string, double> &counts) {
+      return (counts.at("damaged_interfaces") + counts.at("tensile_cracks") +
+              counts.at("shear_cracks")) /
+             interfaces.n_faces();
+    };
+    cohesive.initialize(interfaces);
+    const auto   all_inelastic = time_our_step(cohesive, u_everywhere, dt);
+    const double share_all     = share(cohesive.statistics(interfaces));
+    std::ostringstream extra;
+    extra << ", \"damaged_share_first_step\": " << share(fresh_statistics)
+          << ", \"damaged_share_end\": " << share(statistics)
+          << ", \"broken_share_end\": "
+          << (statistics.at("tensile_cracks") + statistics.at("shear_cracks")) /
+               interfaces.n_faces()
+          << ", \"all_damaged_ns_per_cell_step\": " << ns(all_inelastic.full)
+          << ", \"all_damaged_interface_ns_per_cell_step\": "
+          << ns(all_inelastic.interfaces)
+          << ", \"all_damaged_share_end\": " << share_all;
+    print("fracture", ours, reference, 0, fracture_difference, -1, extra.str());
+  }
   return 0;
 }

@@ -5,7 +5,7 @@ Usage (headless):
     xvfb-run -a -s "-screen 0 1280x1024x24" \
         pvpython contrib/render_solution.py OUTPUT_DIR IMAGE.png \
         [--field NAME] [--time T] [--warp FACTOR] [--edges auto|on|off]
-        [--cracks CRACK_FIELD] [--opacity O]
+        [--cracks CRACK_FIELD] [--opacity O] [--min-damage D]
 
 OUTPUT_DIR is the directory holding solution.pvd (the path of the .pvd file
 itself is accepted too). The mesh is warped by the displacement field and
@@ -15,17 +15,20 @@ With --cracks, the damaged interfaces of cracks.pvd (same directory) are
 drawn too, warped by the same factor and coloured by CRACK_FIELD (damage,
 failure_mode, normal_opening, shear_opening, strength_factor); the grains
 are then drawn translucent (--opacity, default 0.25) so that inner cracks
-show, and the scalar bar is the crack field's.
+show, and the scalar bar is the crack field's. --min-damage keeps only the
+interfaces whose damage is at least D (1: the broken ones).
 """
 
 import argparse
 import math
 import os
 import sys
+import xml.etree.ElementTree as ElementTree
 
 from paraview.simple import (ColorBy, GetColorTransferFunction,
                              GetScalarBar, PVDReader, Render, SaveScreenshot,
-                             Show, Text, WarpByVector, CreateView)
+                             Show, Text, Threshold, WarpByVector,
+                             CreateView, OpenDataFile)
 
 IMAGE_SIZE = [1200, 800]
 
@@ -57,6 +60,9 @@ def parse_arguments():
                              "(default: %(default)s)")
     parser.add_argument("--cracks", default=None, metavar="CRACK_FIELD",
                         help="also draw cracks.pvd coloured by CRACK_FIELD")
+    parser.add_argument("--min-damage", type=float, default=0.0,
+                        help="draw only interfaces with at least this "
+                             "damage (default: %(default)s)")
     parser.add_argument("--opacity", type=float, default=0.25,
                         help="opacity of the grains when cracks are drawn "
                              "(default: %(default)s)")
@@ -294,17 +300,31 @@ def main():
         if not os.path.isfile(crack_file):
             fail("%s does not exist (a law without damage, or Output/Write "
                  "cracks = false)" % crack_file)
-        cracks = PVDReader(FileName=crack_file)
-        if time is None:
-            cracks.UpdatePipeline()
-        else:
-            cracks.UpdatePipeline(time)
+        # The record of the displayed time, read directly: ParaView 5.11
+        # crashes when a Threshold follows a PVDReader of these pieces.
+        records = [(float(entry.get("timestep")), entry.get("file"))
+                   for entry in ElementTree.parse(crack_file).iter("DataSet")]
+        chosen = records[-1] if time is None else min(
+            records, key=lambda record: abs(record[0] - time))
+        cracks = OpenDataFile(os.path.join(os.path.dirname(crack_file),
+                                           chosen[1]))
+        cracks.UpdatePipeline()
         if args.cracks not in cracks.PointData.keys():
             fail("crack field '%s' not found; available: %s"
                  % (args.cracks, ", ".join(sorted(cracks.PointData.keys()))))
         crack_source = cracks
+        if args.min_damage > 0:
+            crack_source = Threshold(Input=cracks,
+                                     Scalars=["POINTS", "damage"])
+            # ParaView 5.10 and later name the range LowerThreshold and
+            # UpperThreshold; older versions ThresholdRange.
+            if hasattr(crack_source, "LowerThreshold"):
+                crack_source.LowerThreshold = args.min_damage
+                crack_source.UpperThreshold = 1.0
+            else:
+                crack_source.ThresholdRange = [args.min_damage, 1.0]
         if warp:
-            crack_source = WarpByVector(Input=cracks,
+            crack_source = WarpByVector(Input=crack_source,
                                         Vectors=["POINTS", "displacement"],
                                         ScaleFactor=warp)
         display.Opacity = args.opacity

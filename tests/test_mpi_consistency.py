@@ -1,21 +1,19 @@
 """Results do not depend on the number of MPI ranks beyond round-off: the
-history of the default case on 2 ranks equals the one on 1 rank to 1e-9 of
-the scale of each kind of quantity (energies, forces, gauge displacements,
-velocities, stresses), so that a column that is zero up to round-off (the
-roller reaction along z) is compared against the size of the forces."""
+history on 2 ranks equals the one on 1 rank to 1e-9 of the scale of each
+kind of quantity (energies, forces, gauge displacements, velocities,
+stresses), so that a column that is zero up to round-off (the roller
+reaction along z) is compared against the size of the forces. Two runs: the
+elastic default case (1e-9), and the fracturing bar of
+pulled_bar_weibull.prm (Weibull strengths, faces on the partition boundary
+damaging; 1e-6, see below), whose crack counts must agree exactly."""
 
 from grainfrac_testing import check, history, parameter_file, run, summary
 
-settings = ["End time=2.5e-5", "Output/Solution interval=1e-5"]
-_, serial = run(parameter_file("default.prm"), settings)
-_, parallel = run(parameter_file("default.prm"), settings, ranks=2)
 
-check(summary(parallel)["ranks"] == 2, "the second run used 2 ranks")
-check(abs(summary(serial)["time_step"] - summary(parallel)["time_step"])
-      <= 1e-10 * summary(serial)["time_step"],
-      "the time step agrees (%.12e s)" % summary(serial)["time_step"])
-one, two = history(serial), history(parallel)
-check(len(one["time"]) == len(two["time"]), "same number of history rows")
+def compare(name, settings):
+    _, serial = run(parameter_file(name), settings)
+    _, parallel = run(parameter_file(name), settings, ranks=2)
+    return serial, parallel
 
 
 def kind(name):
@@ -28,15 +26,43 @@ def kind(name):
     return name
 
 
-scales = {}
-for name, values in one.items():
-    scales[kind(name)] = max(scales.get(kind(name), 0.0), max(abs(v) for v in values))
+def compare_histories(serial, parallel, what, tolerance):
+    check(abs(summary(serial)["time_step"] - summary(parallel)["time_step"])
+          <= 1e-10 * summary(serial)["time_step"],
+          "%s: the time step agrees (%.12e s)" % (what, summary(serial)["time_step"]))
+    one, two = history(serial), history(parallel)
+    check(len(one["time"]) == len(two["time"]), "%s: same number of history rows" % what)
+    # energy_balance_error is already a fraction of the energy scale.
+    scales = {"energy_balance_error": 1.0}
+    for name, values in one.items():
+        if kind(name) != "energy_balance_error":
+            scales[kind(name)] = max(scales.get(kind(name), 0.0),
+                                     max(abs(v) for v in values))
+    worst_name, worst = "", 0.0
+    for name in one:
+        scale = max(scales[kind(name)], 1e-30)
+        difference = max(abs(a - b) for a, b in zip(one[name], two[name])) / scale
+        if difference > worst:
+            worst_name, worst = name, difference
+    check(worst < tolerance, "%s: largest relative difference between np=1 and "
+          "np=2 is %.2e (column %s, limit %g)" % (what, worst, worst_name or "-",
+                                                  tolerance))
+    return one, two
 
-worst_name, worst = "", 0.0
-for name in one:
-    scale = max(scales[kind(name)], 1e-30)
-    difference = max(abs(a - b) for a, b in zip(one[name], two[name])) / scale
-    if difference > worst:
-        worst_name, worst = name, difference
-check(worst < 1e-9, "largest relative difference between np=1 and np=2 is "
-      "%.2e (column %s)" % (worst, worst_name or "-"))
+
+serial, parallel = compare("default.prm",
+                           ["End time=2.5e-5", "Output/Solution interval=1e-5"])
+check(summary(parallel)["ranks"] == 2, "the second run used 2 ranks")
+compare_histories(serial, parallel, "elastic default case", 1e-9)
+
+serial, parallel = compare("pulled_bar_weibull.prm",
+                           ["End time=2.5e-5", "Output/Write solution=false"])
+# The nodal forces of a face batch are summed in another order on 2 ranks, so
+# the jumps differ in the last bits; a point that sits on its onset surface
+# within round-off may then start to damage one step apart. That changes the
+# dissipation in the 8th digit, not the crack pattern.
+one, two = compare_histories(serial, parallel, "fracturing bar", 1e-6)
+counts = ["damaged_interfaces", "tensile_cracks", "shear_cracks"]
+check(all(one[c] == two[c] for c in counts) and one["tensile_cracks"][-1] > 0,
+      "fracturing bar: identical crack counts on 1 and 2 ranks (%d damaged, "
+      "%d tensile, %d shear at the end)" % tuple(one[c][-1] for c in counts))

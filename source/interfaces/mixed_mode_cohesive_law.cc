@@ -242,6 +242,7 @@ namespace GrainFrac
       benzeggagh_kenane =
         prm.get("Propagation criterion") == "benzeggagh-kenane";
       propagation_exponent = prm.get_double("Propagation exponent");
+      linear_propagation   = propagation_exponent == 1;
       prm.enter_subsection("Weibull");
       homogeneity_index = prm.get_double("Homogeneity index");
       seed              = prm.get_integer("Seed");
@@ -380,13 +381,21 @@ namespace GrainFrac
           const V opening = max(normal_jump, V{}),
                   contact = point.k_penalty * max(-normal_jump, V{});
           V tensile_strength_here, cohesion_here, tan_friction_here;
-          for (unsigned int l = 0; l < W; ++l)
+          if (types.size() == 1)
             {
-              const auto &type = types[face_types[std::size_t(batch) * W + l]];
-              tensile_strength_here[l] = type.tensile_strength;
-              cohesion_here[l]         = type.cohesion;
-              tan_friction_here[l]     = type.tan_friction;
+              tensile_strength_here = broadcast(types[0].tensile_strength);
+              cohesion_here         = broadcast(types[0].cohesion);
+              tan_friction_here     = broadcast(types[0].tan_friction);
             }
+          else
+            for (unsigned int l = 0; l < W; ++l)
+              {
+                const auto &type =
+                  types[face_types[std::size_t(batch) * W + l]];
+                tensile_strength_here[l] = type.tensile_strength;
+                cohesion_here[l]         = type.cohesion;
+                tan_friction_here[l]     = type.tan_friction;
+              }
           const V factor =
             load(strength_factors.data() +
                  (std::size_t(batch) * InterfaceSet::points_per_face + q) * W);
@@ -435,218 +444,240 @@ namespace GrainFrac
 
       for (unsigned int l = 0; l < W; ++l)
         {
-          const InterfaceType &type =
-            types[face_types[std::size_t(batch) * W + l]];
-          const double k_t = point.k_t[l], k_s = point.k_s[l],
-                       k_p     = point.k_penalty[l];
-          const double n[3]    = {point.normal[0][l],
-                                  point.normal[1][l],
-                                  point.normal[2][l]};
-          const double jump[3] = {point.jump[0][l],
-                                  point.jump[1][l],
-                                  point.jump[2][l]};
-          const double normal_jump =
-            jump[0] * n[0] + jump[1] * n[1] + jump[2] * n[2];
-          double shear[3];
-          for (unsigned int c = 0; c < 3; ++c)
-            shear[c] = jump[c] - normal_jump * n[c];
-          const double shear_jump = std::sqrt(
-            shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
-          const double opening       = std::max(normal_jump, 0.);
-          const double closing       = std::max(-normal_jump, 0.);
-          const double contact       = k_p * closing; // sigma_n
-          double      &kappa_value   = state[kappa * W + l];
-          double      &damage_value  = state[damage * W + l];
-          double      *slip          = state + slip_x * W + l;
-          double      *last_jump     = state + previous_jump_x * W + l;
-          double      *last_traction = state + previous_traction_x * W + l;
-          double      &last_energy   = state[previous_stored_energy * W + l];
-          const double area          = jxw[l] * count[l];
-
-          // Traction and stored energy of the last step. An intact point
-          // may have come through the elastic path, which keeps only the
-          // jump: both follow from it.
-          const double old_damage = damage_value;
-          double       old_traction[3], old_energy;
-          if (old_damage == 0)
-            {
-              const double old_normal = last_jump[0] * n[0] +
-                                        last_jump[W] * n[1] +
-                                        last_jump[2 * W] * n[2];
-              const double old_opening = std::max(old_normal, 0.),
-                           old_closing = std::max(-old_normal, 0.);
-              double old_shear2        = 0;
-              for (unsigned int c = 0; c < 3; ++c)
-                {
-                  const double s = last_jump[c * W] - old_normal * n[c];
-                  old_shear2 += s * s;
-                  old_traction[c] =
-                    k_s * s + (k_t * old_opening - k_p * old_closing) * n[c];
-                }
-              old_energy =
-                0.5 * (k_t * old_opening * old_opening +
-                       k_p * old_closing * old_closing + k_s * old_shear2);
-            }
-          else
-            {
-              for (unsigned int c = 0; c < 3; ++c)
-                old_traction[c] = last_traction[c * W];
-              old_energy = last_energy;
-            }
-
-          if (damage_value < 1)
-            {
-              // This point's strengths and energies, scaled by its Weibull
-              // factor (1 for a homogeneous material).
-              const double factor = strength_factors[factor_offset + l];
-              const double tensile_strength_here =
-                type.tensile_strength * factor;
-              const double cohesion_here =
-                type.cohesion * (scale_cohesion ? factor : 1.);
-              const double energy_scale = scale_energies ? factor : 1.;
-              const double mode_I_here  = type.mode_I_energy * energy_scale;
-              const double mode_II_here = type.mode_II_energy * energy_scale;
-              // Pure-mode critical and final separations.
-              const double shear_strength =
-                cohesion_here + contact * type.tan_friction;
-              const double critical_normal = tensile_strength_here / k_t;
-              const double critical_shear  = shear_strength / k_s;
-              const double final_shear     = 2 * mode_II_here / shear_strength;
-              double       onset, final_separation;
-              if (opening > 0)
-                {
-                  const double beta  = shear_jump / opening;
-                  const double beta2 = beta * beta;
-                  onset =
-                    critical_normal * critical_shear *
-                    std::sqrt((1 + beta2) /
-                              (critical_shear * critical_shear +
-                               beta2 * critical_normal * critical_normal));
-                  if (benzeggagh_kenane)
-                    {
-                      const double ratio = beta2 * k_s / (k_t + beta2 * k_s);
-                      final_separation =
-                        2 * (1 + beta2) / (onset * (k_t + beta2 * k_s)) *
-                        (mode_I_here + (mode_II_here - mode_I_here) *
-                                         std::pow(ratio, propagation_exponent));
-                    }
-                  else
-                    final_separation =
-                      2 * (1 + beta2) / onset *
-                      std::pow(std::pow(k_t / mode_I_here,
-                                        propagation_exponent) +
-                                 std::pow(k_s * beta2 / mode_II_here,
-                                          propagation_exponent),
-                               -1. / propagation_exponent);
-                }
-              else
-                {
-                  onset            = critical_shear;
-                  final_separation = final_shear;
-                }
-              // Under very high confinement the softening branch vanishes:
-              // the point then fails as soon as it reaches the onset.
-              final_separation =
-                std::max(final_separation, onset * (1 + 1e-12));
-
-              const double effective =
-                std::sqrt(opening * opening + shear_jump * shear_jump);
-              const double new_kappa = std::max(kappa_value, effective);
-              if (new_kappa > onset)
-                {
-                  const double candidate =
-                    std::min(1.,
-                             final_separation * (new_kappa - onset) /
-                               (new_kappa * (final_separation - onset)));
-                  damage_value = std::max(damage_value, candidate);
-                  if (damage_value >= 1)
-                    {
-                      damage_value = 1;
-                      state[failure_mode * W + l] =
-                        opening >= shear_jump ? tensile_crack : shear_crack;
-                      // Friction starts from the current shear separation.
-                      for (unsigned int c = 0; c < 3; ++c)
-                        slip[c * W] = shear[c];
-                    }
-                }
-              kappa_value = new_kappa;
-            }
-
-          double traction[3], energy;
-          if (damage_value < 1)
-            {
-              const double intact          = 1 - damage_value;
-              const double normal_traction = intact * k_t * opening - contact;
-              for (unsigned int c = 0; c < 3; ++c)
-                traction[c] = intact * k_s * shear[c] + normal_traction * n[c];
-              energy =
-                0.5 * intact *
-                  (k_t * opening * opening + k_s * shear_jump * shear_jump) +
-                0.5 * k_p * closing * closing;
-            }
-          else
-            {
-              // A crack: contact in compression, Coulomb friction in shear,
-              // by an elastic predictor and a return to the friction cone.
-              double trial[3], trial_size = 0;
-              for (unsigned int c = 0; c < 3; ++c)
-                trial[c] = k_s * (shear[c] - slip[c * W]);
-              // The slip stays in the current tangent plane.
-              const double slip_normal =
-                slip[0] * n[0] + slip[W] * n[1] + slip[2 * W] * n[2];
-              for (unsigned int c = 0; c < 3; ++c)
-                {
-                  trial[c] += k_s * slip_normal * n[c];
-                  trial_size += trial[c] * trial[c];
-                }
-              trial_size         = std::sqrt(trial_size);
-              const double limit = type.tan_residual_friction * contact;
-              if (trial_size > limit)
-                {
-                  const double excess = (trial_size - limit) / k_s;
-                  for (unsigned int c = 0; c < 3; ++c)
-                    {
-                      slip[c * W] += excess * trial[c] / trial_size;
-                      trial[c] *= limit / trial_size;
-                    }
-                  trial_size = limit;
-                }
-              for (unsigned int c = 0; c < 3; ++c)
-                traction[c] = trial[c] - contact * n[c];
-              energy = 0.5 * trial_size * trial_size / k_s +
-                       0.5 * k_p * closing * closing;
-            }
-
-          // Dissipation of the step: the work of the traction over the jump
-          // increment less the change of stored energy (zero to round-off
-          // while the point is elastic).
-          double work = 0;
-          for (unsigned int c = 0; c < 3; ++c)
-            work += 0.5 * (old_traction[c] + traction[c]) *
-                    (jump[c] - last_jump[c * W]);
-          const double dissipated = (work - (energy - old_energy)) * area;
-          if (old_damage >= 1)
-            friction_dissipation[l] += dissipated;
-          else
-            {
-              const double elastic_normal = k_t * opening * opening,
-                           elastic_shear  = k_s * shear_jump * shear_jump;
-              const double tension_share =
-                elastic_normal + elastic_shear > 0
-                  ? elastic_normal / (elastic_normal + elastic_shear)
-                  : 0.;
-              fracture_dissipation_tension[l] += tension_share * dissipated;
-              fracture_dissipation_shear[l] += (1 - tension_share) * dissipated;
-            }
-
+          PointInput input;
           for (unsigned int c = 0; c < 3; ++c)
             {
-              last_jump[c * W]     = jump[c];
-              last_traction[c * W] = traction[c];
-              result[c][l]         = traction[c];
+              input.jump[c]   = point.jump[c][l];
+              input.normal[c] = point.normal[c][l];
             }
-          last_energy = energy;
+          input.k_t             = point.k_t[l];
+          input.k_s             = point.k_s[l];
+          input.k_penalty       = point.k_penalty[l];
+          input.strength_factor = strength_factors[factor_offset + l];
+          input.type            = face_types[std::size_t(batch) * W + l];
+          double     traction[3];
+          const auto dissipated = evaluate_point(input, state + l, W, traction);
+          const double area     = jxw[l] * count[l];
+          fracture_dissipation_tension[l] += dissipated.tension * area;
+          fracture_dissipation_shear[l] += dissipated.shear * area;
+          friction_dissipation[l] += dissipated.friction * area;
+          for (unsigned int c = 0; c < 3; ++c)
+            result[c][l] = traction[c];
         }
+    }
+
+    MixedModeCohesiveLaw::Dissipation
+    MixedModeCohesiveLaw::evaluate_point(const PointInput &input,
+                                         double *const     state,
+                                         const std::size_t stride,
+                                         double            traction[3]) const
+    {
+      const InterfaceType &type = types[input.type];
+      const double k_t = input.k_t, k_s = input.k_s, k_p = input.k_penalty;
+      const double *const n    = input.normal;
+      const double *const jump = input.jump;
+      const double        normal_jump =
+        jump[0] * n[0] + jump[1] * n[1] + jump[2] * n[2];
+      double shear[3];
+      for (unsigned int c = 0; c < 3; ++c)
+        shear[c] = jump[c] - normal_jump * n[c];
+      const double shear_jump = std::sqrt(
+        shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
+      const double      opening       = std::max(normal_jump, 0.);
+      const double      closing       = std::max(-normal_jump, 0.);
+      const double      contact       = k_p * closing; // sigma_n
+      const std::size_t W             = stride;
+      double           &kappa_value   = state[kappa * W];
+      double           &damage_value  = state[damage * W];
+      double           *slip          = state + slip_x * W;
+      double           *last_jump     = state + previous_jump_x * W;
+      double           *last_traction = state + previous_traction_x * W;
+      double           &last_energy   = state[previous_stored_energy * W];
+      // Traction and stored energy of the last step. An intact point
+      // may have come through the elastic path, which keeps only the
+      // jump: both follow from it.
+      const double old_damage = damage_value;
+      double       old_traction[3], old_energy;
+      if (old_damage == 0)
+        {
+          const double old_normal =
+            last_jump[0] * n[0] + last_jump[W] * n[1] + last_jump[2 * W] * n[2];
+          const double old_opening = std::max(old_normal, 0.),
+                       old_closing = std::max(-old_normal, 0.);
+          double old_shear2        = 0;
+          for (unsigned int c = 0; c < 3; ++c)
+            {
+              const double s = last_jump[c * W] - old_normal * n[c];
+              old_shear2 += s * s;
+              old_traction[c] =
+                k_s * s + (k_t * old_opening - k_p * old_closing) * n[c];
+            }
+          old_energy =
+            0.5 * (k_t * old_opening * old_opening +
+                   k_p * old_closing * old_closing + k_s * old_shear2);
+        }
+      else
+        {
+          for (unsigned int c = 0; c < 3; ++c)
+            old_traction[c] = last_traction[c * W];
+          old_energy = last_energy;
+        }
+
+      if (damage_value < 1)
+        {
+          // This point's strengths and energies, scaled by its Weibull
+          // factor (1 for a homogeneous material).
+          const double factor                = input.strength_factor;
+          const double tensile_strength_here = type.tensile_strength * factor;
+          const double cohesion_here =
+            type.cohesion * (scale_cohesion ? factor : 1.);
+          const double energy_scale = scale_energies ? factor : 1.;
+          const double mode_I_here  = type.mode_I_energy * energy_scale;
+          const double mode_II_here = type.mode_II_energy * energy_scale;
+          // Pure-mode critical and final separations.
+          const double shear_strength =
+            cohesion_here + contact * type.tan_friction;
+          const double critical_normal = tensile_strength_here / k_t;
+          const double critical_shear  = shear_strength / k_s;
+          const double final_shear     = 2 * mode_II_here / shear_strength;
+          double       onset, final_separation;
+          if (opening > 0)
+            {
+              const double beta  = shear_jump / opening;
+              const double beta2 = beta * beta;
+              onset              = critical_normal * critical_shear *
+                      std::sqrt((1 + beta2) /
+                                (critical_shear * critical_shear +
+                                 beta2 * critical_normal * critical_normal));
+              if (benzeggagh_kenane)
+                {
+                  const double ratio = beta2 * k_s / (k_t + beta2 * k_s);
+                  final_separation =
+                    2 * (1 + beta2) / (onset * (k_t + beta2 * k_s)) *
+                    (mode_I_here +
+                     (mode_II_here - mode_I_here) *
+                       (linear_propagation
+                          ? ratio
+                          : std::pow(ratio, propagation_exponent)));
+                }
+              else if (linear_propagation)
+                // a = 1, the default: no pow() (tens of ns each).
+                final_separation =
+                  2 * (1 + beta2) /
+                  (onset * (k_t / mode_I_here + k_s * beta2 / mode_II_here));
+              else
+                final_separation =
+                  2 * (1 + beta2) / onset *
+                  std::pow(std::pow(k_t / mode_I_here, propagation_exponent) +
+                             std::pow(k_s * beta2 / mode_II_here,
+                                      propagation_exponent),
+                           -1. / propagation_exponent);
+            }
+          else
+            {
+              onset            = critical_shear;
+              final_separation = final_shear;
+            }
+          // Under very high confinement the softening branch vanishes:
+          // the point then fails as soon as it reaches the onset.
+          final_separation = std::max(final_separation, onset * (1 + 1e-12));
+
+          const double effective =
+            std::sqrt(opening * opening + shear_jump * shear_jump);
+          const double new_kappa = std::max(kappa_value, effective);
+          if (new_kappa > onset)
+            {
+              const double candidate =
+                std::min(1.,
+                         final_separation * (new_kappa - onset) /
+                           (new_kappa * (final_separation - onset)));
+              damage_value = std::max(damage_value, candidate);
+              if (damage_value >= 1)
+                {
+                  damage_value = 1;
+                  state[failure_mode * W] =
+                    opening >= shear_jump ? tensile_crack : shear_crack;
+                  // Friction starts from the current shear separation.
+                  for (unsigned int c = 0; c < 3; ++c)
+                    slip[c * W] = shear[c];
+                }
+            }
+          kappa_value = new_kappa;
+        }
+
+      double energy;
+      if (damage_value < 1)
+        {
+          const double intact          = 1 - damage_value;
+          const double normal_traction = intact * k_t * opening - contact;
+          for (unsigned int c = 0; c < 3; ++c)
+            traction[c] = intact * k_s * shear[c] + normal_traction * n[c];
+          energy = 0.5 * intact *
+                     (k_t * opening * opening + k_s * shear_jump * shear_jump) +
+                   0.5 * k_p * closing * closing;
+        }
+      else
+        {
+          // A crack: contact in compression, Coulomb friction in shear,
+          // by an elastic predictor and a return to the friction cone.
+          double trial[3], trial_size = 0;
+          for (unsigned int c = 0; c < 3; ++c)
+            trial[c] = k_s * (shear[c] - slip[c * W]);
+          // The slip stays in the current tangent plane.
+          const double slip_normal =
+            slip[0] * n[0] + slip[W] * n[1] + slip[2 * W] * n[2];
+          for (unsigned int c = 0; c < 3; ++c)
+            {
+              trial[c] += k_s * slip_normal * n[c];
+              trial_size += trial[c] * trial[c];
+            }
+          trial_size         = std::sqrt(trial_size);
+          const double limit = type.tan_residual_friction * contact;
+          if (trial_size > limit)
+            {
+              const double excess = (trial_size - limit) / k_s;
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  slip[c * W] += excess * trial[c] / trial_size;
+                  trial[c] *= limit / trial_size;
+                }
+              trial_size = limit;
+            }
+          for (unsigned int c = 0; c < 3; ++c)
+            traction[c] = trial[c] - contact * n[c];
+          energy =
+            0.5 * trial_size * trial_size / k_s + 0.5 * k_p * closing * closing;
+        }
+
+      // Dissipation of the step: the work of the traction over the jump
+      // increment less the change of stored energy (zero to round-off
+      // while the point is elastic).
+      double work = 0;
+      for (unsigned int c = 0; c < 3; ++c)
+        work +=
+          0.5 * (old_traction[c] + traction[c]) * (jump[c] - last_jump[c * W]);
+      const double dissipated = work - (energy - old_energy);
+      Dissipation  result     = {0, 0, 0};
+      if (old_damage >= 1)
+        result.friction = dissipated;
+      else
+        {
+          const double elastic_normal = k_t * opening * opening,
+                       elastic_shear  = k_s * shear_jump * shear_jump;
+          const double tension_share =
+            elastic_normal + elastic_shear > 0
+              ? elastic_normal / (elastic_normal + elastic_shear)
+              : 0.;
+          result.tension = tension_share * dissipated;
+          result.shear   = (1 - tension_share) * dissipated;
+        }
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          last_jump[c * W]     = jump[c];
+          last_traction[c * W] = traction[c];
+        }
+      last_energy = energy;
+      return result;
     }
 
     std::map<std::string, double>

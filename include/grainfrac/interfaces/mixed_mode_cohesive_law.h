@@ -148,6 +148,35 @@ namespace GrainFrac
         return state_values[state_index(batch, q, variable) + lane];
       }
 
+      /** What the law needs of one integration point. */
+      struct PointInput
+      {
+        double       jump[3];   // [[u]] (m)
+        double       normal[3]; // unit normal, minus to plus
+        double       k_t, k_s, k_penalty;
+        double       strength_factor; // Weibull factor of the point
+        unsigned int type;            // interface type
+      };
+
+      /** Energy a point dissipated in one step, per area (J/m^2). */
+      struct Dissipation
+      {
+        double tension, shear, friction;
+      };
+
+      /**
+       * The law at one point, in scalar form: the traction at
+       * @p input.jump from the point's state, which it advances. The state
+       * variables of the point are state[v * stride], v < n_state_variables
+       * (stride simd_width in the law's own batched layout, 1 for a state
+       * kept per point, as the benchmark's textbook reference does).
+       */
+      Dissipation
+      evaluate_point(const PointInput &input,
+                     double           *state,
+                     std::size_t       stride,
+                     double            traction[3]) const;
+
       /** The interface type of a face (an index into the parameter lists). */
       unsigned int
       interface_type(const unsigned int batch, const unsigned int lane) const
@@ -167,7 +196,7 @@ namespace GrainFrac
         double mode_II_energy;        // J/m^2
       };
 
-      /** The law lane by lane, for points that damage, slide or are broken. */
+      /** evaluate_point() lane by lane: points that damage, slide or broke. */
       void
       inelastic_traction(unsigned int                            batch,
                          unsigned int                            q,
@@ -192,6 +221,7 @@ namespace GrainFrac
       std::vector<std::uint8_t> face_types; // [batch * W + lane]
       bool                      benzeggagh_kenane;
       double                    propagation_exponent;
+      bool                      linear_propagation; // exponent 1
 
       // Weibull heterogeneity (METHOD 4).
       double         homogeneity_index = 0; // 0: homogeneous
