@@ -11,7 +11,8 @@ target_link_libraries(grainfrac-unit-tests grainfrac_library)
 deal_ii_setup_target(grainfrac-unit-tests)
 
 foreach(unit_test patch_test pulse_shapes parameter_defaults face_orientation
-                  cohesive_law interface_types weibull_field)
+                  cohesive_law interface_types batch_versus_point
+                  weibull_field)
   add_test(NAME unit/${unit_test} COMMAND grainfrac-unit-tests ${unit_test})
 endforeach()
 

@@ -633,6 +633,138 @@ namespace
   }
 
   /**
+   * The batched law (elastic fast path and the whole law on a batch) and
+   * the scalar evaluate_point() are one law: over a random displacement
+   * history that damages, breaks and closes interfaces, with Weibull
+   * strengths and two interface types, the state of every point (kappa, D,
+   * failure mode, slip) and the dissipated energies agree to 1e-12.
+   */
+  void
+  batch_versus_point()
+  {
+    using Law = InterfaceLaws::MixedModeCohesiveLaw;
+    Assembly assembly(true, {6, 4, 4}, dealii::Point<3>(0.006, 0.004, 0.004));
+    for (const auto &cell : assembly.mesh.active_cell_iterators())
+      cell->set_material_id(cell->center()[0] > 0.003 ? 1 : 0);
+    dealii::ParameterHandler prm;
+    InterfaceSet             interfaces;
+    cohesive_interfaces(assembly, prm, interfaces);
+    prm.set("Tensile strength", "10e6, 6e6");
+    prm.set("Interface types", "0-1: 1");
+    prm.enter_subsection("Weibull");
+    prm.set("Homogeneity index", "2");
+    prm.set("Draw per", "point");
+    prm.leave_subsection();
+    Law law;
+    law.parse_parameters(prm);
+    law.initialize(interfaces);
+
+    constexpr unsigned int W = simd_width, P = InterfaceSet::points_per_face;
+    std::vector<double>    point_state(std::size_t(interfaces.n_batches()) * P *
+                                      W * Law::n_state_variables,
+                                    0.);
+    double                 point_dissipation[3] = {0, 0, 0};
+    const double           k_t                  = interfaces.stiffness(0, 0)[0];
+    const double           onset                = 10e6 / k_t;
+    const double           final_separation     = 2 * 50 / 10e6;
+    double                 worst                = 0;
+    unsigned int           damaged = 0, broken = 0;
+    AlignedDoubles         force = assembly.layout.make_vector();
+    for (unsigned int step = 0; step < 40; ++step)
+      {
+        // Growing random openings up to 0.16 times the final separation,
+        // squeezed every fifth step.
+        const double amplitude =
+          final_separation * 0.004 * step * (step % 5 == 4 ? -1 : 1);
+        // Each grain moves by its own rigid translation, so the jumps vary
+        // from face to face and point to point (through the distortion).
+        AlignedDoubles u = assembly.layout.make_vector();
+        for (unsigned int s = 0; s < assembly.layout.n_owned_slots(); ++s)
+          if (!assembly.layout.is_padding(s))
+            for (unsigned int n = 0; n < 8; ++n)
+              {
+                const auto x      = assembly.layout.cell(s)->vertex(n);
+                const auto centre = assembly.layout.cell(s)->center();
+                for (unsigned int c = 0; c < 3; ++c)
+                  u[assembly.layout.offset(s, c, n)] =
+                    amplitude *
+                    std::sin(3e3 * (c + 1) * centre[0] + 5e3 * centre[1] +
+                             2e3 * (c + 2) * centre[2] + 1e2 * x[0] + step);
+              }
+        law.add_forces(interfaces, u, force, 0, interfaces.n_batches());
+        InterfaceKernel::visit_points(
+          interfaces,
+          u,
+          [&](const unsigned int                      b,
+              const unsigned int                      q,
+              const InterfaceKernel::PointKinematics &point) {
+            for (unsigned int l = 0; l < W; ++l)
+              {
+                if (interfaces.count_weight(b)[l] == 0)
+                  continue;
+                Law::PointInput input;
+                for (unsigned int c = 0; c < 3; ++c)
+                  {
+                    input.jump[c]   = point.jump[c][l];
+                    input.normal[c] = point.normal[c][l];
+                  }
+                input.k_t             = point.k_t[l];
+                input.k_s             = point.k_s[l];
+                input.k_penalty       = point.k_penalty[l];
+                input.strength_factor = law.strength_factor(b, q, l);
+                input.type            = law.interface_type(b, l);
+                double *state =
+                  point_state.data() +
+                  ((std::size_t(b) * P + q) * W + l) * Law::n_state_variables;
+                double     traction[3];
+                const auto dissipated =
+                  law.evaluate_point(input, state, 1, traction);
+                const double area = interfaces.jxw(b, q)[l];
+                point_dissipation[0] += dissipated.tension * area;
+                point_dissipation[1] += dissipated.shear * area;
+                point_dissipation[2] += dissipated.friction * area;
+                const double       scale[5]     = {onset, 1, 1, onset, 1};
+                const unsigned int variables[5] = {Law::kappa,
+                                                   Law::damage,
+                                                   Law::failure_mode,
+                                                   Law::slip_x,
+                                                   Law::previous_stored_energy};
+                for (unsigned int v = 0; v < 4; ++v)
+                  worst = std::max(worst,
+                                   std::abs(law.state(b, q, variables[v], l) -
+                                            state[variables[v]]) /
+                                     scale[v]);
+                if (step == 39)
+                  {
+                    damaged += state[Law::damage] > 0;
+                    broken += state[Law::damage] >= 1;
+                  }
+              }
+          });
+      }
+    const auto   energies = law.energies(interfaces, force);
+    const double dissipation_scale =
+      std::abs(energies.at("fracture_dissipation_tension")) +
+      std::abs(energies.at("fracture_dissipation_shear")) +
+      std::abs(energies.at("friction_dissipation"));
+    const double dissipation_difference =
+      std::abs(energies.at("fracture_dissipation_tension") -
+               point_dissipation[0]) +
+      std::abs(energies.at("fracture_dissipation_shear") -
+               point_dissipation[1]) +
+      std::abs(energies.at("friction_dissipation") - point_dissipation[2]);
+    check(damaged > 100 && broken > 20,
+          "the history damages " + std::to_string(damaged) + " and breaks " +
+            std::to_string(broken) + " points");
+    check(worst < 1e-12,
+          "batched and point law have the same state (largest difference " +
+            to_text(worst) + ")");
+    check(dissipation_difference < 1e-12 * dissipation_scale,
+          "and dissipate the same energy (" + to_text(dissipation_scale) +
+            " J)");
+  }
+
+  /**
    * The Weibull strength field over 13,480 interfaces passes a
    * Kolmogorov-Smirnov test against the target distribution at the 1 %
    * level, in both conventions.
@@ -711,12 +843,14 @@ main(int argc, char **argv)
     {"face_orientation", face_orientation},
     {"cohesive_law", cohesive_law},
     {"interface_types", interface_types},
+    {"batch_versus_point", batch_versus_point},
     {"weibull_field", weibull_field}};
   if (argc != 2 || cases.count(argv[1]) == 0)
     {
       std::cerr
         << "usage: grainfrac-unit-tests patch_test|pulse_shapes|"
            "parameter_defaults|face_orientation|cohesive_law|interface_types|"
+           "batch_versus_point|"
            "weibull_field"
         << std::endl;
       return 2;

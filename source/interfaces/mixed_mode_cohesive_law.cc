@@ -428,6 +428,300 @@ namespace GrainFrac
       inelastic_traction(batch, q, point, result);
     }
 
+    namespace
+    {
+      // The law below is written once for a Number that is either double
+      // (one point) or VectorizedDouble (a batch of points, one per lane),
+      // with selects instead of branches. These give both the same spelling.
+      inline double
+      select(const bool condition, const double if_true, const double if_false)
+      {
+        return condition ? if_true : if_false;
+      }
+
+      template <typename Mask>
+      inline VectorizedDouble
+      select(const Mask             condition,
+             const VectorizedDouble if_true,
+             const VectorizedDouble if_false)
+      {
+        return condition ? if_true : if_false;
+      }
+
+      inline double
+      max(const double a, const double b)
+      {
+        return std::max(a, b);
+      }
+
+      inline double
+      min(const double a, const double b)
+      {
+        return std::min(a, b);
+      }
+
+      inline double
+      sqrt(const double a)
+      {
+        return std::sqrt(a);
+      }
+
+      using GrainFrac::max;
+      using GrainFrac::min;
+      using GrainFrac::sqrt;
+
+      inline double
+      power(const double base, const double exponent)
+      {
+        return std::pow(base, exponent);
+      }
+
+      inline VectorizedDouble
+      power(const VectorizedDouble base, const double exponent)
+      {
+        VectorizedDouble result;
+        for (unsigned int l = 0; l < simd_width; ++l)
+          result[l] = std::pow(base[l], exponent);
+        return result;
+      }
+
+      inline void
+      read(const double *pointer, double &value)
+      {
+        value = *pointer;
+      }
+
+      inline void
+      read(const double *pointer, VectorizedDouble &value)
+      {
+        value = load(pointer);
+      }
+
+      inline void
+      write(double *pointer, const double value)
+      {
+        *pointer = value;
+      }
+
+      inline void
+      write(double *pointer, const VectorizedDouble value)
+      {
+        store(pointer, value);
+      }
+    } // namespace
+
+    template <typename Number>
+    void
+    MixedModeCohesiveLaw::evaluate(const PointData<Number> &p,
+                                   double *const            state,
+                                   const std::size_t        stride,
+                                   Number                   traction[3],
+                                   Number                   dissipated[3]) const
+    {
+      const Number zero = Number{}, one = zero + 1.;
+      const Number normal_jump = p.jump[0] * p.normal[0] +
+                                 p.jump[1] * p.normal[1] +
+                                 p.jump[2] * p.normal[2];
+      Number shear[3];
+      for (unsigned int c = 0; c < 3; ++c)
+        shear[c] = p.jump[c] - normal_jump * p.normal[c];
+      const Number shear2 =
+        shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2];
+      const Number shear_jump = sqrt(shear2);
+      const Number opening    = max(normal_jump, zero);
+      const Number closing    = max(-normal_jump, zero);
+      const Number contact    = p.k_penalty * closing; // sigma_n
+
+      Number kappa_old, damage_old, mode, slip[3], last_jump[3],
+        last_traction[3], last_energy;
+      read(state + kappa * stride, kappa_old);
+      read(state + damage * stride, damage_old);
+      read(state + failure_mode * stride, mode);
+      read(state + previous_stored_energy * stride, last_energy);
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          read(state + (slip_x + c) * stride, slip[c]);
+          read(state + (previous_jump_x + c) * stride, last_jump[c]);
+          read(state + (previous_traction_x + c) * stride, last_traction[c]);
+        }
+
+      // Traction and stored energy of the last step. An intact point may
+      // have come through the elastic path, which keeps only the jump: both
+      // follow from it.
+      const auto   was_intact = damage_old == 0.;
+      const Number old_normal = last_jump[0] * p.normal[0] +
+                                last_jump[1] * p.normal[1] +
+                                last_jump[2] * p.normal[2];
+      const Number old_opening = max(old_normal, zero),
+                   old_closing = max(-old_normal, zero);
+      Number old_traction[3], old_shear2 = zero;
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          const Number s = last_jump[c] - old_normal * p.normal[c];
+          old_shear2 += s * s;
+          old_traction[c] = select(was_intact,
+                                   p.k_s * s + (p.k_t * old_opening -
+                                                p.k_penalty * old_closing) *
+                                                 p.normal[c],
+                                   last_traction[c]);
+        }
+      const Number old_energy =
+        select(was_intact,
+               0.5 *
+                 (p.k_t * old_opening * old_opening +
+                  p.k_penalty * old_closing * old_closing + p.k_s * old_shear2),
+               last_energy);
+
+      // Onset and final separation of the current mode mix. With
+      // q = (<delta_n> / delta_ct)^2 + (delta_s / delta_c)^2 the quadratic
+      // onset is delta_0 = delta_eff / sqrt(q), and beta = delta_s /
+      // <delta_n> is eliminated so that pure shear needs no special case.
+      const Number shear_strength  = p.cohesion + contact * p.tan_friction;
+      const Number critical_normal = p.tensile_strength / p.k_t;
+      const Number critical_shear  = shear_strength / p.k_s;
+      const Number effective2      = opening * opening + shear2;
+      const Number effective       = sqrt(effective2);
+      const auto   separated       = effective2 > 0.;
+      const Number normal_ratio    = opening / critical_normal;
+      const Number onset_measure   = normal_ratio * normal_ratio +
+                                   shear2 / (critical_shear * critical_shear);
+      const Number onset =
+        select(separated, sqrt(effective2 / onset_measure), critical_shear);
+      const Number elastic_normal = p.k_t * opening * opening;
+      const Number elastic_shear  = p.k_s * shear2;
+      const Number elastic_sum    = elastic_normal + elastic_shear;
+      Number       final_separation;
+      if (benzeggagh_kenane)
+        {
+          const Number ratio =
+            select(elastic_sum > 0., elastic_shear / elastic_sum, one);
+          const Number energy =
+            p.mode_I_energy +
+            (p.mode_II_energy - p.mode_I_energy) *
+              (linear_propagation ? ratio : power(ratio, propagation_exponent));
+          final_separation = 2. * effective2 * energy / (onset * elastic_sum);
+        }
+      else if (linear_propagation)
+        // a = 1, the default: no pow() (tens of ns each).
+        final_separation = 2. * effective2 /
+                           (onset * (elastic_normal / p.mode_I_energy +
+                                     elastic_shear / p.mode_II_energy));
+      else
+        final_separation =
+          2. * effective2 / onset *
+          power(power(elastic_normal / p.mode_I_energy, propagation_exponent) +
+                  power(elastic_shear / p.mode_II_energy, propagation_exponent),
+                -1. / propagation_exponent);
+      final_separation = select(separated,
+                                final_separation,
+                                2. * p.mode_II_energy / shear_strength);
+      // Under very high confinement the softening branch vanishes: the point
+      // then fails as soon as it reaches the onset.
+      final_separation = max(final_separation, onset * (1 + 1e-12));
+
+      // Damage from the largest separation so far; it never decreases.
+      const auto   softening = damage_old < 1.;
+      const Number kappa_new =
+        select(softening, max(kappa_old, effective), kappa_old);
+      const Number candidate  = min(one,
+                                   final_separation * (kappa_new - onset) /
+                                     (kappa_new * (final_separation - onset)));
+      const Number damage_new = select(softening & (kappa_new > onset),
+                                       max(damage_old, candidate),
+                                       damage_old);
+      const auto   fails      = softening & (damage_new >= 1.);
+      mode                    = select(fails,
+                    select(opening >= shear_jump,
+                           zero + tensile_crack,
+                           zero + shear_crack),
+                    mode);
+      for (unsigned int c = 0; c < 3; ++c)
+        // Friction starts from the current shear separation.
+        slip[c] = select(fails, shear[c], slip[c]);
+
+      // Intact or softening: the secant law with penalty contact.
+      const Number intact = one - damage_new;
+      Number       cohesive_traction[3];
+      for (unsigned int c = 0; c < 3; ++c)
+        cohesive_traction[c] =
+          intact * p.k_s * shear[c] +
+          (intact * p.k_t * opening - contact) * p.normal[c];
+      const Number cohesive_energy =
+        0.5 * intact * elastic_sum + 0.5 * p.k_penalty * closing * closing;
+
+      // A crack: contact in compression, Coulomb friction in shear, by an
+      // elastic predictor and a return to the friction cone; the slip stays
+      // in the current tangent plane.
+      const auto   broken = damage_new >= 1.;
+      const Number slip_normal =
+        slip[0] * p.normal[0] + slip[1] * p.normal[1] + slip[2] * p.normal[2];
+      Number trial[3], trial2 = zero;
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          trial[c] =
+            p.k_s * (shear[c] - slip[c]) + p.k_s * slip_normal * p.normal[c];
+          trial2 += trial[c] * trial[c];
+        }
+      const Number trial_size = sqrt(trial2);
+      const Number limit      = p.tan_residual_friction * contact;
+      const auto   slides     = broken & (trial_size > limit);
+      const Number scale      = select(slides, limit / trial_size, one);
+      const Number excess = select(slides, (trial_size - limit) / p.k_s, zero);
+      for (unsigned int c = 0; c < 3; ++c)
+        slip[c] =
+          select(slides, slip[c] + excess * trial[c] / trial_size, slip[c]);
+      const Number stuck = trial_size * scale;
+      const Number crack_energy =
+        0.5 * stuck * stuck / p.k_s + 0.5 * p.k_penalty * closing * closing;
+      for (unsigned int c = 0; c < 3; ++c)
+        traction[c] = select(broken,
+                             trial[c] * scale - contact * p.normal[c],
+                             cohesive_traction[c]);
+      const Number energy = select(broken, crack_energy, cohesive_energy);
+
+      // Dissipation of the step: the work of the traction over the jump
+      // increment less the change of stored energy (zero to round-off while
+      // the point is elastic); fracture before failure, split by the share
+      // of k_t <delta_n>^2 in the elastic energy, friction after.
+      Number work = zero;
+      for (unsigned int c = 0; c < 3; ++c)
+        work +=
+          0.5 * (old_traction[c] + traction[c]) * (p.jump[c] - last_jump[c]);
+      const Number dissipation = work - (energy - old_energy);
+      const Number tension_share =
+        select(elastic_sum > 0., elastic_normal / elastic_sum, zero);
+      dissipated[0] = select(softening, tension_share * dissipation, zero);
+      dissipated[1] =
+        select(softening, (one - tension_share) * dissipation, zero);
+      dissipated[2] = select(softening, zero, dissipation);
+
+      write(state + kappa * stride, kappa_new);
+      write(state + damage * stride, damage_new);
+      write(state + failure_mode * stride, mode);
+      write(state + previous_stored_energy * stride, energy);
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          write(state + (slip_x + c) * stride, slip[c]);
+          write(state + (previous_jump_x + c) * stride, p.jump[c]);
+          write(state + (previous_traction_x + c) * stride, traction[c]);
+        }
+    }
+
+    template <typename Number>
+    void
+    MixedModeCohesiveLaw::scale_strengths(PointData<Number> &p,
+                                          const Number       factor) const
+    {
+      p.tensile_strength *= factor;
+      if (scale_cohesion)
+        p.cohesion *= factor;
+      if (scale_energies)
+        {
+          p.mode_I_energy *= factor;
+          p.mode_II_energy *= factor;
+        }
+    }
+
     void
     MixedModeCohesiveLaw::inelastic_traction(
       const unsigned int                      batch,
@@ -435,35 +729,41 @@ namespace GrainFrac
       const InterfaceKernel::PointKinematics &point,
       V                                       result[3])
     {
-      double *const     state = state_values.data() + state_index(batch, q, 0);
-      const double     *jxw   = interface_set->jxw(batch, q);
-      const double     *count = interface_set->count_weight(batch);
-      const std::size_t factor_offset =
-        (std::size_t(batch) * InterfaceSet::points_per_face + q) * simd_width;
       constexpr unsigned int W = simd_width;
-
+      PointData<V>           p;
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          p.jump[c]   = point.jump[c];
+          p.normal[c] = point.normal[c];
+        }
+      p.k_t       = point.k_t;
+      p.k_s       = point.k_s;
+      p.k_penalty = point.k_penalty;
       for (unsigned int l = 0; l < W; ++l)
         {
-          PointInput input;
-          for (unsigned int c = 0; c < 3; ++c)
-            {
-              input.jump[c]   = point.jump[c][l];
-              input.normal[c] = point.normal[c][l];
-            }
-          input.k_t             = point.k_t[l];
-          input.k_s             = point.k_s[l];
-          input.k_penalty       = point.k_penalty[l];
-          input.strength_factor = strength_factors[factor_offset + l];
-          input.type            = face_types[std::size_t(batch) * W + l];
-          double     traction[3];
-          const auto dissipated = evaluate_point(input, state + l, W, traction);
-          const double area     = jxw[l] * count[l];
-          fracture_dissipation_tension[l] += dissipated.tension * area;
-          fracture_dissipation_shear[l] += dissipated.shear * area;
-          friction_dissipation[l] += dissipated.friction * area;
-          for (unsigned int c = 0; c < 3; ++c)
-            result[c][l] = traction[c];
+          const auto &type      = types[face_types[std::size_t(batch) * W + l]];
+          p.tensile_strength[l] = type.tensile_strength;
+          p.cohesion[l]         = type.cohesion;
+          p.tan_friction[l]     = type.tan_friction;
+          p.tan_residual_friction[l] = type.tan_residual_friction;
+          p.mode_I_energy[l]         = type.mode_I_energy;
+          p.mode_II_energy[l]        = type.mode_II_energy;
         }
+      scale_strengths(
+        p,
+        load(strength_factors.data() +
+             (std::size_t(batch) * InterfaceSet::points_per_face + q) * W));
+      V dissipated[3];
+      evaluate(p,
+               state_values.data() + state_index(batch, q, 0),
+               W,
+               result,
+               dissipated);
+      const V area = load(interface_set->jxw(batch, q)) *
+                     load(interface_set->count_weight(batch));
+      fracture_dissipation_tension += dissipated[0] * area;
+      fracture_dissipation_shear += dissipated[1] * area;
+      friction_dissipation += dissipated[2] * area;
     }
 
     MixedModeCohesiveLaw::Dissipation
@@ -473,211 +773,25 @@ namespace GrainFrac
                                          double            traction[3]) const
     {
       const InterfaceType &type = types[input.type];
-      const double k_t = input.k_t, k_s = input.k_s, k_p = input.k_penalty;
-      const double *const n    = input.normal;
-      const double *const jump = input.jump;
-      const double        normal_jump =
-        jump[0] * n[0] + jump[1] * n[1] + jump[2] * n[2];
-      double shear[3];
-      for (unsigned int c = 0; c < 3; ++c)
-        shear[c] = jump[c] - normal_jump * n[c];
-      const double shear_jump = std::sqrt(
-        shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2]);
-      const double      opening       = std::max(normal_jump, 0.);
-      const double      closing       = std::max(-normal_jump, 0.);
-      const double      contact       = k_p * closing; // sigma_n
-      const std::size_t W             = stride;
-      double           &kappa_value   = state[kappa * W];
-      double           &damage_value  = state[damage * W];
-      double           *slip          = state + slip_x * W;
-      double           *last_jump     = state + previous_jump_x * W;
-      double           *last_traction = state + previous_traction_x * W;
-      double           &last_energy   = state[previous_stored_energy * W];
-      // Traction and stored energy of the last step. An intact point
-      // may have come through the elastic path, which keeps only the
-      // jump: both follow from it.
-      const double old_damage = damage_value;
-      double       old_traction[3], old_energy;
-      if (old_damage == 0)
-        {
-          const double old_normal =
-            last_jump[0] * n[0] + last_jump[W] * n[1] + last_jump[2 * W] * n[2];
-          const double old_opening = std::max(old_normal, 0.),
-                       old_closing = std::max(-old_normal, 0.);
-          double old_shear2        = 0;
-          for (unsigned int c = 0; c < 3; ++c)
-            {
-              const double s = last_jump[c * W] - old_normal * n[c];
-              old_shear2 += s * s;
-              old_traction[c] =
-                k_s * s + (k_t * old_opening - k_p * old_closing) * n[c];
-            }
-          old_energy =
-            0.5 * (k_t * old_opening * old_opening +
-                   k_p * old_closing * old_closing + k_s * old_shear2);
-        }
-      else
-        {
-          for (unsigned int c = 0; c < 3; ++c)
-            old_traction[c] = last_traction[c * W];
-          old_energy = last_energy;
-        }
-
-      if (damage_value < 1)
-        {
-          // This point's strengths and energies, scaled by its Weibull
-          // factor (1 for a homogeneous material).
-          const double factor                = input.strength_factor;
-          const double tensile_strength_here = type.tensile_strength * factor;
-          const double cohesion_here =
-            type.cohesion * (scale_cohesion ? factor : 1.);
-          const double energy_scale = scale_energies ? factor : 1.;
-          const double mode_I_here  = type.mode_I_energy * energy_scale;
-          const double mode_II_here = type.mode_II_energy * energy_scale;
-          // Pure-mode critical and final separations.
-          const double shear_strength =
-            cohesion_here + contact * type.tan_friction;
-          const double critical_normal = tensile_strength_here / k_t;
-          const double critical_shear  = shear_strength / k_s;
-          const double final_shear     = 2 * mode_II_here / shear_strength;
-          double       onset, final_separation;
-          if (opening > 0)
-            {
-              const double beta  = shear_jump / opening;
-              const double beta2 = beta * beta;
-              onset              = critical_normal * critical_shear *
-                      std::sqrt((1 + beta2) /
-                                (critical_shear * critical_shear +
-                                 beta2 * critical_normal * critical_normal));
-              if (benzeggagh_kenane)
-                {
-                  const double ratio = beta2 * k_s / (k_t + beta2 * k_s);
-                  final_separation =
-                    2 * (1 + beta2) / (onset * (k_t + beta2 * k_s)) *
-                    (mode_I_here +
-                     (mode_II_here - mode_I_here) *
-                       (linear_propagation
-                          ? ratio
-                          : std::pow(ratio, propagation_exponent)));
-                }
-              else if (linear_propagation)
-                // a = 1, the default: no pow() (tens of ns each).
-                final_separation =
-                  2 * (1 + beta2) /
-                  (onset * (k_t / mode_I_here + k_s * beta2 / mode_II_here));
-              else
-                final_separation =
-                  2 * (1 + beta2) / onset *
-                  std::pow(std::pow(k_t / mode_I_here, propagation_exponent) +
-                             std::pow(k_s * beta2 / mode_II_here,
-                                      propagation_exponent),
-                           -1. / propagation_exponent);
-            }
-          else
-            {
-              onset            = critical_shear;
-              final_separation = final_shear;
-            }
-          // Under very high confinement the softening branch vanishes:
-          // the point then fails as soon as it reaches the onset.
-          final_separation = std::max(final_separation, onset * (1 + 1e-12));
-
-          const double effective =
-            std::sqrt(opening * opening + shear_jump * shear_jump);
-          const double new_kappa = std::max(kappa_value, effective);
-          if (new_kappa > onset)
-            {
-              const double candidate =
-                std::min(1.,
-                         final_separation * (new_kappa - onset) /
-                           (new_kappa * (final_separation - onset)));
-              damage_value = std::max(damage_value, candidate);
-              if (damage_value >= 1)
-                {
-                  damage_value = 1;
-                  state[failure_mode * W] =
-                    opening >= shear_jump ? tensile_crack : shear_crack;
-                  // Friction starts from the current shear separation.
-                  for (unsigned int c = 0; c < 3; ++c)
-                    slip[c * W] = shear[c];
-                }
-            }
-          kappa_value = new_kappa;
-        }
-
-      double energy;
-      if (damage_value < 1)
-        {
-          const double intact          = 1 - damage_value;
-          const double normal_traction = intact * k_t * opening - contact;
-          for (unsigned int c = 0; c < 3; ++c)
-            traction[c] = intact * k_s * shear[c] + normal_traction * n[c];
-          energy = 0.5 * intact *
-                     (k_t * opening * opening + k_s * shear_jump * shear_jump) +
-                   0.5 * k_p * closing * closing;
-        }
-      else
-        {
-          // A crack: contact in compression, Coulomb friction in shear,
-          // by an elastic predictor and a return to the friction cone.
-          double trial[3], trial_size = 0;
-          for (unsigned int c = 0; c < 3; ++c)
-            trial[c] = k_s * (shear[c] - slip[c * W]);
-          // The slip stays in the current tangent plane.
-          const double slip_normal =
-            slip[0] * n[0] + slip[W] * n[1] + slip[2 * W] * n[2];
-          for (unsigned int c = 0; c < 3; ++c)
-            {
-              trial[c] += k_s * slip_normal * n[c];
-              trial_size += trial[c] * trial[c];
-            }
-          trial_size         = std::sqrt(trial_size);
-          const double limit = type.tan_residual_friction * contact;
-          if (trial_size > limit)
-            {
-              const double excess = (trial_size - limit) / k_s;
-              for (unsigned int c = 0; c < 3; ++c)
-                {
-                  slip[c * W] += excess * trial[c] / trial_size;
-                  trial[c] *= limit / trial_size;
-                }
-              trial_size = limit;
-            }
-          for (unsigned int c = 0; c < 3; ++c)
-            traction[c] = trial[c] - contact * n[c];
-          energy =
-            0.5 * trial_size * trial_size / k_s + 0.5 * k_p * closing * closing;
-        }
-
-      // Dissipation of the step: the work of the traction over the jump
-      // increment less the change of stored energy (zero to round-off
-      // while the point is elastic).
-      double work = 0;
-      for (unsigned int c = 0; c < 3; ++c)
-        work +=
-          0.5 * (old_traction[c] + traction[c]) * (jump[c] - last_jump[c * W]);
-      const double dissipated = work - (energy - old_energy);
-      Dissipation  result     = {0, 0, 0};
-      if (old_damage >= 1)
-        result.friction = dissipated;
-      else
-        {
-          const double elastic_normal = k_t * opening * opening,
-                       elastic_shear  = k_s * shear_jump * shear_jump;
-          const double tension_share =
-            elastic_normal + elastic_shear > 0
-              ? elastic_normal / (elastic_normal + elastic_shear)
-              : 0.;
-          result.tension = tension_share * dissipated;
-          result.shear   = (1 - tension_share) * dissipated;
-        }
+      PointData<double>    p;
       for (unsigned int c = 0; c < 3; ++c)
         {
-          last_jump[c * W]     = jump[c];
-          last_traction[c * W] = traction[c];
+          p.jump[c]   = input.jump[c];
+          p.normal[c] = input.normal[c];
         }
-      last_energy = energy;
-      return result;
+      p.k_t                   = input.k_t;
+      p.k_s                   = input.k_s;
+      p.k_penalty             = input.k_penalty;
+      p.tensile_strength      = type.tensile_strength;
+      p.cohesion              = type.cohesion;
+      p.tan_friction          = type.tan_friction;
+      p.tan_residual_friction = type.tan_residual_friction;
+      p.mode_I_energy         = type.mode_I_energy;
+      p.mode_II_energy        = type.mode_II_energy;
+      scale_strengths(p, input.strength_factor);
+      double dissipated[3];
+      evaluate(p, state, stride, traction, dissipated);
+      return {dissipated[0], dissipated[1], dissipated[2]};
     }
 
     std::map<std::string, double>

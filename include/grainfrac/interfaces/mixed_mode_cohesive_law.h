@@ -41,7 +41,9 @@ namespace GrainFrac
      * share of k_t <delta_n>^2 in the elastic energy), after it friction.
      *
      * Points that are intact and below the onset surface, the bulk of every
-     * run, take a vectorised elastic path; the others run lane by lane.
+     * run, take a short elastic path; the others the whole law. Both are
+     * vectorised: the law is written once, with selects instead of branches,
+     * for a batch of points and (evaluate_point()) for a single one.
      */
     class MixedModeCohesiveLaw : public LawWithKernel<MixedModeCohesiveLaw>
     {
@@ -196,7 +198,35 @@ namespace GrainFrac
         double mode_II_energy;        // J/m^2
       };
 
-      /** evaluate_point() lane by lane: points that damage, slide or broke. */
+      /** A point's kinematics and (Weibull-scaled) strengths. */
+      template <typename Number>
+      struct PointData
+      {
+        Number jump[3], normal[3], k_t, k_s, k_penalty;
+        Number tensile_strength, cohesion, tan_friction, tan_residual_friction,
+          mode_I_energy, mode_II_energy;
+      };
+
+      /**
+       * The law, written once for Number = double (one point, used by
+       * evaluate_point()) and Number = VectorizedDouble (a batch of points):
+       * the traction at p.jump, the energy dissipated per area in tension,
+       * shear and friction, and the advanced state state[v * stride].
+       */
+      template <typename Number>
+      void
+      evaluate(const PointData<Number> &p,
+               double                  *state,
+               std::size_t              stride,
+               Number                   traction[3],
+               Number                   dissipated[3]) const;
+
+      /** Scales the strengths (and energies) of @p p by a Weibull factor. */
+      template <typename Number>
+      void
+      scale_strengths(PointData<Number> &p, Number factor) const;
+
+      /** evaluate() on a batch: points that damage, slide or broke. */
       void
       inelastic_traction(unsigned int                            batch,
                          unsigned int                            q,
