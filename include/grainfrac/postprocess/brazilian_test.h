@@ -1,0 +1,45 @@
+#ifndef grainfrac_postprocess_brazilian_test_h
+#define grainfrac_postprocess_brazilian_test_h
+
+#include <grainfrac/postprocess/postprocessor.h>
+
+#include <string>
+
+namespace GrainFrac
+{
+  namespace Postprocessors
+  {
+    /**
+     * The figure of the Brazilian test: the indirect tensile stress
+     * sigma = 2 P / (pi D t) from the force P of one loading arc, with the
+     * disc's diameter D and thickness t taken from the mesh (its extent
+     * across the loaded diameter and along z). The peak of the column in
+     * summary.json is the indirect tensile strength sigma_t = 2 P_max /
+     * (pi D t).
+     */
+    class BrazilianTest : public Postprocessor
+    {
+    public:
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+
+      void
+      parse_parameters(dealii::ParameterHandler &prm) override;
+
+      void
+      initialize(const Simulator &simulator) override;
+
+      void
+      evaluate(const Simulator &simulator, HistoryColumns &columns) override;
+
+    private:
+      std::string  load_name;
+      unsigned int loaded_axis = 1;
+      double       diameter    = 0;
+      double       thickness   = 0;
+      unsigned int load_index  = 0;
+    };
+  } // namespace Postprocessors
+} // namespace GrainFrac
+
+#endif

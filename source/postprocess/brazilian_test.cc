@@ -1,0 +1,92 @@
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/numbers.h>
+
+#include <grainfrac/core/error.h>
+#include <grainfrac/core/simulator.h>
+#include <grainfrac/postprocess/brazilian_test.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace GrainFrac
+{
+  namespace Postprocessors
+  {
+    void
+    BrazilianTest::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.declare_entry("Load",
+                        "velocity",
+                        dealii::Patterns::Anything(),
+                        "The active load that drives one loading arc; its "
+                        "force along the loaded axis is P (N).");
+      prm.declare_entry("Loaded axis",
+                        "y",
+                        dealii::Patterns::Selection("x|y"),
+                        "The direction of the loaded diameter; the disc's "
+                        "axis is z.");
+    }
+
+    void
+    BrazilianTest::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      load_name   = prm.get("Load");
+      loaded_axis = prm.get("Loaded axis") == "x" ? 0 : 1;
+    }
+
+    void
+    BrazilianTest::initialize(const Simulator &simulator)
+    {
+      const auto names = simulator.boundary_conditions().load_names();
+      const auto found = std::find(names.begin(), names.end(), load_name);
+      require(found != names.end(),
+              "Postprocess/brazilian test/Load: `" + load_name +
+                "' is not one of the active loads.");
+      load_index = found - names.begin();
+
+      // Diameter and thickness: the extent of the mesh across the loaded
+      // diameter and along the disc's axis.
+      double low[3], high[3];
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          low[d]  = std::numeric_limits<double>::max();
+          high[d] = -std::numeric_limits<double>::max();
+        }
+      for (const auto &cell : simulator.mesh().active_cell_iterators())
+        if (cell->is_locally_owned())
+          for (const unsigned int v : cell->vertex_indices())
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                low[d]  = std::min(low[d], cell->vertex(v)[d]);
+                high[d] = std::max(high[d], cell->vertex(v)[d]);
+              }
+      const auto comm = simulator.communicator();
+      diameter        = dealii::Utilities::MPI::max(high[loaded_axis], comm) +
+                 dealii::Utilities::MPI::max(-low[loaded_axis], comm);
+      thickness = dealii::Utilities::MPI::max(high[2], comm) +
+                  dealii::Utilities::MPI::max(-low[2], comm);
+    }
+
+    void
+    BrazilianTest::evaluate(const Simulator &simulator, HistoryColumns &columns)
+    {
+      const double local = simulator.boundary_conditions()
+                             .local_resultant_forces()[load_index][loaded_axis];
+      const double force =
+        dealii::Utilities::MPI::sum(local, simulator.communicator());
+      columns.emplace_back("brazilian_load", std::abs(force));
+      columns.emplace_back("brazilian_tensile_stress",
+                           2 * std::abs(force) /
+                             (dealii::numbers::PI * diameter * thickness));
+    }
+  } // namespace Postprocessors
+} // namespace GrainFrac
+
+GRAINFRAC_REGISTER_POSTPROCESSOR(
+  GrainFrac::Postprocessors::BrazilianTest,
+  "brazilian test",
+  "The indirect tensile stress of a Brazilian disc, 2 P / (pi D t) (Pa), and "
+  "the arc force P (N): columns brazilian_tensile_stress and brazilian_load; "
+  "the peak in summary.json is the tensile strength sigma_t. D and t come "
+  "from the mesh.")
