@@ -1,8 +1,9 @@
 """The `brazilian test' postprocessor reports the indirect tensile stress
 2 P / (pi D t) of the disc: D and t taken from the mesh must be the disc's
 (50 mm, 10 mm), P must be the force of the driven arc, and the peak in
-summary.json must be the largest value of the column. Checked to 1e-12 on
-the first 0.1 ms of parameter_files/brazilian_disc.prm against the arc force
+summary.json must be the largest value of the column. Checked to 1e-10 (the
+13 digits of history.csv) on the first 0.1 ms of
+parameter_files/brazilian_disc.prm against the arc force
 that the `boundary forces' postprocessor writes."""
 
 import math
@@ -19,8 +20,8 @@ worst = max(abs(stress - 2 * abs(force) / (math.pi * diameter * thickness))
             for stress, force in zip(h["brazilian_tensile_stress"],
                                      h["force_velocity_y"]))
 scale = max(h["brazilian_tensile_stress"])
-check(scale > 1e6 and worst <= 1e-12 * scale,
+check(scale > 1e6 and worst <= 1e-10 * scale,
       "brazilian_tensile_stress = 2 |P| / (pi D t) with D and t from the mesh "
       "(largest difference %.1e Pa of %.3e Pa)" % (worst, scale))
 check(abs(summary(output)["peak"]["brazilian_tensile_stress"] - scale)
-      <= 1e-12 * scale, "summary.json reports the peak")
+      <= 1e-10 * scale, "summary.json reports the peak")
