@@ -26,6 +26,12 @@ namespace GrainFrac
                         dealii::Patterns::Selection("x|y"),
                         "The direction of the loaded diameter; the disc's "
                         "axis is z.");
+      prm.declare_entry("Split drop",
+                        "0.3",
+                        dealii::Patterns::Double(0, 1),
+                        "Fraction by which the indirect tensile stress must "
+                        "fall below its peak for the disc to count as split; "
+                        "sigma_t is the peak before that (dimensionless).");
     }
 
     void
@@ -33,6 +39,7 @@ namespace GrainFrac
     {
       load_name   = prm.get("Load");
       loaded_axis = prm.get("Loaded axis") == "x" ? 0 : 1;
+      split_drop  = prm.get_double("Split drop");
     }
 
     void
@@ -75,10 +82,17 @@ namespace GrainFrac
                              .local_resultant_forces()[load_index][loaded_axis];
       const double force =
         dealii::Utilities::MPI::sum(local, simulator.communicator());
+      const double stress =
+        2 * std::abs(force) / (dealii::numbers::PI * diameter * thickness);
+      if (!split)
+        {
+          strength = std::max(strength, stress);
+          split    = stress < (1 - split_drop) * strength;
+        }
       columns.emplace_back("brazilian_load", std::abs(force));
-      columns.emplace_back("brazilian_tensile_stress",
-                           2 * std::abs(force) /
-                             (dealii::numbers::PI * diameter * thickness));
+      columns.emplace_back("brazilian_tensile_stress", stress);
+      columns.emplace_back("brazilian_strength", strength);
+      columns.emplace_back("brazilian_split", split ? 1. : 0.);
     }
   } // namespace Postprocessors
 } // namespace GrainFrac
@@ -86,7 +100,8 @@ namespace GrainFrac
 GRAINFRAC_REGISTER_POSTPROCESSOR(
   GrainFrac::Postprocessors::BrazilianTest,
   "brazilian test",
-  "The indirect tensile stress of a Brazilian disc, 2 P / (pi D t) (Pa), and "
-  "the arc force P (N): columns brazilian_tensile_stress and brazilian_load; "
-  "the peak in summary.json is the tensile strength sigma_t. D and t come "
-  "from the mesh.")
+  "The indirect tensile stress of a Brazilian disc, 2 P / (pi D t) (Pa), the "
+  "arc force P (N), the tensile strength sigma_t (Pa: the peak of the stress "
+  "before the disc splits, see Split drop) and whether it has split (0 or "
+  "1): columns brazilian_tensile_stress, brazilian_load, brazilian_strength, "
+  "brazilian_split. D and t come from the mesh.")

@@ -38,6 +38,9 @@ namespace GrainFrac
       double       diameter    = 0;
       double       thickness   = 0;
       unsigned int load_index  = 0;
+      double       split_drop  = 0.3;
+      double       strength    = 0;
+      bool         split       = false;
     };
   } // namespace Postprocessors
 } // namespace GrainFrac
