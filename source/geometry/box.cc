@@ -1,6 +1,7 @@
 #include <deal.II/base/utilities.h>
 
 #include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_tools.h>
 
 #include <grainfrac/geometry/box.h>
 
@@ -31,6 +32,20 @@ namespace GrainFrac
                                                3),
                         "Number of coarse cells along x, y and z before the "
                         "global refinements. Each cell is one grain.");
+      prm.declare_entry(
+        "Vertex perturbation",
+        "0",
+        dealii::Patterns::Double(0, 0.3),
+        "Moves every interior vertex of the coarse mesh in a random direction "
+        "by up to this fraction of its shortest adjacent edge "
+        "(dimensionless), so that the grains are irregular hexahedra and the "
+        "interfaces are inclined; the boundary stays flat. 0 keeps the "
+        "structured box.");
+      prm.declare_entry("Perturbation seed",
+                        "1",
+                        dealii::Patterns::Integer(0),
+                        "Seed of the vertex perturbation (the same mesh on "
+                        "every rank and run).");
     }
 
     void
@@ -50,6 +65,8 @@ namespace GrainFrac
           extent[d] = origin_values[d] + length_values[d];
         }
       cells_per_direction.assign(cell_values.begin(), cell_values.end());
+      vertex_perturbation = prm.get_double("Vertex perturbation");
+      perturbation_seed   = prm.get_integer("Perturbation seed");
     }
 
     void
@@ -60,6 +77,13 @@ namespace GrainFrac
       // colorize also numbers the cells by region; all grains are material 0.
       for (const auto &cell : coarse_mesh.active_cell_iterators())
         cell->set_material_id(0);
+      // Every rank builds the same coarse mesh with the same seed, so the
+      // perturbed mesh does not depend on the partition.
+      if (vertex_perturbation > 0)
+        dealii::GridTools::distort_random(vertex_perturbation,
+                                          coarse_mesh,
+                                          true,
+                                          perturbation_seed);
     }
   } // namespace Geometry
 } // namespace GrainFrac
@@ -67,6 +91,7 @@ namespace GrainFrac
 GRAINFRAC_REGISTER_GEOMETRY_MODEL(
   GrainFrac::Geometry::Box,
   "box",
-  "A rectangular box of structured hexahedra (bar, prism, plate). Boundary "
+  "A rectangular box of hexahedra (bar, prism, plate), structured or with "
+  "randomly perturbed interior vertices. Boundary "
   "ids: 0 and 1 at x-min and x-max, 2 and 3 at y-min and y-max, 4 and 5 at "
   "z-min and z-max.")

@@ -323,4 +323,22 @@ namespace GrainFrac
       }
     return forces;
   }
+
+  std::vector<std::pair<dealii::Tensor<1, 3>, dealii::Tensor<1, 3>>>
+  BoundaryConditions::local_displacement_moments(
+    const AlignedDoubles &displacement) const
+  {
+    std::vector<std::pair<dealii::Tensor<1, 3>, dealii::Tensor<1, 3>>> moments;
+    for (const auto &load : loads)
+      {
+        dealii::Tensor<1, 3> moment, mass;
+        for (const auto &dof : load.dofs)
+          {
+            moment[dof.component] += dof.mass * displacement[dof.offset];
+            mass[dof.component] += dof.mass;
+          }
+        moments.emplace_back(moment, mass);
+      }
+    return moments;
+  }
 } // namespace GrainFrac

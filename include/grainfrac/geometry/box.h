@@ -32,6 +32,8 @@ namespace GrainFrac
       dealii::Point<3>          origin;
       dealii::Point<3>          extent;
       std::vector<unsigned int> cells_per_direction;
+      double                    vertex_perturbation = 0;
+      unsigned int              perturbation_seed   = 1;
     };
   } // namespace Geometry
 } // namespace GrainFrac

@@ -100,6 +100,15 @@ namespace GrainFrac
     std::vector<dealii::Tensor<1, 3>>
     local_resultant_forces() const;
 
+    /**
+     * For each load and component, over this rank's loaded nodes: the sum of
+     * mass times @p displacement (kg m) and the sum of mass (kg); their
+     * ratio, summed over ranks, is the mean displacement of the loaded
+     * boundary.
+     */
+    std::vector<std::pair<dealii::Tensor<1, 3>, dealii::Tensor<1, 3>>>
+    local_displacement_moments(const AlignedDoubles &displacement) const;
+
   private:
     struct LoadedDof
     {

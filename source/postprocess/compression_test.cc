@@ -1,0 +1,97 @@
+#include <deal.II/base/mpi.h>
+
+#include <grainfrac/core/error.h>
+#include <grainfrac/core/simulator.h>
+#include <grainfrac/postprocess/compression_test.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace GrainFrac
+{
+  namespace Postprocessors
+  {
+    void
+    CompressionTest::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.declare_entry("Load",
+                        "velocity",
+                        dealii::Patterns::Anything(),
+                        "The active load that drives one platen; its force "
+                        "along the axis is F (N).");
+      prm.declare_entry("Axis",
+                        "y",
+                        dealii::Patterns::Selection("x|y|z"),
+                        "The loading axis.");
+    }
+
+    void
+    CompressionTest::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      load_name         = prm.get("Load");
+      const auto choice = prm.get("Axis");
+      axis              = choice == "x" ? 0 : (choice == "y" ? 1 : 2);
+    }
+
+    void
+    CompressionTest::initialize(const Simulator &simulator)
+    {
+      const auto names = simulator.boundary_conditions().load_names();
+      const auto found = std::find(names.begin(), names.end(), load_name);
+      require(found != names.end(),
+              "Postprocess/compression test/Load: `" + load_name +
+                "' is not one of the active loads.");
+      load_index = found - names.begin();
+
+      double extent[3];
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          double low = std::numeric_limits<double>::max(), high = -low;
+          for (const auto &cell : simulator.mesh().active_cell_iterators())
+            if (cell->is_locally_owned())
+              for (const unsigned int v : cell->vertex_indices())
+                {
+                  low  = std::min(low, cell->vertex(v)[d]);
+                  high = std::max(high, cell->vertex(v)[d]);
+                }
+          const auto comm = simulator.communicator();
+          extent[d]       = dealii::Utilities::MPI::max(high, comm) +
+                      dealii::Utilities::MPI::max(-low, comm);
+        }
+      length        = extent[axis];
+      cross_section = extent[(axis + 1) % 3] * extent[(axis + 2) % 3];
+    }
+
+    void
+    CompressionTest::evaluate(const Simulator &simulator,
+                              HistoryColumns  &columns)
+    {
+      const auto &bc = simulator.boundary_conditions();
+      const auto  moment =
+        bc.local_displacement_moments(simulator.displacement())[load_index];
+      const std::vector<double> local = {
+        bc.local_resultant_forces()[load_index][axis],
+        moment.first[axis],
+        moment.second[axis]};
+      std::vector<double> global(local.size());
+      dealii::Utilities::MPI::sum(local, simulator.communicator(), global);
+      const double stress = std::abs(global[0]) / cross_section;
+      const double strain =
+        global[2] > 0 ? std::abs(global[1] / global[2]) / length : 0.;
+      strength = std::max(strength, stress);
+      columns.emplace_back("axial_stress", stress);
+      columns.emplace_back("axial_strain", strain);
+      columns.emplace_back("compressive_strength", strength);
+    }
+  } // namespace Postprocessors
+} // namespace GrainFrac
+
+GRAINFRAC_REGISTER_POSTPROCESSOR(
+  GrainFrac::Postprocessors::CompressionTest,
+  "compression test",
+  "Uniaxial compression between platens: axial_stress |F| / A (Pa) from the "
+  "force of the driven platen, axial_strain (mean displacement of that "
+  "platen over the specimen length, the other held), and "
+  "compressive_strength, the peak stress so far (Pa). Length and area from "
+  "the mesh.")
