@@ -2,10 +2,11 @@
 history on 2 ranks equals the one on 1 rank to 1e-9 of the scale of each
 kind of quantity (energies, forces, gauge displacements, velocities,
 stresses), so that a column that is zero up to round-off (the roller
-reaction along z) is compared against the size of the forces. Two runs: the
-elastic default case (1e-9), and the fracturing bar of
-pulled_bar_weibull.prm (Weibull strengths, faces on the partition boundary
-damaging; 1e-6, see below), whose crack counts must agree exactly."""
+reaction along z) is compared against the size of the forces. Three runs: the
+elastic default case (1e-9), the fracturing bar of pulled_bar_weibull.prm
+(Weibull strengths, faces on the partition boundary damaging; 1e-6, see
+below), whose crack counts must agree exactly, and the prism of randomly
+perturbed grains of uniaxial_compression.prm in its elastic range (1e-9)."""
 
 from grainfrac_testing import check, history, parameter_file, run, summary
 
@@ -66,3 +67,9 @@ counts = ["damaged_interfaces", "tensile_cracks", "shear_cracks"]
 check(all(one[c] == two[c] for c in counts) and one["tensile_cracks"][-1] > 0,
       "fracturing bar: identical crack counts on 1 and 2 ranks (%d damaged, "
       "%d tensile, %d shear at the end)" % tuple(one[c][-1] for c in counts))
+
+# Randomly perturbed grain vertices (Geometry/box/Vertex perturbation) are the
+# same mesh on any number of ranks.
+serial, parallel = compare("uniaxial_compression.prm",
+                           ["End time=3e-4", "Output/Write solution=false"])
+compare_histories(serial, parallel, "perturbed prism", 1e-9)
