@@ -1,0 +1,35 @@
+"""Spalling bar (METHOD 5.5), homogeneous: parameter_files/spalling_bar.prm
+with brittle interfaces (G_I = 0.5 J/m^2, cohesive length E G_I / t_c^2 =
+0.3 mm, the limit in which 1-D spall theory, with its instantaneous
+fracture at t_c, applies; doc/validation.md has G_I = 5 and 50). For the
+triangular pulse with rise t_r the net tension behind the reflected peak at
+a distance x from the free end is 2 P_max x / (S_w (T - t_r)), so the first
+spall plane is at x_s = t_c S_w (T - t_r) / (2 P_max). Asserted, as issue 4
+asks: the first broken section within two cells of x_s, and f_td by
+pull-back, 1/2 rho S_w (v_max - v_pullback), within 20 % of t_c."""
+
+import math
+
+from grainfrac_testing import check, history, parameter_file, run
+
+E, rho, t_c, P, T, rise = 60e9, 2700.0, 10e6, 20e6, 4e-5, 8e-6
+length, cell = 0.4, 0.0025
+speed = math.sqrt(E / (rho * (1 + 1 / 20.0)))
+predicted = t_c * speed * (T - rise) / (2 * P)
+_, output = run(parameter_file("spalling_bar.prm"), [
+    "Interfaces/cohesive mixed mode/Mode I fracture energy=0.5",
+    "Interfaces/cohesive mixed mode/Mode II fracture energy=2.5",
+    "Output/Write solution=false",
+])
+h = history(output)
+first = next((i for i in range(len(h["time"])) if h["tensile_cracks"][i] > 0), None)
+check(first is not None, "the bar spalls")
+distance = length - h["crack_centroid_x"][first]
+check(abs(distance - predicted) < 2 * cell,
+      "first spall plane %.1f mm from the free end, 1-D theory %.1f mm "
+      "(%.1f cells off)" % (1e3 * distance, 1e3 * predicted,
+                            abs(distance - predicted) / cell))
+strength = h["pullback_strength"][-1]
+check(abs(strength / t_c - 1) < 0.2,
+      "f_td by pull-back %.2f MPa, t_c = %.0f MPa (%+.0f %%)"
+      % (strength / 1e6, t_c / 1e6, 100 * (strength / t_c - 1)))
