@@ -6,7 +6,11 @@ triangular pulse with rise t_r the net tension behind the reflected peak at
 a distance x from the free end is 2 P_max x / (S_w (T - t_r)), so the first
 spall plane is at x_s = t_c S_w (T - t_r) / (2 P_max). Asserted, as issue 4
 asks: the first broken section within two cells of x_s, and f_td by
-pull-back, 1/2 rho S_w (v_max - v_pullback), within 20 % of t_c."""
+pull-back, 1/2 rho S_w (v_max - v_pullback), within 20 % of t_c. And the
+rate effect with the file's interfaces (G_I = 50 J/m^2): f_td rises with
+P_max = 20, 40, 80 MPa (strain rates 22, 44, 88 1/s). In this model the
+increase comes from the time a cohesive zone takes to break; the brittle
+interfaces above show none (doc/validation.md)."""
 
 import math
 
@@ -33,3 +37,14 @@ strength = h["pullback_strength"][-1]
 check(abs(strength / t_c - 1) < 0.2,
       "f_td by pull-back %.2f MPa, t_c = %.0f MPa (%+.0f %%)"
       % (strength / 1e6, t_c / 1e6, 100 * (strength / t_c - 1)))
+
+rates = []
+for amplitude in (20e6, 40e6, 80e6):
+    _, output = run(parameter_file("spalling_bar.prm"), [
+        "Boundary conditions/traction/Traction=%g; 0; 0" % amplitude,
+        "Output/Write solution=false",
+    ])
+    rates.append(history(output)["pullback_strength"][-1])
+check(rates[0] < rates[1] < rates[2],
+      "with G_I = 50 J/m^2 f_td rises with the pulse: %s MPa for 20, 40, "
+      "80 MPa" % ", ".join("%.1f" % (r / 1e6) for r in rates))
