@@ -26,6 +26,13 @@ namespace GrainFrac
       return {};
     }
 
+    std::vector<double>
+    InterfaceLaw::point_tractions(const InterfaceSet &,
+                                  const AlignedDoubles &) const
+    {
+      return {};
+    }
+
     InterfaceLaw::PointState
     InterfaceLaw::point_state(const unsigned int,
                               const unsigned int,

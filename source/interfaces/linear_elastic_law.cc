@@ -10,6 +10,28 @@ namespace GrainFrac
       // The stiffnesses are common to all laws (subsection Interfaces).
     }
 
+    std::vector<double>
+    LinearElasticLaw::point_tractions(const InterfaceSet   &interfaces,
+                                      const AlignedDoubles &u) const
+    {
+      constexpr unsigned int W = simd_width, P = InterfaceSet::points_per_face;
+      std::vector<double> result(std::size_t(interfaces.n_batches()) * P * W *
+                                 3);
+      InterfaceKernel::visit_points(
+        interfaces,
+        u,
+        [&](const unsigned int                      batch,
+            const unsigned int                      q,
+            const InterfaceKernel::PointKinematics &point) {
+          VectorizedDouble t[3];
+          traction(batch, q, point, t);
+          for (unsigned int l = 0; l < W; ++l)
+            for (unsigned int c = 0; c < 3; ++c)
+              result[((std::size_t(batch) * P + q) * W + l) * 3 + c] = t[c][l];
+        });
+      return result;
+    }
+
     std::map<std::string, double>
     LinearElasticLaw::energies(const InterfaceSet   &interfaces,
                                const AlignedDoubles &u) const

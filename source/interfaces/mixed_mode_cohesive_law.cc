@@ -825,6 +825,45 @@ namespace GrainFrac
     }
 
     std::vector<double>
+    MixedModeCohesiveLaw::point_tractions(const InterfaceSet   &interfaces,
+                                          const AlignedDoubles &u) const
+    {
+      constexpr unsigned int W = simd_width, P = InterfaceSet::points_per_face;
+      std::vector<double> result(std::size_t(interfaces.n_batches()) * P * W *
+                                 3);
+      InterfaceKernel::visit_points(
+        interfaces,
+        u,
+        [&](const unsigned int                      batch,
+            const unsigned int                      q,
+            const InterfaceKernel::PointKinematics &point) {
+          for (unsigned int l = 0; l < W; ++l)
+            {
+              PointInput input;
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  input.jump[c]   = point.jump[c][l];
+                  input.normal[c] = point.normal[c][l];
+                }
+              input.k_t             = point.k_t[l];
+              input.k_s             = point.k_s[l];
+              input.k_penalty       = point.k_penalty[l];
+              input.strength_factor = strength_factor(batch, q, l);
+              input.type            = interface_type(batch, l);
+              double copy[n_state_variables];
+              for (unsigned int v = 0; v < n_state_variables; ++v)
+                copy[v] = state(batch, q, v, l);
+              evaluate_point(input,
+                             copy,
+                             1,
+                             result.data() +
+                               ((std::size_t(batch) * P + q) * W + l) * 3);
+            }
+        });
+      return result;
+    }
+
+    std::vector<double>
     MixedModeCohesiveLaw::face_damage(const InterfaceSet &interfaces) const
     {
       std::vector<double> result(std::size_t(interfaces.n_batches()) *

@@ -66,6 +66,16 @@ namespace GrainFrac
       virtual std::vector<double>
       face_damage(const InterfaceSet &interfaces) const;
 
+      /**
+       * The traction (Pa) at every integration point at @p u, from the state
+       * as it is, without advancing it: entry ((batch * points_per_face + q)
+       * * simd_width + lane) * 3 + component. Used by postprocessors that
+       * measure stresses on interfaces. Empty if the law does not provide it.
+       */
+      virtual std::vector<double>
+      point_tractions(const InterfaceSet   &interfaces,
+                      const AlignedDoubles &u) const;
+
       /** What cracks.pvd shows of an integration point. */
       struct PointState
       {

@@ -3,6 +3,8 @@
 
 #include <grainfrac/interfaces/interface_law.h>
 
+#include <vector>
+
 namespace GrainFrac
 {
   namespace InterfaceLaws
@@ -33,6 +35,10 @@ namespace GrainFrac
           traction[c] =
             point.k_s * point.jump[c] + normal_part * point.normal[c];
       }
+
+      std::vector<double>
+      point_tractions(const InterfaceSet   &interfaces,
+                      const AlignedDoubles &u) const override;
 
       std::map<std::string, double>
       energies(const InterfaceSet   &interfaces,

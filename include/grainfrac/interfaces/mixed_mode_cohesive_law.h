@@ -103,6 +103,11 @@ namespace GrainFrac
       std::vector<double>
       face_damage(const InterfaceSet &interfaces) const override;
 
+      /** evaluate_point() on a copy of each point's state. */
+      std::vector<double>
+      point_tractions(const InterfaceSet   &interfaces,
+                      const AlignedDoubles &u) const override;
+
       PointState
       point_state(const unsigned int batch,
                   const unsigned int q,

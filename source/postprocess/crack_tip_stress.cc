@@ -1,0 +1,101 @@
+#include <deal.II/base/mpi.h>
+
+#include <grainfrac/core/error.h>
+#include <grainfrac/core/simulator.h>
+#include <grainfrac/postprocess/crack_tip_stress.h>
+
+#include <cmath>
+
+namespace GrainFrac
+{
+  namespace Postprocessors
+  {
+    void
+    CrackTipStress::declare_parameters(dealii::ParameterHandler &prm)
+    {
+      prm.declare_entry("Crack plane",
+                        "0",
+                        dealii::Patterns::Double(),
+                        "y_0 of the crack plane y = y_0 (m).");
+      prm.declare_entry("Crack tip",
+                        "0",
+                        dealii::Patterns::Double(),
+                        "x_0 of the crack tip; the ligament is x > x_0 (m).");
+      prm.declare_entry("Segment length",
+                        "0",
+                        dealii::Patterns::Double(0),
+                        "Length L of the plane segments ahead of the tip "
+                        "(m); one cell is the natural choice. Required.");
+      prm.declare_entry("Number of segments",
+                        "10",
+                        dealii::Patterns::Integer(1, 1000),
+                        "How many segments ahead of the tip are measured.");
+    }
+
+    void
+    CrackTipStress::parse_parameters(dealii::ParameterHandler &prm)
+    {
+      plane_y        = prm.get_double("Crack plane");
+      tip_x          = prm.get_double("Crack tip");
+      segment_length = prm.get_double("Segment length");
+      n_segments     = prm.get_integer("Number of segments");
+      require(segment_length > 0,
+              "Postprocess/crack tip stress/Segment length must be positive "
+              "(m).");
+    }
+
+    void
+    CrackTipStress::evaluate(const Simulator &simulator,
+                             HistoryColumns  &columns)
+    {
+      constexpr unsigned int W = simd_width, P = InterfaceSet::points_per_face;
+      const auto            &interfaces = simulator.interfaces();
+      const auto             tractions =
+        simulator.interface_law().point_tractions(interfaces,
+                                                  simulator.displacement());
+      require(!tractions.empty(),
+              "Postprocess/crack tip stress: the interface law does not "
+              "report tractions.");
+      // Force and area per segment, then both summed over the ranks.
+      std::vector<double> local(2 * n_segments, 0.), global(2 * n_segments);
+      for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+        for (unsigned int l = 0; l < W; ++l)
+          {
+            const auto &face = interfaces.face(b, l);
+            if (interfaces.count_weight(b)[l] == 0 ||
+                std::abs(face.normal[1]) < 0.99 ||
+                std::abs(face.centre[1] - plane_y) > 1e-6 * segment_length ||
+                face.centre[0] <= tip_x)
+              continue;
+            const unsigned int k = static_cast<unsigned int>(
+              (face.centre[0] - tip_x) / segment_length);
+            if (k >= n_segments)
+              continue;
+            for (unsigned int q = 0; q < P; ++q)
+              {
+                const double *t =
+                  tractions.data() + ((std::size_t(b) * P + q) * W + l) * 3;
+                double normal_traction = 0;
+                for (unsigned int c = 0; c < 3; ++c)
+                  normal_traction += t[c] * interfaces.normal(b, q)[c * W + l];
+                const double area = interfaces.jxw(b, q)[l];
+                local[2 * k] += normal_traction * area;
+                local[2 * k + 1] += area;
+              }
+          }
+      dealii::Utilities::MPI::sum(local, simulator.communicator(), global);
+      for (unsigned int k = 0; k < n_segments; ++k)
+        columns.emplace_back("crack_tip_stress_" + std::to_string(k + 1),
+                             global[2 * k + 1] > 0
+                               ? global[2 * k] / global[2 * k + 1]
+                               : 0.);
+    }
+  } // namespace Postprocessors
+} // namespace GrainFrac
+
+GRAINFRAC_REGISTER_POSTPROCESSOR(
+  GrainFrac::Postprocessors::CrackTipStress,
+  "crack tip stress",
+  "The normal stress on the interfaces of the crack plane ahead of the tip, "
+  "F / A per segment: columns crack_tip_stress_<k> (Pa) at r = (k - 1/2) "
+  "times the segment length from the tip.")

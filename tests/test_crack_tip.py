@@ -1,0 +1,36 @@
+"""Crack-tip stress field (METHOD 5.2), mode I before damage:
+parameter_files/crack_tip_plate.prm, a plate of W = 60 mm with an edge crack
+of a = 20 mm of pre-broken interfaces under a remote tension of 0.3 MPa,
+1 mm grains. The normal stress on the interfaces ahead of the tip, F / A per
+1 mm segment, must follow K_I / sqrt(2 pi r), K_I = C_g sigma sqrt(pi a)
+with the edge-crack factor C_g(a/W), within 10 % for 2 h <= r <= a/5 (the
+issue's acceptance: nearer the tip the discretisation decides, further
+away the singular term is no longer the whole field), and nothing may
+damage."""
+
+import math
+
+from grainfrac_testing import check, history, parameter_file, run
+
+sigma, a, width, h = 0.3e6, 0.02, 0.06, 0.001
+x = a / width
+C_g = 1.12 - 0.231 * x + 10.55 * x**2 - 21.72 * x**3 + 30.39 * x**4
+K_I = C_g * sigma * math.sqrt(math.pi * a)
+_, output = run(parameter_file("crack_tip_plate.prm"),
+                ["Output/Write solution=false"])
+last = {name: values[-1] for name, values in history(output).items()}
+check(last["damaged_interfaces"] == 0 and last["initial_cracks"] == 20,
+      "the 20 crack interfaces are open and nothing else is damaged")
+measured = 0
+for k in range(1, 11):
+    r = (k - 0.5) * h
+    if not 2 * h <= r <= a / 5:
+        continue
+    theory = K_I / math.sqrt(2 * math.pi * r)
+    stress = last["crack_tip_stress_%d" % k]
+    measured += 1
+    check(abs(stress / theory - 1) < 0.1,
+          "r = %.1f mm: %.4f MPa on the interfaces, K_I / sqrt(2 pi r) = "
+          "%.4f MPa (%+.1f %%)" % (1e3 * r, stress / 1e6, theory / 1e6,
+                                   100 * (stress / theory - 1)))
+check(measured >= 2, "%d segments in 2 h <= r <= a/5" % measured)
