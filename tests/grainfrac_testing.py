@@ -86,3 +86,13 @@ def peak_time(times, values):
 
 def all_finite(columns):
     return all(math.isfinite(v) for values in columns.values() for v in values)
+
+
+def new_crack_centroid(h, row, axis):
+    """Centroid along axis ("x", "y" or "z") of the interfaces that broke
+    between history row `row - 1` and `row`, from crack_area and
+    crack_centroid_*: (A_1 c_1 - A_0 c_0) / (A_1 - A_0)."""
+    area, centre = h["crack_area"], h["crack_centroid_" + axis]
+    before = (area[row - 1], centre[row - 1]) if row > 0 else (0.0, 0.0)
+    new_area = area[row] - before[0]
+    return (area[row] * centre[row] - before[0] * before[1]) / new_area

@@ -14,7 +14,8 @@ cracks, and the split runs through faces classified as shear."""
 
 import math
 
-from grainfrac_testing import check, history, parameter_file, run, summary
+from grainfrac_testing import (check, history, new_crack_centroid,
+                               parameter_file, run, summary)
 
 t_c, diameter = 10e6, 0.05
 brittle = [
@@ -41,9 +42,13 @@ check(h["brazilian_split"][-1] == 1, "the disc splits (the load falls by 30 %)")
 rows = range(len(h["time"]))
 first = next((i for i in rows if h["tensile_cracks"][i] > 0), None)
 check(first is not None, "a tensile crack forms")
-distance = math.hypot(h["crack_centroid_x"][first], h["crack_centroid_y"][first])
+# The faces that broke in that output interval, not all broken faces: the
+# shear cracks under the two arcs are symmetric about the centre.
+distance = math.hypot(new_crack_centroid(h, first, "x"),
+                      new_crack_centroid(h, first, "y"))
 check(distance < diameter / 5,
-      "the first tensile cracks are %.1f mm from the centre (D/5 = %.0f mm)"
+      "the faces that broke with the first tensile cracks are %.1f mm from the "
+      "centre (D/5 = %.0f mm)"
       % (1e3 * distance, 1e3 * diameter / 5))
 slower, _ = disc(0.05)
 check(abs(slower / strength - 1) < 0.05,

@@ -33,6 +33,7 @@ worst = 0.0
 for s, strength in zip(h["axial_stress"], h["compressive_strength"]):
     running = max(running, s)
     worst = max(worst, abs(strength - running))
-check(worst <= 1e-10 * running and h["damaged_interfaces"][-1] == 0,
+check(worst <= 1e-10 * running and h["damaged_interfaces"][-1] == 0 and
+      h["tensile_cracks"][-1] + h["shear_cracks"][-1] == 0,
       "compressive_strength is the running peak (%.3e Pa), and the run stayed "
       "elastic" % running)

@@ -19,8 +19,9 @@ K_I = C_g * sigma * math.sqrt(math.pi * a)
 _, output = run(parameter_file("crack_tip_plate.prm"),
                 ["Output/Write solution=false"])
 last = {name: values[-1] for name, values in history(output).items()}
-check(last["damaged_interfaces"] == 0 and last["initial_cracks"] == 20,
-      "the 20 crack interfaces are open and nothing else is damaged")
+check(last["damaged_interfaces"] == 0 and last["tensile_cracks"] == 0 and
+      last["shear_cracks"] == 0,
+      "nothing but the 20 pre-broken interfaces is damaged or broken")
 measured = 0
 for k in range(1, 11):
     r = (k - 0.5) * h

@@ -10,7 +10,8 @@ doubles as it reflects at the fixed end; at a distance y from that end
 s(tau) = sin(pi tau / T) on [0, T], largest at the wall and falling with y.
 With t_c = 1.6 sigma0 nothing breaks on the way in, and the first interface
 to reach t_c is the one nearest the wall, y = h, at the time t* where
-sigma(h, t*) = t_c. Asserted: damage starts at t* within 1 %, at the
+sigma(h, t*) = t_c. Asserted: damage starts at t* within 1 % (and within
+10 % of the time since the reflected front reached the interface), at the
 interface x = L - h (damage centroid within h / 4), and that section is the
 one that breaks through (its 64 interfaces become tensile cracks). While it
 softens, the stress at the next section, y = 2 h, still rises past t_c as
@@ -69,10 +70,15 @@ first = next((i for i in rows if h_rows["damaged_interfaces"][i] +
               h_rows["tensile_cracks"][i] + h_rows["shear_cracks"][i] > 0), None)
 check(first is not None, "the bar breaks")
 onset = h_rows["time"][first]
-travel = predicted - length / c_eff
-check(abs(onset - predicted) < 0.01 * predicted,
-      "damage starts at %.4e s, theory %.4e s (%+.2f %%)"
-      % (onset, predicted, 100 * (onset / predicted - 1)))
+# The same error against the time the reflected front has spent at the
+# interface before t*, the part of t* the test is about.
+flank = predicted - (length + h) / c_eff
+check(abs(onset - predicted) < 0.01 * predicted and
+      abs(onset - predicted) < 0.1 * flank,
+      "damage starts at %.4e s, theory %.4e s (%+.2f %% of t*, %+.1f %% of "
+      "the %.2e s since the reflected front arrived)"
+      % (onset, predicted, 100 * (onset / predicted - 1),
+         100 * (onset - predicted) / flank, flank))
 x = h_rows["damage_centroid_x"][first]
 check(abs(x - (length - h)) < h / 4,
       "damage starts at x = %.5f m, the interface nearest the wall %.5f m"

@@ -5,7 +5,8 @@ fracture at t_c, applies; doc/validation.md has G_I = 5 and 50). For the
 triangular pulse with rise t_r the net tension behind the reflected peak at
 a distance x from the free end is 2 P_max x / (S_w (T - t_r)), so the first
 spall plane is at x_s = t_c S_w (T - t_r) / (2 P_max). Asserted, as issue 4
-asks: the first broken section within two cells of x_s, and f_td by
+asks: the first interfaces to break (their centroid) within two cells of
+x_s, and f_td by
 pull-back, 1/2 rho S_w (v_max - v_pullback), within 20 % of t_c. And the
 rate effect with the file's interfaces (G_I = 50 J/m^2): f_td rises with
 P_max = 20, 40, 80 MPa (strain rates 22, 44, 88 1/s). In this model the
@@ -14,7 +15,8 @@ interfaces above show none (doc/validation.md)."""
 
 import math
 
-from grainfrac_testing import check, history, parameter_file, run
+from grainfrac_testing import (check, history, new_crack_centroid,
+                               parameter_file, run)
 
 E, rho, t_c, P, T, rise = 60e9, 2700.0, 10e6, 20e6, 4e-5, 8e-6
 length, cell = 0.4, 0.0025
@@ -28,7 +30,7 @@ _, output = run(parameter_file("spalling_bar.prm"), [
 h = history(output)
 first = next((i for i in range(len(h["time"])) if h["tensile_cracks"][i] > 0), None)
 check(first is not None, "the bar spalls")
-distance = length - h["crack_centroid_x"][first]
+distance = length - new_crack_centroid(h, first, "x")
 check(abs(distance - predicted) < 2 * cell,
       "first spall plane %.1f mm from the free end, 1-D theory %.1f mm "
       "(%.1f cells off)" % (1e3 * distance, 1e3 * predicted,

@@ -600,12 +600,17 @@ namespace
                 (weak ? 1u : 0u),
               std::string("the ") + (weak ? "0-1" : "0-0") +
                 " interface has type " + (weak ? "1" : "0"));
-        const double peak = open_beyond(law, x, 4e6 / k_t);
-        if (weak)
-          check(std::abs(peak - 4e6) < 1e-9 * 4e6,
-                "the 0-1 interface peaks at its own t_c = 4 MPa (" +
-                  std::to_string(peak) + " Pa)");
-        open_beyond(law, x, 1.5 * 4e6 / k_t);
+        // The largest traction on a path to 1.5 delta_c of the weak type,
+        // through delta_c itself: 4 MPa for the weak type, 6 MPa (still
+        // elastic) for the strong one.
+        double peak = 0;
+        for (unsigned int i = 1; i <= 30; ++i)
+          peak = std::max(peak, open_beyond(law, x, 0.05 * i * 4e6 / k_t));
+        const double expected = weak ? 4e6 : 1.5 * 4e6;
+        check(std::abs(peak - expected) < 1e-9 * expected,
+              std::string("the ") + (weak ? "0-1" : "0-0") +
+                " interface peaks at " + std::to_string(peak) + " Pa (" +
+                (weak ? "its own t_c = 4 MPa" : "elastic, t_c = 10 MPa") + ")");
         const double D = law.state(0,
                                    0,
                                    InterfaceLaws::MixedModeCohesiveLaw::damage,
@@ -668,14 +673,17 @@ namespace
     const double           onset                = 10e6 / k_t;
     const double           final_separation     = 2 * 50 / 10e6;
     double                 worst                = 0;
-    unsigned int           damaged = 0, broken = 0;
+    unsigned int           damaged = 0, broken = 0, early_damaged = 0;
     AlignedDoubles         force = assembly.layout.make_vector();
     for (unsigned int step = 0; step < 40; ++step)
       {
-        // Growing random openings up to 0.16 times the final separation,
-        // squeezed every fifth step.
+        // Elastic and just beyond the onset for 20 steps (the elastic path
+        // and the first inelastic steps after it), then growing to 0.08
+        // times the final separation; squeezed every fifth step.
         const double amplitude =
-          final_separation * 0.004 * step * (step % 5 == 4 ? -1 : 1);
+          (step < 20 ? onset * 0.005 * step
+                     : final_separation * 0.004 * (step - 19)) *
+          (step % 5 == 4 ? -1 : 1);
         // Each grain moves by its own rigid translation, so the jumps vary
         // from face to face and point to point (through the distortion).
         AlignedDoubles u = assembly.layout.make_vector();
@@ -723,17 +731,28 @@ namespace
                 point_dissipation[0] += dissipated.tension * area;
                 point_dissipation[1] += dissipated.shear * area;
                 point_dissipation[2] += dissipated.friction * area;
-                const double       scale[5]     = {onset, 1, 1, onset, 1};
-                const unsigned int variables[5] = {Law::kappa,
-                                                   Law::damage,
-                                                   Law::failure_mode,
-                                                   Law::slip_x,
-                                                   Law::previous_stored_energy};
-                for (unsigned int v = 0; v < 4; ++v)
-                  worst = std::max(worst,
-                                   std::abs(law.state(b, q, variables[v], l) -
-                                            state[variables[v]]) /
-                                     scale[v]);
+                // kappa, D, mode, slip (3), and the last stored energy.
+                const double energy_scale = 0.5 * k_t * onset * onset;
+                const std::pair<unsigned int, double> compared[] = {
+                  {Law::kappa, onset},
+                  {Law::damage, 1},
+                  {Law::failure_mode, 1},
+                  {Law::slip_x, onset},
+                  {Law::slip_y, onset},
+                  {Law::slip_z, onset},
+                  {Law::previous_stored_energy, energy_scale}};
+                for (const auto &[variable, scale] : compared)
+                  // The elastic path keeps only kappa and the jump of an
+                  // intact point; its stored energy follows from the jump.
+                  if (variable != Law::previous_stored_energy ||
+                      state[Law::damage] > 0)
+                    worst =
+                      std::max(worst,
+                               std::abs(law.state(b, q, variable, l) -
+                                        state[variable]) /
+                                 std::max(scale, std::abs(state[variable])));
+                if (step == 19)
+                  early_damaged += state[Law::damage] > 0;
                 if (step == 39)
                   {
                     damaged += state[Law::damage] > 0;
@@ -753,9 +772,10 @@ namespace
       std::abs(energies.at("fracture_dissipation_shear") -
                point_dissipation[1]) +
       std::abs(energies.at("friction_dissipation") - point_dissipation[2]);
-    check(damaged > 100 && broken > 20,
-          "the history damages " + std::to_string(damaged) + " and breaks " +
-            std::to_string(broken) + " points");
+    check(early_damaged > 0 && early_damaged < damaged / 2 && broken > 20,
+          "the history damages " + std::to_string(early_damaged) +
+            " points in its first 20 steps, " + std::to_string(damaged) +
+            " in all, and breaks " + std::to_string(broken));
     check(worst < 1e-12,
           "batched and point law have the same state (largest difference " +
             to_text(worst) + ")");

@@ -106,7 +106,8 @@ namespace GrainFrac
                       dealii::Patterns::Bool(),
                       "Whether to write cracks.pvd, the damaged and broken "
                       "interfaces as surfaces, at the times of solution.pvd "
-                      "(laws with damage only).");
+                      "(laws with damage only; Write solution = false "
+                      "writes neither).");
     prm.declare_entry("History interval",
                       "0",
                       dealii::Patterns::Double(0),
@@ -461,7 +462,12 @@ namespace GrainFrac
     });
     solution_output =
       std::make_unique<SolutionOutput>(output_folder, mpi_communicator);
-    if (write_cracks && !law->face_damage(interface_set).empty())
+    // Collective: a rank without interfaces has no face damage either.
+    const bool law_has_damage =
+      dealii::Utilities::MPI::max(law->face_damage(interface_set).empty() ? 0
+                                                                          : 1,
+                                  mpi_communicator) > 0;
+    if (write_cracks && law_has_damage)
       crack_output =
         std::make_unique<CrackOutput>(output_folder, mpi_communicator);
 

@@ -37,7 +37,7 @@ namespace GrainFrac
         "0",
         dealii::Patterns::Double(0, 0.3),
         "Moves every interior vertex of the coarse mesh in a random direction "
-        "by up to this fraction of its shortest adjacent edge "
+        "by this fraction of its shortest adjacent edge "
         "(dimensionless), so that the grains are irregular hexahedra and the "
         "interfaces are inclined; the boundary stays flat. 0 keeps the "
         "structured box.");

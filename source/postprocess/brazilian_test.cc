@@ -30,8 +30,9 @@ namespace GrainFrac
                         "0.3",
                         dealii::Patterns::Double(0, 1),
                         "Fraction by which the indirect tensile stress must "
-                        "fall below its peak for the disc to count as split; "
-                        "sigma_t is the peak before that (dimensionless).");
+                        "fall below its peak, with broken interfaces, for the "
+                        "disc to count as split; sigma_t is the peak before "
+                        "that (dimensionless).");
     }
 
     void
@@ -84,10 +85,19 @@ namespace GrainFrac
         dealii::Utilities::MPI::sum(local, simulator.communicator());
       const double stress =
         2 * std::abs(force) / (dealii::numbers::PI * diameter * thickness);
+      // A split is a drop of the stress with broken interfaces, so that
+      // ringing early in the loading does not count.
+      const auto counts =
+        simulator.interface_law().statistics(simulator.interfaces());
+      const double local_cracks =
+        (counts.count("tensile_cracks") ? counts.at("tensile_cracks") : 0.) +
+        (counts.count("shear_cracks") ? counts.at("shear_cracks") : 0.);
+      const double cracks =
+        dealii::Utilities::MPI::sum(local_cracks, simulator.communicator());
       if (!split)
         {
           strength = std::max(strength, stress);
-          split    = stress < (1 - split_drop) * strength;
+          split    = cracks > 0 && stress < (1 - split_drop) * strength;
         }
       columns.emplace_back("brazilian_load", std::abs(force));
       columns.emplace_back("brazilian_tensile_stress", stress);

@@ -53,7 +53,12 @@ namespace GrainFrac
       const auto             tractions =
         simulator.interface_law().point_tractions(interfaces,
                                                   simulator.displacement());
-      require(!tractions.empty(),
+      // Collective: a rank without interfaces has no tractions either.
+      const bool unsupported =
+        dealii::Utilities::MPI::max(
+          tractions.empty() && interfaces.n_batches() > 0 ? 1 : 0,
+          simulator.communicator()) > 0;
+      require(!unsupported,
               "Postprocess/crack tip stress: the interface law does not "
               "report tractions.");
       // Force and area per segment, then both summed over the ranks.

@@ -18,7 +18,8 @@ namespace GrainFrac
       prm.declare_entry("Free end boundary id",
                         "1",
                         dealii::Patterns::Integer(0, 255),
-                        "Boundary id of the free end of the bar.");
+                        "Boundary id of the free end of the bar; its "
+                        "velocity counts positive outward.");
       prm.declare_entry("Axis",
                         "x",
                         dealii::Patterns::Selection("x|y|z"),
@@ -58,12 +59,23 @@ namespace GrainFrac
           for (const unsigned int f : cell->face_indices())
             if (cell->at_boundary(f) &&
                 cell->face(f)->boundary_id() == free_end_id)
-              for (unsigned int v = 0; v < 4; ++v)
-                offsets.insert(layout.offset(
-                  s,
-                  axis,
-                  dealii::GeometryInfo<3>::face_to_cell_vertices(f, v)));
+              {
+                // Outward along the axis counts positive, whichever end
+                // of the bar is free.
+                outward_sign =
+                  cell->face(f)->center()[axis] > cell->center()[axis] ? 1.
+                                                                       : -1.;
+                for (unsigned int v = 0; v < 4; ++v)
+                  offsets.insert(layout.offset(
+                    s,
+                    axis,
+                    dealii::GeometryInfo<3>::face_to_cell_vertices(f, v)));
+              }
         }
+      outward_sign =
+        dealii::Utilities::MPI::min(outward_sign, simulator.communicator()) < 0
+          ? -1.
+          : 1.;
       free_end_offsets.assign(offsets.begin(), offsets.end());
       require(dealii::Utilities::MPI::sum(free_end_offsets.size(),
                                           simulator.communicator()) > 0,
@@ -84,7 +96,7 @@ namespace GrainFrac
           local[1] += mass[offset];
         }
       dealii::Utilities::MPI::sum(local, simulator.communicator(), global);
-      const double free_surface = global[0] / global[1];
+      const double free_surface = outward_sign * global[0] / global[1];
       // The pull-back is the lowest velocity after the current peak.
       if (free_surface > peak_velocity)
         peak_velocity = pullback_velocity = free_surface;

@@ -15,12 +15,13 @@ namespace GrainFrac
    * The ParaView time series cracks.pvd: the damaged and broken interfaces
    * as quadrilateral surfaces, one .pvtu record per output time with a .vtu
    * piece per rank (each face written once, by the rank that counts it).
-   * Point fields at the face vertices, each from the integration point next
-   * to the vertex: damage D, failure mode (0 intact, 1 tensile, 2 shear,
-   * 3 initial crack), normal opening <[[u]].n> and shear opening |[[u]]_s|
-   * (m), the Weibull strength factor eta / eta_0, the opening vector [[u]]
-   * (m), and the mean displacement of the two sides (m), so that `Warp By
-   * Vector' moves the cracks with solution.pvd.
+   * Point fields at the face vertices: from the integration point next to
+   * the vertex, damage D, failure mode (0 intact, 1 tensile, 2 shear,
+   * 3 initial crack), the signed normal opening [[u]].n and the shear
+   * opening |[[u]]_s| (m), and the Weibull strength factor eta / eta_0;
+   * from the two nodes at the vertex, the opening vector [[u]] (m) and the
+   * mean displacement of the two sides (m), so that `Warp By Vector' moves
+   * the cracks with solution.pvd.
    */
   class CrackOutput
   {

@@ -12,13 +12,12 @@ namespace GrainFrac
   {
     /**
      * The figures of a spalling bar (METHOD 5.5): the free-surface velocity,
-     * the mass-weighted mean velocity along the bar axis of the nodes on the
-     * free end, its peak v_max, the lowest value after the peak (the
-     * pull-back), and the dynamic tensile strength by pull-back,
-     * f_td = 1/2 rho S_w (v_max - v_pullback), with rho the density of
-     * material 0 and S_w the wave speed given as a parameter. The spall
-     * positions come from the crack statistics (crack_centroid_*) and from
-     * cracks.pvd.
+     * the mass-weighted mean velocity of the nodes on the free end along the
+     * bar axis, positive outward, its peak v_max, the lowest value after the
+     * peak (the pull-back), and the dynamic tensile strength by pull-back, f_td
+     * = 1/2 rho S_w (v_max - v_pullback), with rho the density of material 0
+     * and S_w the wave speed given as a parameter. The spall positions come
+     * from the crack statistics (crack_centroid_*) and from cracks.pvd.
      */
     class SpallingTest : public Postprocessor
     {
@@ -43,6 +42,7 @@ namespace GrainFrac
       std::vector<std::size_t> free_end_offsets; // x-velocity offsets
       double                   peak_velocity     = 0;
       double                   pullback_velocity = 0;
+      double                   outward_sign      = 1;
     };
   } // namespace Postprocessors
 } // namespace GrainFrac
