@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace GrainFrac
 {
@@ -46,34 +45,14 @@ namespace GrainFrac
     void
     BrazilianTest::initialize(const Simulator &simulator)
     {
-      const auto names = simulator.boundary_conditions().load_names();
-      const auto found = std::find(names.begin(), names.end(), load_name);
-      require(found != names.end(),
-              "Postprocess/brazilian test/Load: `" + load_name +
-                "' is not one of the active loads.");
-      load_index = found - names.begin();
-
+      load_index = active_load_index(simulator,
+                                     load_name,
+                                     "Postprocess/brazilian test/Load");
       // Diameter and thickness: the extent of the mesh across the loaded
       // diameter and along the disc's axis.
-      double low[3], high[3];
-      for (unsigned int d = 0; d < 3; ++d)
-        {
-          low[d]  = std::numeric_limits<double>::max();
-          high[d] = -std::numeric_limits<double>::max();
-        }
-      for (const auto &cell : simulator.mesh().active_cell_iterators())
-        if (cell->is_locally_owned())
-          for (const unsigned int v : cell->vertex_indices())
-            for (unsigned int d = 0; d < 3; ++d)
-              {
-                low[d]  = std::min(low[d], cell->vertex(v)[d]);
-                high[d] = std::max(high[d], cell->vertex(v)[d]);
-              }
-      const auto comm = simulator.communicator();
-      diameter        = dealii::Utilities::MPI::max(high[loaded_axis], comm) +
-                 dealii::Utilities::MPI::max(-low[loaded_axis], comm);
-      thickness = dealii::Utilities::MPI::max(high[2], comm) +
-                  dealii::Utilities::MPI::max(-low[2], comm);
+      const auto extent = mesh_extent(simulator);
+      diameter          = extent[loaded_axis];
+      thickness         = extent[2];
     }
 
     void

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace GrainFrac
 {
@@ -37,30 +36,12 @@ namespace GrainFrac
     void
     CompressionTest::initialize(const Simulator &simulator)
     {
-      const auto names = simulator.boundary_conditions().load_names();
-      const auto found = std::find(names.begin(), names.end(), load_name);
-      require(found != names.end(),
-              "Postprocess/compression test/Load: `" + load_name +
-                "' is not one of the active loads.");
-      load_index = found - names.begin();
-
-      double extent[3];
-      for (unsigned int d = 0; d < 3; ++d)
-        {
-          double low = std::numeric_limits<double>::max(), high = -low;
-          for (const auto &cell : simulator.mesh().active_cell_iterators())
-            if (cell->is_locally_owned())
-              for (const unsigned int v : cell->vertex_indices())
-                {
-                  low  = std::min(low, cell->vertex(v)[d]);
-                  high = std::max(high, cell->vertex(v)[d]);
-                }
-          const auto comm = simulator.communicator();
-          extent[d]       = dealii::Utilities::MPI::max(high, comm) +
-                      dealii::Utilities::MPI::max(-low, comm);
-        }
-      length        = extent[axis];
-      cross_section = extent[(axis + 1) % 3] * extent[(axis + 2) % 3];
+      load_index        = active_load_index(simulator,
+                                     load_name,
+                                     "Postprocess/compression test/Load");
+      const auto extent = mesh_extent(simulator);
+      length            = extent[axis];
+      cross_section     = extent[(axis + 1) % 3] * extent[(axis + 2) % 3];
     }
 
     void

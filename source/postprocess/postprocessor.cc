@@ -1,4 +1,11 @@
+#include <deal.II/base/mpi.h>
+
+#include <grainfrac/core/error.h>
+#include <grainfrac/core/simulator.h>
 #include <grainfrac/postprocess/postprocessor.h>
+
+#include <algorithm>
+#include <limits>
 
 namespace GrainFrac
 {
@@ -12,6 +19,36 @@ namespace GrainFrac
     void
     Postprocessor::initialize(const Simulator &)
     {
+    }
+
+    std::array<double, 3>
+    mesh_extent(const Simulator &simulator)
+    {
+      std::vector<double> local(6, -std::numeric_limits<double>::max()),
+        global(6);
+      for (const auto &cell : simulator.mesh().active_cell_iterators())
+        if (cell->is_locally_owned())
+          for (const unsigned int v : cell->vertex_indices())
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                local[d]     = std::max(local[d], cell->vertex(v)[d]);
+                local[3 + d] = std::max(local[3 + d], -cell->vertex(v)[d]);
+              }
+      dealii::Utilities::MPI::max(local, simulator.communicator(), global);
+      return {
+        {global[0] + global[3], global[1] + global[4], global[2] + global[5]}};
+    }
+
+    unsigned int
+    active_load_index(const Simulator   &simulator,
+                      const std::string &name,
+                      const std::string &entry)
+    {
+      const auto names = simulator.boundary_conditions().load_names();
+      const auto found = std::find(names.begin(), names.end(), name);
+      require(found != names.end(),
+              entry + ": `" + name + "' is not one of the active loads.");
+      return found - names.begin();
     }
   } // namespace Postprocessors
 } // namespace GrainFrac

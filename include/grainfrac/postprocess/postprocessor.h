@@ -6,6 +6,7 @@
 #include <grainfrac/core/plugin_registry.h>
 #include <grainfrac/output/history_file.h>
 
+#include <array>
 #include <string>
 
 namespace GrainFrac
@@ -40,6 +41,19 @@ namespace GrainFrac
     };
 
     using Registry = PluginRegistry<Postprocessor>;
+
+    /** The extent of the whole mesh along x, y and z (m); collective. */
+    std::array<double, 3>
+    mesh_extent(const Simulator &simulator);
+
+    /**
+     * The position of the active load @p name in the simulator's loads; an
+     * error names the parameter @p entry if there is none.
+     */
+    unsigned int
+    active_load_index(const Simulator   &simulator,
+                      const std::string &name,
+                      const std::string &entry);
   } // namespace Postprocessors
 } // namespace GrainFrac
 
