@@ -294,40 +294,31 @@ namespace GrainFrac
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
         for (unsigned int l = 0; l < W; ++l)
           {
-            const auto &type = types[face_types[std::size_t(batch) * W + l]];
-            p.tensile_strength[l]      = type.tensile_strength;
-            p.cohesion[l]              = type.cohesion;
-            p.tan_friction[l]          = type.tan_friction;
-            p.tan_residual_friction[l] = type.tan_residual_friction;
-            p.mode_I_energy[l]         = type.mode_I_energy;
-            p.mode_II_energy[l]        = type.mode_II_energy;
+            const auto &face = interfaces.face(b, l);
+            if (face.area == 0)
+              continue;
+            const auto type = type_of_material_pair.find(
+              {std::min(face.minus_material, face.plus_material),
+               std::max(face.minus_material, face.plus_material)});
+            if (type != type_of_material_pair.end())
+              face_types[std::size_t(b) * W + l] = type->second;
+            bool cracked = false;
+            for (const auto &[low, high] : initial_crack_boxes)
+              {
+                bool inside = true;
+                for (unsigned int d = 0; d < 3; ++d)
+                  inside = inside && face.centre[d] >= low[d] &&
+                           face.centre[d] <= high[d];
+                cracked = cracked || inside;
+              }
+            if (cracked)
+              for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
+                {
+                  state_values[state_index(b, q, damage) + l] = 1.;
+                  state_values[state_index(b, q, failure_mode) + l] =
+                    initial_crack;
+                }
           }
-      l < W; ++l)
-      {
-        const auto &face = interfaces.face(b, l);
-        if (face.area == 0)
-          continue;
-        const auto type = type_of_material_pair.find(
-          {std::min(face.minus_material, face.plus_material),
-           std::max(face.minus_material, face.plus_material)});
-        if (type != type_of_material_pair.end())
-          face_types[std::size_t(b) * W + l] = type->second;
-        bool cracked = false;
-        for (const auto &[low, high] : initial_crack_boxes)
-          {
-            bool inside = true;
-            for (unsigned int d = 0; d < 3; ++d)
-              inside =
-                inside && face.centre[d] >= low[d] && face.centre[d] <= high[d];
-            cracked = cracked || inside;
-          }
-        if (cracked)
-          for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
-            {
-              state_values[state_index(b, q, damage) + l]       = 1.;
-              state_values[state_index(b, q, failure_mode) + l] = initial_crack;
-            }
-      }
       // Weibull factors: the inverse CDF of a uniform number derived from the
       // seed and the interface key (and the point), never from a stream
       // consumed in loop order, so the field does not depend on the partition.
@@ -342,30 +333,20 @@ namespace GrainFrac
           for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
             for (unsigned int l = 0; l < W; ++l)
               {
-                const auto &type =
-                  types[face_types[std::size_t(batch) * W + l]];
-                p.tensile_strength[l]      = type.tensile_strength;
-                p.cohesion[l]              = type.cohesion;
-                p.tan_friction[l]          = type.tan_friction;
-                p.tan_residual_friction[l] = type.tan_residual_friction;
-                p.mode_I_energy[l]         = type.mode_I_energy;
-                p.mode_II_energy[l]        = type.mode_II_energy;
+                const auto &face = interfaces.face(b, l);
+                if (face.area == 0)
+                  continue;
+                for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
+                  {
+                    const double uniform = uniform_from_key(
+                      seed, draw_per_point ? 4 * face.key + q : face.key);
+                    strength_factors
+                      [(std::size_t(b) * InterfaceSet::points_per_face + q) *
+                         W +
+                       l] = mean_scale * std::pow(-std::log1p(-uniform),
+                                                  1 / homogeneity_index);
+                  }
               }
-          l < W; ++l)
-          {
-            const auto &face = interfaces.face(b, l);
-            if (face.area == 0)
-              continue;
-            for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
-              {
-                const double uniform = uniform_from_key(
-                  seed, draw_per_point ? 4 * face.key + q : face.key);
-                strength_factors
-                  [(std::size_t(b) * InterfaceSet::points_per_face + q) * W +
-                   l] = mean_scale *
-                        std::pow(-std::log1p(-uniform), 1 / homogeneity_index);
-              }
-          }
         }
       fracture_dissipation_tension = V{};
       fracture_dissipation_shear   = V{};
@@ -397,11 +378,32 @@ namespace GrainFrac
             shear[c] = point.jump[c] - normal_jump * point.normal[c];
           const V shear2 =
             shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2];
-          const V opening        = max(normal_jump, V{}),
-                  contact        = point.k_penalty * max(-normal_jump, V{});
-          const PointData<V> p   = batch_point_data(batch, q, point);
-          const V shear_strength = p.cohesion + contact * p.tan_friction;
-          const V normal_ratio   = opening * point.k_t / p.tensile_strength;
+          const V opening = max(normal_jump, V{}),
+                  contact = point.k_penalty * max(-normal_jump, V{});
+          V tensile_strength_here, cohesion_here, tan_friction_here;
+          if (types.size() == 1)
+            {
+              tensile_strength_here = broadcast(types[0].tensile_strength);
+              cohesion_here         = broadcast(types[0].cohesion);
+              tan_friction_here     = broadcast(types[0].tan_friction);
+            }
+          else
+            for (unsigned int l = 0; l < W; ++l)
+              {
+                const auto &type =
+                  types[face_types[std::size_t(batch) * W + l]];
+                tensile_strength_here[l] = type.tensile_strength;
+                cohesion_here[l]         = type.cohesion;
+                tan_friction_here[l]     = type.tan_friction;
+              }
+          const V factor =
+            load(strength_factors.data() +
+                 (std::size_t(batch) * InterfaceSet::points_per_face + q) * W);
+          tensile_strength_here *= factor;
+          if (scale_cohesion)
+            cohesion_here *= factor;
+          const V shear_strength = cohesion_here + contact * tan_friction_here;
+          const V normal_ratio   = opening * point.k_t / tensile_strength_here;
           const V shear_ratio2   = shear2 * (point.k_s * point.k_s) /
                                  (shear_strength * shear_strength);
           const V onset_measure = normal_ratio * normal_ratio + shear_ratio2;
@@ -478,17 +480,7 @@ namespace GrainFrac
       power(const VectorizedDouble base, const double exponent)
       {
         VectorizedDouble result;
-        for (unsigned int l = 0; l < W; ++l)
-          {
-            const auto &type = types[face_types[std::size_t(batch) * W + l]];
-            p.tensile_strength[l]      = type.tensile_strength;
-            p.cohesion[l]              = type.cohesion;
-            p.tan_friction[l]          = type.tan_friction;
-            p.tan_residual_friction[l] = type.tan_residual_friction;
-            p.mode_I_energy[l]         = type.mode_I_energy;
-            p.mode_II_energy[l]        = type.mode_II_energy;
-          }
-        l < simd_width; ++l)
+        for (unsigned int l = 0; l < simd_width; ++l)
           result[l] = std::pow(base[l], exponent);
         return result;
       }
@@ -730,11 +722,12 @@ namespace GrainFrac
         }
     }
 
-    MixedModeCohesiveLaw::PointData<VectorizedDouble>
-    MixedModeCohesiveLaw::batch_point_data(
+    void
+    MixedModeCohesiveLaw::inelastic_traction(
       const unsigned int                      batch,
       const unsigned int                      q,
-      const InterfaceKernel::PointKinematics &point) const
+      const InterfaceKernel::PointKinematics &point,
+      V                                       result[3])
     {
       constexpr unsigned int W = simd_width;
       PointData<V>           p;
@@ -746,49 +739,24 @@ namespace GrainFrac
       p.k_t       = point.k_t;
       p.k_s       = point.k_s;
       p.k_penalty = point.k_penalty;
-      // One type, the common case: broadcasts, no per-lane lookups.
-      if (types.size() == 1)
+      for (unsigned int l = 0; l < W; ++l)
         {
-          const auto &type        = types[0];
-          p.tensile_strength      = broadcast(type.tensile_strength);
-          p.cohesion              = broadcast(type.cohesion);
-          p.tan_friction          = broadcast(type.tan_friction);
-          p.tan_residual_friction = broadcast(type.tan_residual_friction);
-          p.mode_I_energy         = broadcast(type.mode_I_energy);
-          p.mode_II_energy        = broadcast(type.mode_II_energy);
+          const auto &type      = types[face_types[std::size_t(batch) * W + l]];
+          p.tensile_strength[l] = type.tensile_strength;
+          p.cohesion[l]         = type.cohesion;
+          p.tan_friction[l]     = type.tan_friction;
+          p.tan_residual_friction[l] = type.tan_residual_friction;
+          p.mode_I_energy[l]         = type.mode_I_energy;
+          p.mode_II_energy[l]        = type.mode_II_energy;
         }
-      else
-        for (unsigned int l = 0; l < W; ++l)
-          {
-            const auto &type = types[face_types[std::size_t(batch) * W + l]];
-            p.tensile_strength[l]      = type.tensile_strength;
-            p.cohesion[l]              = type.cohesion;
-            p.tan_friction[l]          = type.tan_friction;
-            p.tan_residual_friction[l] = type.tan_residual_friction;
-            p.mode_I_energy[l]         = type.mode_I_energy;
-            p.mode_II_energy[l]        = type.mode_II_energy;
-          }
-      l < W; ++l)
-          set(l, types[face_types[std::size_t(batch) * W + l]]);
       scale_strengths(
         p,
         load(strength_factors.data() +
              (std::size_t(batch) * InterfaceSet::points_per_face + q) * W));
-      return p;
-    }
-
-    void
-    MixedModeCohesiveLaw::inelastic_traction(
-      const unsigned int                      batch,
-      const unsigned int                      q,
-      const InterfaceKernel::PointKinematics &point,
-      V                                       result[3])
-    {
-      const PointData<V> p = batch_point_data(batch, q, point);
-      V                  dissipated[3];
+      V dissipated[3];
       evaluate(p,
                state_values.data() + state_index(batch, q, 0),
-               simd_width,
+               W,
                result,
                dissipated);
       const V area = load(interface_set->jxw(batch, q)) *
@@ -833,33 +801,23 @@ namespace GrainFrac
       // damaged, and a broken face by the mode of its first failed point.
       double damaged = 0, counts[4] = {0, 0, 0, 0};
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
-        for (unsigned int l = 0; l < W; ++l)
+        for (unsigned int l = 0; l < simd_width; ++l)
           {
-            const auto &type = types[face_types[std::size_t(batch) * W + l]];
-            p.tensile_strength[l]      = type.tensile_strength;
-            p.cohesion[l]              = type.cohesion;
-            p.tan_friction[l]          = type.tan_friction;
-            p.tan_residual_friction[l] = type.tan_residual_friction;
-            p.mode_I_energy[l]         = type.mode_I_energy;
-            p.mode_II_energy[l]        = type.mode_II_energy;
+            if (interfaces.count_weight(b)[l] == 0)
+              continue;
+            double largest = 0, mode = intact;
+            for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
+              {
+                const double D = state(b, q, damage, l);
+                largest        = std::max(largest, D);
+                if (mode == intact && D >= 1)
+                  mode = state(b, q, failure_mode, l);
+              }
+            if (largest >= 1)
+              counts[static_cast<unsigned int>(mode)] += 1;
+            else if (largest > 0)
+              damaged += 1;
           }
-      l < simd_width; ++l)
-      {
-        if (interfaces.count_weight(b)[l] == 0)
-          continue;
-        double largest = 0, mode = intact;
-        for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
-          {
-            const double D = state(b, q, damage, l);
-            largest        = std::max(largest, D);
-            if (mode == intact && D >= 1)
-              mode = state(b, q, failure_mode, l);
-          }
-        if (largest >= 1)
-          counts[static_cast<unsigned int>(mode)] += 1;
-        else if (largest > 0)
-          damaged += 1;
-      }
       return {{"damaged_interfaces", damaged},
               {"tensile_cracks", counts[1]},
               {"shear_cracks", counts[2]},
@@ -881,36 +839,26 @@ namespace GrainFrac
             const InterfaceKernel::PointKinematics &point) {
           for (unsigned int l = 0; l < W; ++l)
             {
-              const auto &type = types[face_types[std::size_t(batch) * W + l]];
-              p.tensile_strength[l]      = type.tensile_strength;
-              p.cohesion[l]              = type.cohesion;
-              p.tan_friction[l]          = type.tan_friction;
-              p.tan_residual_friction[l] = type.tan_residual_friction;
-              p.mode_I_energy[l]         = type.mode_I_energy;
-              p.mode_II_energy[l]        = type.mode_II_energy;
+              PointInput input;
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  input.jump[c]   = point.jump[c][l];
+                  input.normal[c] = point.normal[c][l];
+                }
+              input.k_t             = point.k_t[l];
+              input.k_s             = point.k_s[l];
+              input.k_penalty       = point.k_penalty[l];
+              input.strength_factor = strength_factor(batch, q, l);
+              input.type            = interface_type(batch, l);
+              double copy[n_state_variables];
+              for (unsigned int v = 0; v < n_state_variables; ++v)
+                copy[v] = state(batch, q, v, l);
+              evaluate_point(input,
+                             copy,
+                             1,
+                             result.data() +
+                               ((std::size_t(batch) * P + q) * W + l) * 3);
             }
-          l < W; ++l)
-          {
-            PointInput input;
-            for (unsigned int c = 0; c < 3; ++c)
-              {
-                input.jump[c]   = point.jump[c][l];
-                input.normal[c] = point.normal[c][l];
-              }
-            input.k_t             = point.k_t[l];
-            input.k_s             = point.k_s[l];
-            input.k_penalty       = point.k_penalty[l];
-            input.strength_factor = strength_factor(batch, q, l);
-            input.type            = interface_type(batch, l);
-            double copy[n_state_variables];
-            for (unsigned int v = 0; v < n_state_variables; ++v)
-              copy[v] = state(batch, q, v, l);
-            evaluate_point(input,
-                           copy,
-                           1,
-                           result.data() +
-                             ((std::size_t(batch) * P + q) * W + l) * 3);
-          }
         });
       return result;
     }
@@ -922,17 +870,7 @@ namespace GrainFrac
                                    simd_width,
                                  0.);
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
-        for (unsigned int l = 0; l < W; ++l)
-          {
-            const auto &type = types[face_types[std::size_t(batch) * W + l]];
-            p.tensile_strength[l]      = type.tensile_strength;
-            p.cohesion[l]              = type.cohesion;
-            p.tan_friction[l]          = type.tan_friction;
-            p.tan_residual_friction[l] = type.tan_residual_friction;
-            p.mode_I_energy[l]         = type.mode_I_energy;
-            p.mode_II_energy[l]        = type.mode_II_energy;
-          }
-      l < simd_width; ++l)
+        for (unsigned int l = 0; l < simd_width; ++l)
           for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
             result[std::size_t(b) * simd_width + l] =
               std::max(result[std::size_t(b) * simd_width + l],
@@ -952,17 +890,7 @@ namespace GrainFrac
       const unsigned int     points =
         draw_per_point ? InterfaceSet::points_per_face : 1;
       for (unsigned int b = 0; b < interface_set->n_batches(); ++b)
-        for (unsigned int l = 0; l < W; ++l)
-          {
-            const auto &type = types[face_types[std::size_t(batch) * W + l]];
-            p.tensile_strength[l]      = type.tensile_strength;
-            p.cohesion[l]              = type.cohesion;
-            p.tan_friction[l]          = type.tan_friction;
-            p.tan_residual_friction[l] = type.tan_residual_friction;
-            p.mode_I_energy[l]         = type.mode_I_energy;
-            p.mode_II_energy[l]        = type.mode_II_energy;
-          }
-      l < simd_width; ++l)
+        for (unsigned int l = 0; l < simd_width; ++l)
           if (interface_set->count_weight(b)[l] > 0)
             for (unsigned int q = 0; q < points; ++q)
               local[std::min<unsigned int>(strength_factor(b, q, l) / width,
@@ -1007,46 +935,37 @@ namespace GrainFrac
             const unsigned int                      q,
             const InterfaceKernel::PointKinematics &point) {
           const double *state = state_values.data() + state_index(batch, q, 0);
-          for (unsigned int l = 0; l < W; ++l)
+          for (unsigned int l = 0; l < simd_width; ++l)
             {
-              const auto &type = types[face_types[std::size_t(batch) * W + l]];
-              p.tensile_strength[l]      = type.tensile_strength;
-              p.cohesion[l]              = type.cohesion;
-              p.tan_friction[l]          = type.tan_friction;
-              p.tan_residual_friction[l] = type.tan_residual_friction;
-              p.mode_I_energy[l]         = type.mode_I_energy;
-              p.mode_II_energy[l]        = type.mode_II_energy;
+              double normal_jump = 0, shear2 = 0, relative2 = 0,
+                     slip_normal = 0;
+              for (unsigned int c = 0; c < 3; ++c)
+                normal_jump += point.jump[c][l] * point.normal[c][l];
+              for (unsigned int c = 0; c < 3; ++c)
+                slip_normal +=
+                  state[(slip_x + c) * simd_width + l] * point.normal[c][l];
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  const double s =
+                    point.jump[c][l] - normal_jump * point.normal[c][l];
+                  const double r = s - (state[(slip_x + c) * simd_width + l] -
+                                        slip_normal * point.normal[c][l]);
+                  shear2 += s * s;
+                  relative2 += r * r;
+                }
+              const double opening = std::max(normal_jump, 0.),
+                           closing = std::max(-normal_jump, 0.);
+              const double D       = state[damage * simd_width + l];
+              const double energy =
+                D < 1
+                  ? 0.5 * (1 - D) *
+                      (point.k_t[l] * opening * opening + point.k_s[l] * shear2)
+                  : 0.5 * point.k_s[l] * relative2;
+              const double area =
+                interfaces.jxw(batch, q)[l] * interfaces.count_weight(batch)[l];
+              stored[l] += energy * area;
+              contact[l] += 0.5 * point.k_penalty[l] * closing * closing * area;
             }
-          l < simd_width; ++l)
-          {
-            double normal_jump = 0, shear2 = 0, relative2 = 0, slip_normal = 0;
-            for (unsigned int c = 0; c < 3; ++c)
-              normal_jump += point.jump[c][l] * point.normal[c][l];
-            for (unsigned int c = 0; c < 3; ++c)
-              slip_normal +=
-                state[(slip_x + c) * simd_width + l] * point.normal[c][l];
-            for (unsigned int c = 0; c < 3; ++c)
-              {
-                const double s =
-                  point.jump[c][l] - normal_jump * point.normal[c][l];
-                const double r = s - (state[(slip_x + c) * simd_width + l] -
-                                      slip_normal * point.normal[c][l]);
-                shear2 += s * s;
-                relative2 += r * r;
-              }
-            const double opening = std::max(normal_jump, 0.),
-                         closing = std::max(-normal_jump, 0.);
-            const double D       = state[damage * simd_width + l];
-            const double energy =
-              D < 1
-                ? 0.5 * (1 - D) *
-                    (point.k_t[l] * opening * opening + point.k_s[l] * shear2)
-                : 0.5 * point.k_s[l] * relative2;
-            const double area =
-              interfaces.jxw(batch, q)[l] * interfaces.count_weight(batch)[l];
-            stored[l] += energy * area;
-            contact[l] += 0.5 * point.k_penalty[l] * closing * closing * area;
-          }
         });
       return {{"interface_energy", sum_lanes(stored)},
               {"contact_energy", sum_lanes(contact)},

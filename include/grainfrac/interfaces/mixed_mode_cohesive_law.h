@@ -231,12 +231,6 @@ namespace GrainFrac
       void
       scale_strengths(PointData<Number> &p, Number factor) const;
 
-      /** The kinematics, type and Weibull-scaled strengths of a batch. */
-      PointData<VectorizedDouble>
-      batch_point_data(unsigned int                            batch,
-                       unsigned int                            q,
-                       const InterfaceKernel::PointKinematics &point) const;
-
       /** evaluate() on a batch: points that damage, slide or broke. */
       void
       inelastic_traction(unsigned int                            batch,
