@@ -60,10 +60,31 @@ namespace GrainFrac
       const double stress = std::abs(global[0]) / cross_section;
       const double strain =
         global[2] > 0 ? std::abs(global[1] / global[2]) / length : 0.;
-      strength = std::max(strength, stress);
+      // The crack counts are taken whenever the stress reaches a new peak,
+      // so that at the end they are those at the UCS.
+      if (stress >= strength)
+        {
+          strength = stress;
+          const auto counts =
+            simulator.interface_law().statistics(simulator.interfaces());
+          const auto count = [&](const char *key) {
+            const auto entry = counts.find(key);
+            return entry == counts.end() ? 0. : entry->second;
+          };
+          const std::vector<double> local_counts = {count("tensile_cracks"),
+                                                    count("shear_cracks")};
+          std::vector<double>       global_counts(2);
+          dealii::Utilities::MPI::sum(local_counts,
+                                      simulator.communicator(),
+                                      global_counts);
+          tensile_cracks_at_peak = global_counts[0];
+          shear_cracks_at_peak   = global_counts[1];
+        }
       columns.emplace_back("axial_stress", stress);
       columns.emplace_back("axial_strain", strain);
       columns.emplace_back("compressive_strength", strength);
+      columns.emplace_back("tensile_cracks_at_peak", tensile_cracks_at_peak);
+      columns.emplace_back("shear_cracks_at_peak", shear_cracks_at_peak);
     }
   } // namespace Postprocessors
 } // namespace GrainFrac
@@ -74,5 +95,6 @@ GRAINFRAC_REGISTER_POSTPROCESSOR(
   "Uniaxial compression between platens: axial_stress |F| / A (Pa) from the "
   "force of the driven platen, axial_strain (mean displacement of that "
   "platen over the specimen length, the other held), and "
-  "compressive_strength, the peak stress so far (Pa). Length and area from "
-  "the mesh.")
+  "compressive_strength, the peak stress so far (Pa), with the numbers of "
+  "tensile and shear cracks when it was reached (tensile_cracks_at_peak, "
+  "shear_cracks_at_peak). Length and area from the mesh.")

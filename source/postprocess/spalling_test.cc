@@ -6,6 +6,7 @@
 #include <grainfrac/postprocess/spalling_test.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 namespace GrainFrac
@@ -31,6 +32,17 @@ namespace GrainFrac
                         "grains and interfaces (m/s), for f_td by pull-back; "
                         "for a slender bar with k_t = k E / h, "
                         "sqrt(E / (rho (1 + 1/k))). Required.");
+      prm.declare_entry("Spall plane broken fraction",
+                        "0.5",
+                        dealii::Patterns::Double(0, 1),
+                        "A cross-section of interfaces normal to the axis "
+                        "counts as a spall plane once this share of its "
+                        "area is broken (dimensionless, 0 < share <= 1).");
+      prm.declare_entry("Number of reported spall planes",
+                        "3",
+                        dealii::Patterns::Integer(1, 100),
+                        "How many spall planes get a column "
+                        "spall_distance_<k> (the first k to form).");
     }
 
     void
@@ -43,6 +55,11 @@ namespace GrainFrac
       require(wave_speed > 0,
               "Postprocess/spalling test/Wave speed must be set to the "
               "speed of the bar wave (m/s).");
+      spall_threshold = prm.get_double("Spall plane broken fraction");
+      require(spall_threshold > 0,
+              "Postprocess/spalling test/Spall plane broken fraction must be "
+              "positive.");
+      n_reported_planes = prm.get_integer("Number of reported spall planes");
     }
 
     void
@@ -65,6 +82,7 @@ namespace GrainFrac
                 outward_sign =
                   cell->face(f)->center()[axis] > cell->center()[axis] ? 1.
                                                                        : -1.;
+                free_end_position = cell->face(f)->center()[axis];
                 for (unsigned int v = 0; v < 4; ++v)
                   offsets.insert(layout.offset(
                     s,
@@ -77,11 +95,73 @@ namespace GrainFrac
           ? -1.
           : 1.;
       free_end_offsets.assign(offsets.begin(), offsets.end());
+      find_sections(simulator);
       require(dealii::Utilities::MPI::sum(free_end_offsets.size(),
                                           simulator.communicator()) > 0,
               "Postprocess/spalling test/Free end boundary id: no boundary "
               "face has id " +
                 std::to_string(free_end_id) + ".");
+    }
+
+    void
+    SpallingTest::find_sections(const Simulator &simulator)
+    {
+      const MPI_Comm communicator = simulator.communicator();
+      // The free end lies at the largest (outward +) or smallest coordinate.
+      free_end_position =
+        outward_sign > 0 ? dealii::Utilities::MPI::max(free_end_offsets.empty()
+                                                         ? -1e300
+                                                         : free_end_position,
+                                                       communicator)
+                         : dealii::Utilities::MPI::min(free_end_offsets.empty()
+                                                         ? 1e300
+                                                         : free_end_position,
+                                                       communicator);
+
+      const auto         &interfaces = simulator.interfaces();
+      std::vector<double> local_positions;
+      for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+        for (unsigned int l = 0; l < simd_width; ++l)
+          {
+            const auto &face = interfaces.face(b, l);
+            if (interfaces.count_weight(b)[l] != 0 &&
+                std::abs(face.normal[axis]) > 0.99)
+              local_positions.push_back(face.centre[axis]);
+          }
+      // Every rank builds the same list of sections from all positions;
+      // positions closer than a millionth of the bar length are one.
+      std::vector<double> positions;
+      for (const auto &part :
+           dealii::Utilities::MPI::all_gather(communicator, local_positions))
+        positions.insert(positions.end(), part.begin(), part.end());
+      std::sort(positions.begin(), positions.end());
+      const double tolerance = 1e-6 * mesh_extent(simulator)[axis];
+      section_positions.clear();
+      for (const double x : positions)
+        if (section_positions.empty() ||
+            x - section_positions.back() > tolerance)
+          section_positions.push_back(x);
+
+      face_section.assign(std::size_t(interfaces.n_batches()) * simd_width, -1);
+      std::vector<double> local_areas(section_positions.size(), 0.);
+      for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+        for (unsigned int l = 0; l < simd_width; ++l)
+          {
+            const auto &face = interfaces.face(b, l);
+            if (interfaces.count_weight(b)[l] == 0 ||
+                std::abs(face.normal[axis]) <= 0.99)
+              continue;
+            const auto section =
+              std::lower_bound(section_positions.begin(),
+                               section_positions.end(),
+                               face.centre[axis] - tolerance);
+            const int index =
+              static_cast<int>(section - section_positions.begin());
+            face_section[std::size_t(b) * simd_width + l] = index;
+            local_areas[index] += face.area;
+          }
+      section_areas.resize(section_positions.size());
+      dealii::Utilities::MPI::sum(local_areas, communicator, section_areas);
     }
 
     void
@@ -107,6 +187,43 @@ namespace GrainFrac
       columns.emplace_back("pullback_strength",
                            0.5 * density * wave_speed *
                              (peak_velocity - pullback_velocity));
+
+      // Broken area per section; new spall planes in the order they form,
+      // those formed in the same interval from the free end inward.
+      const auto damage =
+        simulator.interface_law().face_damage(simulator.interfaces());
+      std::vector<double> local_broken(section_positions.size(), 0.),
+        broken(section_positions.size());
+      if (!damage.empty())
+        for (std::size_t i = 0; i < face_section.size(); ++i)
+          if (face_section[i] >= 0 && damage[i] >= 1)
+            local_broken[face_section[i]] +=
+              simulator.interfaces().face(i / simd_width, i % simd_width).area;
+      dealii::Utilities::MPI::sum(local_broken,
+                                  simulator.communicator(),
+                                  broken);
+      std::vector<unsigned int> new_planes;
+      for (unsigned int k = 0; k < section_positions.size(); ++k)
+        if (broken[k] >= spall_threshold * section_areas[k] &&
+            std::find(spall_planes.begin(), spall_planes.end(), k) ==
+              spall_planes.end())
+          new_planes.push_back(k);
+      const auto distance = [&](const unsigned int k) {
+        return std::abs(free_end_position - section_positions[k]);
+      };
+      std::sort(new_planes.begin(),
+                new_planes.end(),
+                [&](const unsigned int a, const unsigned int b) {
+                  return distance(a) < distance(b);
+                });
+      spall_planes.insert(spall_planes.end(),
+                          new_planes.begin(),
+                          new_planes.end());
+      columns.emplace_back("spall_planes", double(spall_planes.size()));
+      for (unsigned int k = 0; k < n_reported_planes; ++k)
+        columns.emplace_back("spall_distance_" + std::to_string(k + 1),
+                             k < spall_planes.size() ? distance(spall_planes[k])
+                                                     : 0.);
     }
   } // namespace Postprocessors
 } // namespace GrainFrac
@@ -117,4 +234,7 @@ GRAINFRAC_REGISTER_POSTPROCESSOR(
   "Spalling bar: free_surface_velocity (m/s, mass-weighted mean along the "
   "axis over the free end), pullback_velocity_drop (m/s, the peak less the "
   "lowest value since) and pullback_strength = 1/2 rho S_w times that drop "
-  "(Pa), the dynamic tensile strength by pull-back.")
+  "(Pa), the dynamic tensile strength by pull-back; spall_planes, the number "
+  "of cross-sections normal to the axis with at least the given share of "
+  "their area broken, and spall_distance_<k> (m), the distance from the free "
+  "end of the k-th plane to form (0 until it does).")

@@ -14,7 +14,8 @@ namespace GrainFrac
      * stress |F| / A from the force F of the driven platen (a load), the
      * axial strain, the mean displacement of the driven platen over the
      * specimen length (the other platen held), and the uniaxial compressive
-     * strength, the running peak of the stress. Length and cross-section
+     * strength, the running peak of the stress, with the numbers of tensile
+     * and shear cracks at that peak. Length and cross-section
      * come from the extent of the mesh along and across the axis.
      */
     class CompressionTest : public Postprocessor
@@ -34,11 +35,13 @@ namespace GrainFrac
 
     private:
       std::string  load_name;
-      unsigned int axis          = 1;
-      unsigned int load_index    = 0;
-      double       length        = 0;
-      double       cross_section = 0;
-      double       strength      = 0;
+      unsigned int axis                   = 1;
+      unsigned int load_index             = 0;
+      double       length                 = 0;
+      double       cross_section          = 0;
+      double       strength               = 0;
+      double       tensile_cracks_at_peak = 0;
+      double       shear_cracks_at_peak   = 0;
     };
   } // namespace Postprocessors
 } // namespace GrainFrac

@@ -16,8 +16,14 @@ namespace GrainFrac
      * bar axis, positive outward, its peak v_max, the lowest value after the
      * peak (the pull-back), and the dynamic tensile strength by pull-back, f_td
      * = 1/2 rho S_w (v_max - v_pullback), with rho the density of material 0
-     * and S_w the wave speed given as a parameter. The spall positions come
-     * from the crack statistics (crack_centroid_*) and from cracks.pvd.
+     * and S_w the wave speed given as a parameter.
+     *
+     * Spall planes: the interfaces normal to the axis form cross-sections at
+     * distinct positions along it; a section is a spall plane once the
+     * broken (D = 1) share of its area reaches a threshold. The planes are
+     * numbered in the order they form and reported by their distance from
+     * the free end, so the first is the x_s of the wave-superposition
+     * estimate f_td = 2 P_max x_s / (S_w T).
      */
     class SpallingTest : public Postprocessor
     {
@@ -35,6 +41,10 @@ namespace GrainFrac
       evaluate(const Simulator &simulator, HistoryColumns &columns) override;
 
     private:
+      /** The cross-sections of axis-normal interfaces and their areas. */
+      void
+      find_sections(const Simulator &simulator);
+
       unsigned int             free_end_id = 1;
       unsigned int             axis        = 0;
       double                   wave_speed  = 0;
@@ -43,6 +53,14 @@ namespace GrainFrac
       double                   peak_velocity     = 0;
       double                   pullback_velocity = 0;
       double                   outward_sign      = 1;
+
+      double                    spall_threshold   = 0.5;
+      unsigned int              n_reported_planes = 3;
+      double                    free_end_position = 0;
+      std::vector<double>       section_positions; // sorted along the axis
+      std::vector<double>       section_areas;     // over all ranks
+      std::vector<int>          face_section;      // per batch lane, -1: none
+      std::vector<unsigned int> spall_planes; // sections, in order of forming
     };
   } // namespace Postprocessors
 } // namespace GrainFrac
