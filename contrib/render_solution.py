@@ -6,6 +6,7 @@ Usage (headless):
         pvpython contrib/render_solution.py OUTPUT_DIR IMAGE.png \
         [--field NAME] [--time T] [--warp FACTOR] [--edges auto|on|off]
         [--cracks CRACK_FIELD] [--opacity O] [--min-damage D]
+        [--view X,Y,Z] [--up X,Y,Z]
 
 OUTPUT_DIR is the directory holding solution.pvd (the path of the .pvd file
 itself is accepted too). The mesh is warped by the displacement field and
@@ -66,7 +67,25 @@ def parse_arguments():
     parser.add_argument("--opacity", type=float, default=0.25,
                         help="opacity of the grains when cracks are drawn "
                              "(default: %(default)s)")
+    parser.add_argument("--view", default="0.35,-1,0.55",
+                        help="direction from the specimen to the camera, "
+                             "x,y,z (default: %(default)s; 0,0,1 looks at "
+                             "a disc face-on)")
+    parser.add_argument("--up", default="0,0,1",
+                        help="the direction shown upward, x,y,z (default: "
+                             "%(default)s)")
     return parser.parse_args()
+
+
+def vector_argument(text, option):
+    try:
+        values = [float(v) for v in text.split(",")]
+    except ValueError:
+        values = []
+    if len(values) != 3 or not any(values):
+        sys.exit("error: %s needs three numbers x,y,z, not all zero: %r"
+                 % (option, text))
+    return values
 
 
 def field_unit(name):
@@ -149,7 +168,8 @@ def nice_ticks(lo, hi, target=5):
     return ticks
 
 
-def set_camera(view, bounds, image_size):
+def set_camera(view, bounds, image_size, direction=(0.35, -1.0, 0.55),
+               view_up=(0.0, 0.0, 1.0)):
     """Isometric-ish view from the front, slightly above and to the right.
 
     A true isometric view (1,1,1) would leave a long bar as a thin diagonal
@@ -164,8 +184,8 @@ def set_camera(view, bounds, image_size):
     centre = [0.5 * (bounds[0] + bounds[1]),
               0.5 * (bounds[2] + bounds[3]),
               0.5 * (bounds[4] + bounds[5])]
-    direction = normalised([0.35, -1.0, 0.55])
-    view_up = [0.0, 0.0, 1.0]
+    direction = normalised(list(direction))
+    view_up = list(view_up)
     # Screen axes: the camera looks along -direction, so its right-hand axis
     # is (-direction) x up = up x direction; "up" is then re-orthogonalised.
     right = normalised(cross(view_up, direction))
@@ -412,7 +432,9 @@ def main():
     Render(view)
     data_info = source.GetDataInformation()
     bounds = data_info.GetBounds()
-    pixels_per_unit = set_camera(view, bounds, IMAGE_SIZE)
+    pixels_per_unit = set_camera(view, bounds, IMAGE_SIZE,
+                                 vector_argument(args.view, "--view"),
+                                 vector_argument(args.up, "--up"))
 
     # Outlining every cell shows the grain structure (one cell per grain in
     # the default case), but on fine meshes the lines merge into a dark

@@ -28,7 +28,8 @@ foreach(case wave_in_bar energy_conservation stability mpi_consistency
              parameter_files bad_input user_plugin static_reaction
              fracture_energy initial_crack weibull_partition dynamic_break
              traction_separation brazilian_test brazilian_disc
-             compression_test spalling_test spalling_bar crack_tip)
+             compression_test spalling_test spalling_bar crack_tip
+             heterogeneity_study uniaxial_compression)
   add_test(NAME run/${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${case}.py)
   set_tests_properties(run/${case} PROPERTIES
@@ -36,7 +37,8 @@ foreach(case wave_in_bar energy_conservation stability mpi_consistency
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     TIMEOUT 600)
 endforeach()
-set_tests_properties(run/mpi_consistency run/weibull_partition PROPERTIES PROCESSORS 2)
+set_tests_properties(run/mpi_consistency run/weibull_partition
+  run/heterogeneity_study PROPERTIES PROCESSORS 2)
 set_property(TEST run/user_plugin APPEND PROPERTY
   ENVIRONMENT "GRAINFRAC_PLUGIN=$<TARGET_FILE:grainfrac-momentum>")
 

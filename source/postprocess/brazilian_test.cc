@@ -29,9 +29,11 @@ namespace GrainFrac
                         "0.3",
                         dealii::Patterns::Double(0, 1),
                         "Fraction by which the indirect tensile stress must "
-                        "fall below its peak, with broken interfaces, for the "
-                        "disc to count as split; sigma_t is the peak before "
-                        "that (dimensionless).");
+                        "fall below its peak, once tensile cracks exist, for "
+                        "the disc to count as split; sigma_t is the peak "
+                        "before that (dimensionless). A heterogeneous disc "
+                        "under a fast load may dip by a few per cent only "
+                        "before the crushed halves carry load again.");
     }
 
     void
@@ -64,24 +66,33 @@ namespace GrainFrac
         dealii::Utilities::MPI::sum(local, simulator.communicator());
       const double stress =
         2 * std::abs(force) / (dealii::numbers::PI * diameter * thickness);
-      // A split is a drop of the stress with broken interfaces, so that
-      // ringing early in the loading does not count.
+      // A split is a drop of the stress once tensile cracks exist: the
+      // disc splits in tension, while shear cracks under the arcs and
+      // ringing early in the loading do not end the test.
       const auto counts =
         simulator.interface_law().statistics(simulator.interfaces());
       const double local_cracks =
-        (counts.count("tensile_cracks") ? counts.at("tensile_cracks") : 0.) +
-        (counts.count("shear_cracks") ? counts.at("shear_cracks") : 0.);
+        counts.count("tensile_cracks") ? counts.at("tensile_cracks") : 0.;
       const double cracks =
         dealii::Utilities::MPI::sum(local_cracks, simulator.communicator());
       if (!split)
         {
-          strength = std::max(strength, stress);
-          split    = cracks > 0 && stress < (1 - split_drop) * strength;
+          if (stress > strength)
+            {
+              strength      = stress;
+              strength_time = simulator.time();
+            }
+          split = cracks > 0 && stress < (1 - split_drop) * strength;
         }
       columns.emplace_back("brazilian_load", std::abs(force));
       columns.emplace_back("brazilian_tensile_stress", stress);
       columns.emplace_back("brazilian_strength", strength);
       columns.emplace_back("brazilian_split", split ? 1. : 0.);
+      columns.emplace_back("brazilian_strength_time", strength_time);
+      // The mean rate of the indirect tensile stress up to its peak: the
+      // loading rate of a dynamic test.
+      columns.emplace_back("brazilian_stress_rate",
+                           strength_time > 0 ? strength / strength_time : 0.);
     }
   } // namespace Postprocessors
 } // namespace GrainFrac
@@ -93,4 +104,6 @@ GRAINFRAC_REGISTER_POSTPROCESSOR(
   "arc force P (N), the tensile strength sigma_t (Pa: the peak of the stress "
   "before the disc splits, see Split drop) and whether it has split (0 or "
   "1): columns brazilian_tensile_stress, brazilian_load, brazilian_strength, "
-  "brazilian_split. D and t come from the mesh.")
+  "brazilian_split; the time of that peak (s) and the mean stress rate up to "
+  "it, sigma_t over that time (Pa/s): brazilian_strength_time, "
+  "brazilian_stress_rate. D and t come from the mesh.")

@@ -15,7 +15,8 @@ namespace GrainFrac
      * disc's diameter D and thickness t taken from the mesh (its extent
      * across the loaded diameter and along z). The peak of the column in
      * summary.json is the indirect tensile strength sigma_t = 2 P_max /
-     * (pi D t).
+     * (pi D t); its time and the mean stress rate up to it give the loading
+     * rate of a dynamic test.
      */
     class BrazilianTest : public Postprocessor
     {
@@ -34,13 +35,14 @@ namespace GrainFrac
 
     private:
       std::string  load_name;
-      unsigned int loaded_axis = 1;
-      double       diameter    = 0;
-      double       thickness   = 0;
-      unsigned int load_index  = 0;
-      double       split_drop  = 0.3;
-      double       strength    = 0;
-      bool         split       = false;
+      unsigned int loaded_axis   = 1;
+      double       diameter      = 0;
+      double       thickness     = 0;
+      unsigned int load_index    = 0;
+      double       split_drop    = 0.3;
+      double       strength      = 0;
+      double       strength_time = 0;
+      bool         split         = false;
     };
   } // namespace Postprocessors
 } // namespace GrainFrac

@@ -1,0 +1,133 @@
+"""Reduced heterogeneity study (issue 5), run through the study driver
+contrib/grainfrac_study.py: the spalling bar of parameter_files/
+spalling_bar.prm at P_max = 20 MPa, homogeneous and with Weibull strengths
+of homogeneity index 1.5 (normalised to mean 1), four seeds.
+
+Asserted, as the full study (doc/heterogeneity.md) shows:
+- heterogeneity lowers f_td by pull-back: the mean over the seeds at
+  lambda = 1.5 lies below the homogeneous value by more than two standard
+  errors of that mean (the full study: 1.15 +- 0.14 t_c against 1.50 t_c);
+- heterogeneity spreads the damage: more damaged interfaces and more cracks
+  than in the homogeneous bar for every seed.
+And the driver itself: every combination but the excluded ones runs once,
+the derived column is the expression of the table's own columns, a second
+start runs nothing, a run whose summary is lost runs again and gives the
+same figures, and a mistyped study entry is refused by name."""
+
+import csv
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+from grainfrac_testing import check, parameter_file
+
+DRIVER = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..",
+                      "contrib", "grainfrac_study.py")
+t_c = 10e6
+folder = tempfile.mkdtemp(prefix="grainfrac_test_", dir=os.getcwd())
+study_file = os.path.join(folder, "study.json")
+study = {
+    "base": parameter_file("spalling_bar.prm"),
+    "output directory": os.path.join(folder, "study"),
+    "settings": {
+        "Interfaces/cohesive mixed mode/Weibull/Convention": "mean",
+        "Output/Write solution": "false",
+    },
+    "variations": [
+        {"label": "homogeneity_index",
+         "parameter": "Interfaces/cohesive mixed mode/Weibull/"
+                      "Homogeneity index",
+         "values": [0, 1.5]},
+        {"label": "seed",
+         "parameter": "Interfaces/cohesive mixed mode/Weibull/Seed",
+         "range": [1, 4]},
+    ],
+    "exclude": [{"homogeneity_index": 0, "seed": [2, 3, 4]}],
+    "derived columns": {"strength_ratio": "pullback_strength / 10e6"},
+}
+with open(study_file, "w") as stream:
+    json.dump(study, stream)
+
+
+def drive(*options):
+    result = subprocess.run([sys.executable, DRIVER, study_file, "--jobs",
+                             "2"] + list(options), stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    return result.returncode, result.stdout + result.stderr
+
+
+def table():
+    with open(os.path.join(folder, "study", "table.csv")) as stream:
+        return {row["run"]: row for row in csv.DictReader(stream)}
+
+
+code, text = drive()
+check(code == 0, "the study ran (exit %d): %s" % (code, text.splitlines()[0]))
+rows = table()
+check(len(rows) == 5 and all(r["status"] == "finished"
+                             for r in rows.values()),
+      "5 runs (2 indices x 4 seeds less 3 excluded homogeneous seeds), all "
+      "finished")
+check(all(float(r["strength_ratio"]) == float(r["pullback_strength"]) / t_c
+          for r in rows.values()),
+      "the derived column is pullback_strength / t_c")
+
+homogeneous = [r for r in rows.values() if r["homogeneity_index"] == "0"][0]
+weibull = [r for r in rows.values() if r["homogeneity_index"] == "1.5"]
+f_0 = float(homogeneous["strength_ratio"])
+f = [float(r["strength_ratio"]) for r in weibull]
+mean, error = statistics.fmean(f), statistics.stdev(f) / math.sqrt(len(f))
+check(mean < f_0 - 2 * error,
+      "lambda = 1.5: f_td / t_c = %.3f +- %.3f (standard error; seeds %s) "
+      "below the homogeneous %.3f" % (mean, error,
+                                      ", ".join("%.3f" % v for v in f), f_0))
+for column in ("damaged_interfaces", "tensile_cracks"):
+    values = [float(r[column]) for r in weibull]
+    check(min(values) > float(homogeneous[column]),
+          "%s: %s at lambda = 1.5, %d homogeneous" % (
+              column, ", ".join("%d" % v for v in values),
+              float(homogeneous[column])))
+
+code, text = drive()
+check(code == 0 and "0 to run" in text, "a second start runs nothing")
+lost = sorted(rows)[-1]
+os.remove(os.path.join(folder, "study", "runs", lost, "output",
+                       "summary.json"))
+code, text = drive()
+again = table()
+check(code == 0 and "1 to run" in text and
+      again[lost]["pullback_strength"] == rows[lost]["pullback_strength"],
+      "a run whose summary was lost runs again, to the same f_td %s Pa"
+      % again[lost]["pullback_strength"])
+
+study["variatons"] = study.pop("variations")
+with open(study_file, "w") as stream:
+    json.dump(study, stream)
+code, text = drive()
+check(code == 1 and "unknown entries variatons" in text,
+      "a mistyped entry is refused by name: " + text.strip().splitlines()[-1])
+
+# The shipped studies expand to the documented number of runs (the two
+# main ones: 6 indices x 5 seeds x 3 loadings + 3 homogeneous), and
+# grainfrac accepts the settings of the first and the last (10 steps each).
+expected_runs = {"brazilian_heterogeneity.json": 93,
+                 "spalling_heterogeneity.json": 93,
+                 "spalling_strength_model.json": 82}
+sys.path.insert(0, os.path.dirname(DRIVER))
+import grainfrac_study  # noqa: E402
+from grainfrac_testing import run  # noqa: E402
+
+studies = os.path.join(os.path.dirname(parameter_file("x")), "studies")
+for name in sorted(os.listdir(studies)):
+    shipped = grainfrac_study.Study(os.path.join(studies, name))
+    check(len(shipped.runs) == expected_runs.get(name),
+          "%s: %d runs" % (name, len(shipped.runs)))
+    for case in (shipped.runs[0], shipped.runs[-1]):
+        result, _ = run(shipped.base, case["settings"] +
+                        ["Time stepping/Maximum number of steps=10",
+                         "Output/Write solution=false"])
+        check(result.returncode == 0, "%s: %s runs" % (name, case["name"]))
