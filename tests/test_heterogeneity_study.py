@@ -12,7 +12,8 @@ Asserted, as the full study (doc/heterogeneity.md) shows:
 And the driver itself: every combination but the excluded ones runs once,
 the derived column is the expression of the table's own columns, a second
 start runs nothing, a run whose summary is lost runs again and gives the
-same figures, and a mistyped study entry is refused by name."""
+same figures, a run as a 2-rank MPI job gives the figure of the 1-rank run,
+and a mistyped study entry is refused by name."""
 
 import csv
 import json
@@ -103,6 +104,26 @@ check(code == 0 and "1 to run" in text and
       again[lost]["pullback_strength"] == rows[lost]["pullback_strength"],
       "a run whose summary was lost runs again, to the same f_td %s Pa"
       % again[lost]["pullback_strength"])
+
+# The same homogeneous run as an MPI job of two ranks: the driver starts it
+# with mpirun, and it gives the figure of the one-rank run.
+parallel_file = os.path.join(folder, "parallel.json")
+parallel = dict(study, **{"output directory": os.path.join(folder, "mpi"),
+                          "ranks per run": 2,
+                          "exclude": [{"homogeneity_index": 1.5},
+                                      {"seed": [2, 3, 4]}]})
+with open(parallel_file, "w") as stream:
+    json.dump(parallel, stream)
+result = subprocess.run([sys.executable, DRIVER, parallel_file],
+                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                        text=True)
+with open(os.path.join(folder, "mpi", "table.csv")) as stream:
+    mpi_rows = list(csv.DictReader(stream))
+check(result.returncode == 0 and len(mpi_rows) == 1 and
+      mpi_rows[0]["ranks"] == "2" and
+      abs(float(mpi_rows[0]["strength_ratio"]) / f_0 - 1) < 1e-6,
+      "the homogeneous run as a 2-rank MPI job: f_td / t_c = %s (1 rank: "
+      "%.12g)" % (mpi_rows[0].get("strength_ratio"), f_0))
 
 study["variatons"] = study.pop("variations")
 with open(study_file, "w") as stream:
