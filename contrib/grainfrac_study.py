@@ -55,7 +55,8 @@ the variations; every combination of the variations is one run:
   exists and run.json matches the study: an interrupted study, started
   again, resumes with the runs it has not finished (failed runs are tried
   again).
-- The table OUTPUT/table.csv has one row per run: run, status, the labels,
+- The table OUTPUT/table.csv has one row per run: run, status ("finished",
+  "failed or interrupted", "not run"), the labels,
   the scalar entries of summary.json (cells, steps, wall_time, ...), the
   peak of every history column under its own name, and the derived columns,
   Python expressions of those names (math functions allowed).
@@ -76,11 +77,19 @@ import shlex
 import shutil
 import subprocess
 import sys
+import threading
 import time
 
 
 class StudyError(Exception):
     pass
+
+
+# The grainfrac processes now running, so that an interrupt can stop them
+# (they are not always in the terminal's process group, under nohup say).
+RUNNING = set()
+RUNNING_LOCK = threading.Lock()
+INTERRUPTED = threading.Event()
 
 
 def expand_values(variation, index):
@@ -275,10 +284,18 @@ def execute(study, run, grainfrac, mpiexec):
         json.dump(study.record(run), stream, indent=1)
     start = time.time()
     with open(os.path.join(folder, "log.txt"), "w") as log:
-        result = subprocess.run(command(study, run, grainfrac, mpiexec),
-                                stdout=log, stderr=subprocess.STDOUT)
+        with RUNNING_LOCK:
+            if INTERRUPTED.is_set():
+                return run, False, 0., "not started: interrupted"
+            process = subprocess.Popen(command(study, run, grainfrac,
+                                               mpiexec),
+                                       stdout=log, stderr=subprocess.STDOUT)
+            RUNNING.add(process)
+        returncode = process.wait()
+        with RUNNING_LOCK:
+            RUNNING.discard(process)
     seconds = time.time() - start
-    if result.returncode == 0 and os.path.isfile(summary):
+    if returncode == 0 and os.path.isfile(summary):
         return run, True, seconds, ""
     with open(os.path.join(folder, "log.txt")) as log:
         lines = [line.strip() for line in log if line.strip()]
@@ -366,7 +383,7 @@ def collect(study):
                 values.pop(label, None)
             row.update(values)
         else:
-            row["status"] = ("failed" if os.path.isfile(
+            row["status"] = ("failed or interrupted" if os.path.isfile(
                 os.path.join(study.directory(run), "run.json"))
                 else "not run")
         for key in row:
@@ -417,12 +434,23 @@ def main():
             jobs = arguments.jobs or max(1, (os.cpu_count() or 1) //
                                          study.ranks)
             progress = Progress(len(pending), jobs)
-            with concurrent.futures.ThreadPoolExecutor(jobs) as pool:
+            pool = concurrent.futures.ThreadPoolExecutor(jobs)
+            try:
                 futures = [pool.submit(execute, study, run, grainfrac,
                                        arguments.mpiexec)
                            for run in pending]
                 for future in concurrent.futures.as_completed(futures):
                     progress.update(*future.result())
+            except KeyboardInterrupt:
+                # Queued runs must not start, running ones stop; all of
+                # them count as unfinished when the study starts again.
+                with RUNNING_LOCK:
+                    INTERRUPTED.set()
+                    for process in RUNNING:
+                        process.terminate()
+                pool.shutdown(wait=True, cancel_futures=True)
+                raise
+            pool.shutdown()
         table, rows = collect(study)
         finished = sum(1 for row in rows if row["status"] == "finished")
         print("wrote %s: %d of %d runs finished" % (table, finished,
