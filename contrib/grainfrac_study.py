@@ -10,7 +10,10 @@ Usage:
     --mpiexec CMD     how to start an MPI run (default: $GRAINFRAC_MPIEXEC
                       or mpirun), used when "ranks per run" > 1
     --print-commands  print one command line per unfinished run and stop
-                      (to submit the runs to a batch system as MPI jobs)
+                      (to submit the runs to a batch system as MPI jobs;
+                      each line ends by recording its success with
+                      --mark-finished RUN, so that --collect-only and a
+                      later start know the run has finished)
     --collect-only    do not run anything; write the table from the runs
                       that have finished
     --limit N         run at most N of the unfinished runs (then collect)
@@ -49,14 +52,20 @@ the variations; every combination of the variations is one run:
 - "exclude" drops the combinations whose labels all match one rule (a value
   or a list of values per label): for example the seeds of a homogeneous
   run, which does not depend on them.
+- "exclude" rule values for a variation of linked parameters are lists of
+  such value lists.
 - "output directory" is relative to the working directory; each run writes
-  into OUTPUT/runs/<labels and values>/, with run.json (its settings) and
-  grainfrac's own output. A run counts as finished when its summary.json
-  exists and run.json matches the study: an interrupted study, started
-  again, resumes with the runs it has not finished (failed runs are tried
-  again).
-- The table OUTPUT/table.csv has one row per run: run, status ("finished",
-  "failed or interrupted", "not run"), the labels,
+  into OUTPUT/runs/<labels and values>/, with run.json (its settings, a
+  checksum of the base file, and once it has succeeded its exit code 0),
+  log.txt and grainfrac's own output. A run counts as finished when it
+  exited with 0, left a summary.json, and its settings and base file are
+  still those of the study: an interrupted study (Ctrl-C, SIGTERM, SIGHUP),
+  started again, resumes with the runs it has not finished; failed runs,
+  and runs whose base file has changed, run again. One driver works on a
+  study at a time (OUTPUT/.lock).
+- The table OUTPUT/table.csv has one row per run: run, status ("finished";
+  "unfinished": started but failed, interrupted or still running; "not
+  run"), the labels,
   the scalar entries of summary.json (cells, steps, wall_time, ...), the
   peak of every history column under its own name, and the derived columns,
   Python expressions of those names (math functions allowed).
@@ -68,6 +77,8 @@ from the mean wall time of the runs finished so far.
 import argparse
 import concurrent.futures
 import csv
+import fcntl
+import hashlib
 import itertools
 import json
 import math
@@ -75,6 +86,7 @@ import os
 import re
 import shlex
 import shutil
+import signal
 import subprocess
 import sys
 import threading
@@ -106,16 +118,23 @@ def expand_values(variation, index):
     if not isinstance(bounds, list) or len(bounds) not in (2, 3):
         raise StudyError("%s: \"range\" must be [first, last] or [first, "
                          "last, step]" % where)
+    if not all(isinstance(b, (int, float)) and not isinstance(b, bool)
+               for b in bounds):
+        raise StudyError("%s: \"range\" takes numbers, not %s" %
+                         (where, bounds))
     first, last = bounds[0], bounds[1]
     step = bounds[2] if len(bounds) == 3 else 1
     if step == 0 or (last - first) * step < 0:
         raise StudyError("%s: the range %s does not reach its end" %
                          (where, bounds))
     count = int(math.floor((last - first) / step + 1e-9)) + 1
-    values = [first + k * step for k in range(count)]
     if all(isinstance(b, int) for b in bounds):
-        values = [int(v) for v in values]
-    return values
+        return [first + k * step for k in range(count)]
+    # Rounded to twelve digits of the range's scale: first + k step must not
+    # hand grainfrac 5.55e-17 for 0.
+    scale = max(abs(first), abs(last), abs(step))
+    digits = 12 - int(math.floor(math.log10(scale)))
+    return [round(first + k * step, digits) + 0.0 for k in range(count)]
 
 
 class Variation:
@@ -159,13 +178,14 @@ def value_text(value):
     return ("%g" % value) if isinstance(value, float) else str(value)
 
 
-def matches(rule, labels):
+def matches(rule, labels, linked):
+    """Whether the combination @p labels matches every label of @p rule; a
+    rule value is one value or a list of them (for a variation of linked
+    parameters, whose values are lists, a list of such lists)."""
     for label, wanted in rule.items():
-        if label not in labels:
-            raise StudyError("exclude rule %s names \"%s\", which is not a "
-                             "label" % (json.dumps(rule), label))
-        options = wanted if isinstance(wanted, list) else [wanted]
-        if labels[label] not in options:
+        several = isinstance(wanted, list) and (
+            label not in linked or (wanted and isinstance(wanted[0], list)))
+        if labels[label] not in (wanted if several else [wanted]):
             return False
     return True
 
@@ -203,21 +223,39 @@ class Study:
         if self.ranks < 1:
             raise StudyError("%s: \"ranks per run\" must be at least 1"
                              % path)
-        self.settings = ["%s=%s" % (k, v) for k, v in
-                         description.get("settings", {}).items()]
+        settings = description.get("settings", {})
+        if not isinstance(settings, dict):
+            raise StudyError("%s: \"settings\" must be an object of "
+                             "\"Section/Entry\": value" % path)
+        self.settings = ["%s=%s" % (k, v) for k, v in settings.items()]
+        if not isinstance(description.get("variations", []), list):
+            raise StudyError("%s: \"variations\" must be a list" % path)
         self.variations = [Variation(v, i) for i, v in
                            enumerate(description.get("variations", []))]
         labels = [v.label for v in self.variations]
         if len(set(labels)) != len(labels):
             raise StudyError("%s: two variations have the same label" % path)
         self.exclude = description.get("exclude", [])
+        for rule in self.exclude:
+            if not isinstance(rule, dict) or not rule:
+                raise StudyError("%s: each exclude rule is an object of "
+                                 "label: value(s)" % path)
+            for label in rule:
+                if label not in labels:
+                    raise StudyError("%s: exclude rule %s names \"%s\", "
+                                     "which is not a label (labels: %s)" %
+                                     (path, json.dumps(rule), label,
+                                      ", ".join(labels)))
+        linked = {v.label for v in self.variations if len(v.parameters) > 1}
         self.derived = description.get("derived columns", {})
+        with open(self.base, "rb") as stream:
+            self.base_digest = hashlib.sha256(stream.read()).hexdigest()
         self.runs = []
         for combination in itertools.product(
                 *[v.values for v in self.variations]):
             labels = {v.label: value for v, value in
                       zip(self.variations, combination)}
-            if any(matches(rule, labels) for rule in self.exclude):
+            if any(matches(rule, labels, linked) for rule in self.exclude):
                 continue
             name = "_".join("%s-%s" % (label, value_text(value))
                             for label, value in labels.items()) or "base"
@@ -225,6 +263,11 @@ class Study:
             settings = list(self.settings)
             for v, value in zip(self.variations, combination):
                 settings += v.settings(value)
+            if any(run["name"] == name for run in self.runs):
+                raise StudyError(
+                    "%s: two runs would share the folder %s: make the "
+                    "values of a variation differ in their first six "
+                    "digits and in their letters and digits" % (path, name))
             self.runs.append({"name": name, "labels": labels,
                               "settings": settings})
 
@@ -232,19 +275,47 @@ class Study:
         return os.path.join(self.output, "runs", run["name"])
 
     def record(self, run):
-        return {"base": self.base, "ranks": self.ranks,
-                "settings": run["settings"]}
+        """What makes a run the same run: the base file (path and contents),
+        the ranks and the settings."""
+        return {"base": self.base, "base sha256": self.base_digest,
+                "ranks": self.ranks, "settings": run["settings"]}
+
+    def recorded(self, run):
+        try:
+            with open(os.path.join(self.directory(run), "run.json")) as stream:
+                return json.load(stream)
+        except (OSError, json.JSONDecodeError):
+            return None
 
     def finished(self, run):
-        folder = self.directory(run)
-        try:
-            with open(os.path.join(folder, "run.json")) as stream:
-                recorded = json.load(stream)
-        except (OSError, json.JSONDecodeError):
+        """The run ended with exit code 0 and left a summary, with the
+        settings of this study."""
+        recorded = self.recorded(run)
+        if not isinstance(recorded, dict) or \
+                recorded.pop("returncode", None) != 0:
             return False
         return (recorded == self.record(run) and
-                os.path.isfile(os.path.join(folder, "output",
+                os.path.isfile(os.path.join(self.directory(run), "output",
                                             "summary.json")))
+
+    def prepare(self, run):
+        """Writes run.json without an exit code and removes a summary left
+        by an earlier run: until the run succeeds it is not finished."""
+        folder = self.directory(run)
+        os.makedirs(folder, exist_ok=True)
+        summary = os.path.join(folder, "output", "summary.json")
+        if os.path.exists(summary):
+            os.remove(summary)
+        self.write_record(run, None)
+
+    def write_record(self, run, returncode):
+        record = self.record(run)
+        if returncode is not None:
+            record["returncode"] = returncode
+        path = os.path.join(self.directory(run), "run.json")
+        with open(path + ".part", "w") as stream:
+            json.dump(record, stream, indent=1)
+        os.replace(path + ".part", path)
 
 
 def find_grainfrac(option):
@@ -274,28 +345,31 @@ def command(study, run, grainfrac, mpiexec):
 
 def execute(study, run, grainfrac, mpiexec):
     """Runs one case; returns (run, success, seconds, message)."""
+    if INTERRUPTED.is_set():
+        return run, False, 0., "not started: interrupted"
     folder = study.directory(run)
-    os.makedirs(folder, exist_ok=True)
-    # A stale summary must not make an interrupted run look finished.
+    study.prepare(run)
     summary = os.path.join(folder, "output", "summary.json")
-    if os.path.exists(summary):
-        os.remove(summary)
-    with open(os.path.join(folder, "run.json"), "w") as stream:
-        json.dump(study.record(run), stream, indent=1)
     start = time.time()
     with open(os.path.join(folder, "log.txt"), "w") as log:
         with RUNNING_LOCK:
             if INTERRUPTED.is_set():
                 return run, False, 0., "not started: interrupted"
-            process = subprocess.Popen(command(study, run, grainfrac,
-                                               mpiexec),
-                                       stdout=log, stderr=subprocess.STDOUT)
+            try:
+                process = subprocess.Popen(
+                    command(study, run, grainfrac, mpiexec), stdout=log,
+                    stderr=subprocess.STDOUT)
+            except OSError as error:
+                return run, False, 0., "cannot start %s: %s" % (
+                    command(study, run, grainfrac, mpiexec)[0],
+                    error.strerror)
             RUNNING.add(process)
         returncode = process.wait()
         with RUNNING_LOCK:
             RUNNING.discard(process)
     seconds = time.time() - start
     if returncode == 0 and os.path.isfile(summary):
+        study.write_record(run, 0)
         return run, True, seconds, ""
     with open(os.path.join(folder, "log.txt")) as log:
         lines = [line.strip() for line in log if line.strip()]
@@ -363,11 +437,19 @@ def collect(study):
         row = {"run": run["name"]}
         for label, value in run["labels"].items():
             row[label] = value_text(value)
+        summary = None
         if study.finished(run):
+            try:
+                with open(os.path.join(study.directory(run), "output",
+                                       "summary.json")) as stream:
+                    summary = json.load(stream)
+            except (OSError, json.JSONDecodeError) as error:
+                sys.stderr.write("warning: run %s: unreadable summary.json "
+                                 "(%s); counted as not finished\n"
+                                 % (run["name"], error))
+        if summary is not None:
             row["status"] = "finished"
-            with open(os.path.join(study.directory(run), "output",
-                                   "summary.json")) as stream:
-                values = flatten(json.load(stream))
+            values = flatten(summary)
             values.update({k: v for k, v in run["labels"].items()
                            if not isinstance(v, list)})
             for name, expression in study.derived.items():
@@ -377,84 +459,148 @@ def collect(study):
                     values[name] = eval(expression, {"__builtins__": {}},
                                         names)
                 except Exception as error:
-                    raise StudyError("derived column \"%s\" = %s, run %s: %s"
-                                     % (name, expression, run["name"], error))
+                    # One bad expression must not cost the whole table.
+                    values[name] = ""
+                    sys.stderr.write("warning: derived column \"%s\" = %s, "
+                                     "run %s: %s\n" % (name, expression,
+                                                       run["name"], error))
             for label in run["labels"]:
                 values.pop(label, None)
             row.update(values)
         else:
-            row["status"] = ("failed or interrupted" if os.path.isfile(
-                os.path.join(study.directory(run), "run.json"))
-                else "not run")
+            row["status"] = ("unfinished"
+                             if study.recorded(run) is not None
+                             else "not run")
         for key in row:
             if key not in fields:
                 fields.append(key)
         rows.append(row)
     os.makedirs(study.output, exist_ok=True)
     table = os.path.join(study.output, "table.csv")
-    with open(table, "w", newline="") as stream:
+    with open(table + ".part", "w", newline="") as stream:
         writer = csv.DictWriter(stream, fieldnames=fields)
         writer.writeheader()
         writer.writerows(rows)
+    os.replace(table + ".part", table)
     return table, rows
+
+
+def mark_finished(study, name):
+    run = next((r for r in study.runs if r["name"] == name), None)
+    if run is None:
+        raise StudyError("the study has no run %s" % name)
+    if not os.path.isfile(os.path.join(study.directory(run), "output",
+                                       "summary.json")):
+        raise StudyError("run %s has no summary.json: it did not finish"
+                         % name)
+    study.write_record(run, 0)
+    return 0
+
+
+def stop_on_signal(number, frame):
+    """SIGTERM and SIGHUP end a study as Ctrl-C does."""
+    raise KeyboardInterrupt
+
+
+def lock(study):
+    """One driver per study at a time: a second one would start the same
+    runs in the same folders."""
+    os.makedirs(study.output, exist_ok=True)
+    handle = open(os.path.join(study.output, ".lock"), "w")
+    try:
+        fcntl.flock(handle, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError:
+        raise StudyError("another grainfrac_study.py is working on %s"
+                         % study.output)
+    return handle
+
+
+def run_all(study, pending, grainfrac, arguments):
+    jobs = arguments.jobs or max(1, (os.cpu_count() or 1) // study.ranks)
+    progress = Progress(len(pending), jobs)
+    pool = concurrent.futures.ThreadPoolExecutor(jobs)
+    try:
+        futures = [pool.submit(execute, study, run, grainfrac,
+                               arguments.mpiexec) for run in pending]
+        for future in concurrent.futures.as_completed(futures):
+            progress.update(*future.result())
+    except KeyboardInterrupt:
+        # Queued runs must not start, running ones stop; all of them count
+        # as unfinished when the study starts again.
+        with RUNNING_LOCK:
+            INTERRUPTED.set()
+            for process in RUNNING:
+                process.terminate()
+        raise
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
 
 
 def main():
     parser = argparse.ArgumentParser(
-        description="Runs every combination of a GrainFrac study and "
-        "collects summary.json of each run into one CSV table.")
-    parser.add_argument("study")
-    parser.add_argument("--jobs", type=int, default=0)
-    parser.add_argument("--grainfrac")
+        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("study", help="the study file (JSON)")
+    parser.add_argument("--jobs", type=int, default=0,
+                        help="runs at the same time (default: the cores "
+                        "divided by the study's ranks per run)")
+    parser.add_argument("--grainfrac", help="path of the executable")
     parser.add_argument("--mpiexec",
-                        default=os.environ.get("GRAINFRAC_MPIEXEC", "mpirun"))
-    parser.add_argument("--print-commands", action="store_true")
-    parser.add_argument("--collect-only", action="store_true")
-    parser.add_argument("--limit", type=int, default=-1)
-    parser.add_argument("--rerun", action="store_true")
+                        default=os.environ.get("GRAINFRAC_MPIEXEC", "mpirun"),
+                        help="command that starts an MPI run, before -np N "
+                        "(default: %(default)s)")
+    parser.add_argument("--print-commands", action="store_true",
+                        help="print the command of every unfinished run and "
+                        "stop (for a batch system)")
+    parser.add_argument("--collect-only", action="store_true",
+                        help="write the table from the finished runs only")
+    parser.add_argument("--limit", type=int, default=-1,
+                        help="run at most this many unfinished runs")
+    parser.add_argument("--rerun", action="store_true",
+                        help="run every combination again")
+    parser.add_argument("--mark-finished", metavar="RUN",
+                        help="record that RUN, started from a printed "
+                        "command, has succeeded (the printed commands end "
+                        "with it)")
     arguments = parser.parse_args()
+    for number in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(number, stop_on_signal)
     try:
         study = Study(arguments.study)
+        if arguments.mark_finished:
+            return mark_finished(study, arguments.mark_finished)
+        handle = lock(study)
         pending = [run for run in study.runs
                    if arguments.rerun or not study.finished(run)]
-        print("study %s: %d runs, %d finished before, %d to run"
-              % (arguments.study, len(study.runs),
-                 sum(1 for run in study.runs if study.finished(run)),
-                 len(pending)))
+        # On stderr: with --print-commands stdout is the list of commands.
+        sys.stderr.write("study %s: %d runs, %d finished before, %d to run\n"
+                         % (arguments.study, len(study.runs),
+                            sum(1 for run in study.runs
+                                if study.finished(run)), len(pending)))
         if arguments.limit >= 0:
             pending = pending[:arguments.limit]
         if not arguments.collect_only and pending:
             grainfrac = find_grainfrac(arguments.grainfrac)
             if arguments.print_commands:
+                marker = [sys.executable, os.path.abspath(__file__),
+                          os.path.abspath(arguments.study), "--mark-finished"]
                 for run in pending:
-                    print(" ".join(shlex.quote(a) for a in
-                                   command(study, run, grainfrac,
-                                           arguments.mpiexec)))
+                    study.prepare(run)
+                    print("%s && %s" % (
+                        " ".join(shlex.quote(a) for a in command(
+                            study, run, grainfrac, arguments.mpiexec)),
+                        " ".join(shlex.quote(a) for a in
+                                 marker + [run["name"]])))
                 return 0
-            jobs = arguments.jobs or max(1, (os.cpu_count() or 1) //
-                                         study.ranks)
-            progress = Progress(len(pending), jobs)
-            pool = concurrent.futures.ThreadPoolExecutor(jobs)
-            try:
-                futures = [pool.submit(execute, study, run, grainfrac,
-                                       arguments.mpiexec)
-                           for run in pending]
-                for future in concurrent.futures.as_completed(futures):
-                    progress.update(*future.result())
-            except KeyboardInterrupt:
-                # Queued runs must not start, running ones stop; all of
-                # them count as unfinished when the study starts again.
-                with RUNNING_LOCK:
-                    INTERRUPTED.set()
-                    for process in RUNNING:
-                        process.terminate()
-                pool.shutdown(wait=True, cancel_futures=True)
-                raise
-            pool.shutdown()
+            run_all(study, pending, grainfrac, arguments)
         table, rows = collect(study)
+        handle.close()
         finished = sum(1 for row in rows if row["status"] == "finished")
-        print("wrote %s: %d of %d runs finished" % (table, finished,
-                                                    len(rows)))
+        failed = sum(1 for row in rows
+                     if row["status"] == "unfinished")
+        print("wrote %s: %d of %d runs finished, %d unfinished" %
+              (table, finished, len(rows), failed))
+        if failed and not arguments.collect_only:
+            return 1
         return 0 if finished == len(rows) or arguments.limit >= 0 or \
             arguments.collect_only else 1
     except StudyError as error:

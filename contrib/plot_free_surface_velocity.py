@@ -40,6 +40,8 @@ def main():
         sys.exit(__doc__)
     figure, axes = plt.subplots(figsize=(6.5, 4.5))
     for series in sys.argv[2:]:
+        if "=" not in series:
+            sys.exit("error: %r is not LABEL=OUTPUT_DIR" % series)
         label, directory = series.rsplit("=", 1)
         rows = read_history(directory)
         time = [1e6 * float(r["time"]) for r in rows]

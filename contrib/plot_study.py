@@ -13,9 +13,10 @@ Rows with the same x (and group) are one point: the mean, an error bar of
 one standard deviation over them (the seeds, say), and every run as a small
 dot; the means and standard deviations are printed too. --group draws one series per value of a column, --y with several
 columns one series per column. --where keeps the rows whose column has that
-value (as written in the table). --homogeneous COLUMN draws the rows whose
-x is 0 in that column (homogeneity index 0: homogeneous) at the right end
-of the axis, labelled "homogeneous". --reference draws a horizontal line
+value (as written in the table). --homogeneous COLUMN names the column
+whose value 0 means homogeneous (the homogeneity index): as x, those runs
+are drawn at the right end of the axis, labelled "homogeneous"; as the
+group, their series is labelled so. --reference draws a horizontal line
 (1 for a ratio to t_c). --group-format writes the legend of a group with a
 Python format of its value times --group-scale ("P_max = {:.0f} MPa" and
 1e-6, say). --bin COLUMN makes the rows that share that column one point
@@ -45,7 +46,9 @@ def number(text, column):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("table")
     parser.add_argument("image")
     parser.add_argument("--x", required=True)
@@ -71,8 +74,9 @@ def main():
         rows = [r for r in rows if r.get(column) == value]
     if not rows:
         sys.exit("error: no finished runs in %s match" % arguments.table)
-    for column in [arguments.x] + arguments.y + \
-            ([arguments.group] if arguments.group else []):
+    for column in [arguments.x] + arguments.y + [
+            c for c in (arguments.group, arguments.bin, arguments.homogeneous)
+            if c]:
         if column not in rows[0]:
             sys.exit("error: %s has no column %s" % (arguments.table, column))
 
@@ -85,7 +89,11 @@ def main():
         xs = sorted({number(r[arguments.x], arguments.x) for r in rows})
     positive = [x for x in xs if x > 0]
     homogeneous_position = None
-    if arguments.homogeneous and 0.0 in xs and positive:
+    if arguments.log_x and 0.0 in xs and \
+            arguments.homogeneous != arguments.x:
+        sys.stderr.write("warning: runs with %s = 0 do not show on a "
+                         "logarithmic axis\n" % arguments.x)
+    if arguments.homogeneous == arguments.x and 0.0 in xs and positive:
         homogeneous_position = (positive[-1] * 2 if arguments.log_x
                                 else positive[-1] + (positive[-1] -
                                                      positive[0]) / 5)

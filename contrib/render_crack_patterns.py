@@ -57,7 +57,9 @@ def trimmed(image, crop_x):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser = argparse.ArgumentParser(
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("image")
     parser.add_argument("runs", nargs="+", metavar="LABEL=OUTPUT_DIR")
     parser.add_argument("--field", default="failure_mode")
@@ -78,7 +80,9 @@ def main():
     pictures = []
     with tempfile.TemporaryDirectory() as scratch:
         for index, run in enumerate(arguments.runs):
-            label, _, directory = run.rpartition("=")
+            label, separator, directory = run.rpartition("=")
+            if not separator:
+                sys.exit("error: %r is not LABEL=OUTPUT_DIR" % run)
             if not os.path.isfile(os.path.join(directory, "cracks.pvd")):
                 sys.exit("error: %s has no cracks.pvd (set Output/Write "
                          "cracks = true)" % directory)

@@ -188,7 +188,10 @@ def set_camera(view, bounds, image_size, direction=(0.35, -1.0, 0.55),
     view_up = list(view_up)
     # Screen axes: the camera looks along -direction, so its right-hand axis
     # is (-direction) x up = up x direction; "up" is then re-orthogonalised.
-    right = normalised(cross(view_up, direction))
+    right = cross(view_up, direction)
+    if dot(right, right) < 1e-12:
+        sys.exit("error: --up must not be parallel to --view")
+    right = normalised(right)
     up = cross(direction, right)
 
     # Half extents of the bounding box on screen, in model units.

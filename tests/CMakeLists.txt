@@ -38,7 +38,7 @@ foreach(case wave_in_bar energy_conservation stability mpi_consistency
     TIMEOUT 600)
 endforeach()
 set_tests_properties(run/mpi_consistency run/weibull_partition
-  run/heterogeneity_study PROPERTIES PROCESSORS 2)
+  run/heterogeneity_study run/spalling_bar PROPERTIES PROCESSORS 2)
 set_property(TEST run/user_plugin APPEND PROPERTY
   ENVIRONMENT "GRAINFRAC_PLUGIN=$<TARGET_FILE:grainfrac-momentum>")
 

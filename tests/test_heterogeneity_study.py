@@ -13,7 +13,10 @@ And the driver itself: every combination but the excluded ones runs once,
 the derived column is the expression of the table's own columns, a second
 start runs nothing, a run whose summary is lost runs again and gives the
 same figures, a run as a 2-rank MPI job gives the figure of the 1-rank run,
-and a mistyped study entry is refused by name."""
+float ranges, linked parameters and exclusions expand as documented, runs
+that would share a folder and unknown labels are refused, a changed setting
+makes runs unfinished, a printed command run outside the driver is
+collected, and a mistyped study entry is refused by name."""
 
 import csv
 import json
@@ -125,6 +128,72 @@ check(result.returncode == 0 and len(mpi_rows) == 1 and
       "the homogeneous run as a 2-rank MPI job: f_td / t_c = %s (1 rank: "
       "%.12g)" % (mpi_rows[0].get("strength_ratio"), f_0))
 
+# The study file's rules, on the Study class itself (no runs).
+sys.path.insert(0, os.path.dirname(DRIVER))
+import grainfrac_study  # noqa: E402
+
+
+def expand(changes, name="toy.json"):
+    path = os.path.join(folder, name)
+    with open(path, "w") as stream:
+        json.dump(dict(study, **changes), stream)
+    return grainfrac_study.Study(path)
+
+
+def refused(changes, words):
+    try:
+        expand(changes)
+    except grainfrac_study.StudyError as error:
+        return words in str(error)
+    return False
+
+
+seeds = {"label": "seed", "parameter": "Interfaces/cohesive mixed mode/"
+         "Weibull/Seed", "range": [1, 2]}
+toy = expand({"variations": [dict(seeds, label="x", range=[-0.3, 0.3, 0.1])],
+              "exclude": [{"x": 0}]})
+check([r["labels"]["x"] for r in toy.runs] == [-0.3, -0.2, -0.1, 0.1, 0.2,
+                                                0.3],
+      "a float range gives its values without round-off, and 0 is excluded")
+close = {"label": "t_c", "values": [1.0000001e7, 1.0000002e7],
+         "parameter": "Interfaces/cohesive mixed mode/Tensile strength"}
+check(refused({"variations": [close], "exclude": []}, "share the folder"),
+      "values that would share a run folder are refused")
+check(refused({"exclude": [{"homogeneity_index": 0, "sed": 2}]},
+              "names \"sed\", which is not a label"),
+      "an exclude rule with an unknown label is refused")
+energies = {"label": "energy", "parameter": [
+    "Interfaces/cohesive mixed mode/Mode I fracture energy",
+    "Interfaces/cohesive mixed mode/Mode II fracture energy"],
+    "values": [[0.5, 2.5], [50, 250]]}
+linked = expand({"variations": [energies],
+                 "exclude": [{"energy": [[0.5, 2.5]]}]})
+check([r["labels"]["energy"] for r in linked.runs] == [[50, 250]] and
+      linked.runs[0]["settings"][-1].endswith("Mode II fracture energy=250"),
+      "linked parameters take their values together and can be excluded")
+changed = expand({"settings": dict(study["settings"],
+                                   **{"End time": "1.5e-4"})})
+check(not any(changed.finished(r) for r in changed.runs),
+      "a changed setting makes every run of the study unfinished")
+
+# The batch-system workflow: printed commands, run by hand, then collected.
+batch_file = os.path.join(folder, "batch.json")
+with open(batch_file, "w") as stream:
+    json.dump(dict(study, **{"output directory": os.path.join(folder,
+                                                              "batch"),
+                             "exclude": [{"homogeneity_index": 1.5},
+                                         {"seed": [2, 3, 4]}]}), stream)
+printed = subprocess.run([sys.executable, DRIVER, batch_file,
+                          "--print-commands"], stdout=subprocess.PIPE,
+                         text=True).stdout.splitlines()
+subprocess.run(["bash", "-c", printed[0]], stdout=subprocess.DEVNULL,
+               check=True)
+collected = subprocess.run([sys.executable, DRIVER, batch_file,
+                            "--collect-only"], stdout=subprocess.PIPE,
+                           text=True).stdout
+check(len(printed) == 1 and "1 of 1 runs finished" in collected,
+      "a printed command, run outside the driver, counts as finished")
+
 study["variatons"] = study.pop("variations")
 with open(study_file, "w") as stream:
     json.dump(study, stream)
@@ -138,8 +207,6 @@ check(code == 1 and "unknown entries variatons" in text,
 expected_runs = {"brazilian_heterogeneity.json": 93,
                  "spalling_heterogeneity.json": 93,
                  "spalling_strength_model.json": 82}
-sys.path.insert(0, os.path.dirname(DRIVER))
-import grainfrac_study  # noqa: E402
 from grainfrac_testing import run  # noqa: E402
 
 studies = os.path.join(os.path.dirname(parameter_file("x")), "studies")

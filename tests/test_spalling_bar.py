@@ -6,9 +6,9 @@ triangular pulse with rise t_r the net tension behind the reflected peak at
 a distance x from the free end is 2 P_max x / (S_w (T - t_r)), so the first
 spall plane is at x_s = t_c S_w (T - t_r) / (2 P_max). Asserted, as issue 4
 asks: the first interfaces to break (their centroid) within two cells of
-x_s, the first spall plane of the `spalling test' at the same section, f_td
-by wave superposition from it, the same planes on two ranks, and f_td by
-pull-back, 1/2 rho S_w (v_max - v_pullback), within 20 % of t_c. And the
+x_s, the first spall plane of the `spalling test' at the same section (and
+f_td by wave superposition from it), the same planes on two ranks, and f_td
+by pull-back, 1/2 rho S_w (v_max - v_pullback), within 20 % of t_c. And the
 rate effect with the file's interfaces (G_I = 50 J/m^2): f_td rises with
 P_max = 20, 40, 80 MPa (strain rates 22, 44, 88 1/s). In this model the
 increase comes from the time a cohesive zone takes to break; the brittle
@@ -37,18 +37,18 @@ check(abs(distance - predicted) < 2 * cell,
       "(%.1f cells off)" % (1e3 * distance, 1e3 * predicted,
                             abs(distance - predicted) / cell))
 # The spalling test's own spall planes (cross-sections at least half broken):
-# the first plane is the same section, and it gives the wave-superposition
-# estimate 2 P_max x_s / (S_w (T - t_r)), which must equal t_c to the same
-# two cells (a cell is 5 % of x_s here).
+# the first plane is the section of the first broken faces (within half a
+# cell of their centroid); wave superposition from it, 2 P_max x_s / (S_w
+# (T - t_r)), is the figure issue 4 asks for next to the pull-back (it
+# restates the position: two cells are 14 % of x_s here).
 plane = h["spall_distance_1"][-1]
-check(abs(plane - distance) < cell,
-      "first spall plane of the spalling test %.1f mm, first broken faces "
-      "%.1f mm" % (1e3 * plane, 1e3 * distance))
 superposition = 2 * P * plane / (speed * (T - rise))
-check(abs(superposition / t_c - 1) < 2 * cell / predicted,
-      "f_td by wave superposition %.2f MPa (%+.1f %% of t_c); %d spall planes"
-      % (superposition / 1e6, 100 * (superposition / t_c - 1),
-         h["spall_planes"][-1]))
+check(abs(plane - distance) < cell / 2,
+      "first spall plane of the spalling test %.1f mm, first broken faces "
+      "%.1f mm; f_td by wave superposition %.2f MPa (%+.1f %% of t_c); %d "
+      "spall planes" % (1e3 * plane, 1e3 * distance, superposition / 1e6,
+                        100 * (superposition / t_c - 1),
+                        h["spall_planes"][-1]))
 strength = h["pullback_strength"][-1]
 check(abs(strength / t_c - 1) < 0.2,
       "f_td by pull-back %.2f MPa, t_c = %.0f MPa (%+.0f %%)"

@@ -32,7 +32,7 @@ namespace GrainFrac
                         "fall below its peak, once tensile cracks exist, for "
                         "the disc to count as split; sigma_t is the peak "
                         "before that (dimensionless). A heterogeneous disc "
-                        "under a fast load may dip by a few per cent only "
+                        "under a dynamic load may dip by a few per cent only "
                         "before the crushed halves carry load again.");
     }
 

@@ -61,7 +61,9 @@ namespace GrainFrac
       const double strain =
         global[2] > 0 ? std::abs(global[1] / global[2]) / length : 0.;
       // The crack counts are taken whenever the stress reaches a new peak,
-      // so that at the end they are those at the UCS.
+      // so that at the end they are those at the UCS. The sum inside the
+      // branch is collective: stress is the same reduced value on every
+      // rank, so every rank takes the branch.
       if (stress >= strength)
         {
           strength = stress;

@@ -118,7 +118,10 @@ namespace GrainFrac
                                                          : free_end_position,
                                                        communicator);
 
-      const auto         &interfaces = simulator.interfaces();
+      const auto &interfaces = simulator.interfaces();
+      // Laws without damage (linear elastic) never break a section.
+      law_has_damage =
+        !simulator.interface_law().face_damage(interfaces).empty();
       std::vector<double> local_positions;
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
         for (unsigned int l = 0; l < simd_width; ++l)
@@ -188,17 +191,26 @@ namespace GrainFrac
                            0.5 * density * wave_speed *
                              (peak_velocity - pullback_velocity));
 
-      // Broken area per section; new spall planes in the order they form,
-      // those formed in the same interval from the free end inward.
-      const auto damage =
-        simulator.interface_law().face_damage(simulator.interfaces());
+      // Broken area per section, point by point (an integration point's
+      // share of its face), not counting initial cracks; then the new spall
+      // planes in the order they form, those of one interval from the free
+      // end inward.
+      const auto         &interfaces = simulator.interfaces();
+      const auto         &law        = simulator.interface_law();
       std::vector<double> local_broken(section_positions.size(), 0.),
         broken(section_positions.size());
-      if (!damage.empty())
+      if (law_has_damage)
         for (std::size_t i = 0; i < face_section.size(); ++i)
-          if (face_section[i] >= 0 && damage[i] >= 1)
-            local_broken[face_section[i]] +=
-              simulator.interfaces().face(i / simd_width, i % simd_width).area;
+          if (face_section[i] >= 0)
+            {
+              const unsigned int b = i / simd_width, l = i % simd_width;
+              for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
+                {
+                  const auto point = law.point_state(b, q, l);
+                  if (point.damage >= 1 && point.failure_mode != 3)
+                    local_broken[face_section[i]] += interfaces.jxw(b, q)[l];
+                }
+            }
       dealii::Utilities::MPI::sum(local_broken,
                                   simulator.communicator(),
                                   broken);

@@ -19,11 +19,13 @@ namespace GrainFrac
      * and S_w the wave speed given as a parameter.
      *
      * Spall planes: the interfaces normal to the axis form cross-sections at
-     * distinct positions along it; a section is a spall plane once the
-     * broken (D = 1) share of its area reaches a threshold. The planes are
+     * distinct positions along it (a structured bar; on an irregular mesh
+     * each face would be a section of its own); a section is a spall plane
+     * once the broken (D = 1) share of its area, counted per integration
+     * point and without initial cracks, reaches a threshold. The planes are
      * numbered in the order they form and reported by their distance from
      * the free end, so the first is the x_s of the wave-superposition
-     * estimate f_td = 2 P_max x_s / (S_w T).
+     * estimate f_td = 2 P_max x_s / (S_w (T - t_rise)).
      */
     class SpallingTest : public Postprocessor
     {
@@ -54,6 +56,7 @@ namespace GrainFrac
       double                   pullback_velocity = 0;
       double                   outward_sign      = 1;
 
+      bool                      law_has_damage    = false;
       double                    spall_threshold   = 0.5;
       unsigned int              n_reported_planes = 3;
       double                    free_end_position = 0;
