@@ -11,8 +11,6 @@ interfaces, Pa) against time; a marker shows each run's sigma_t (the
 brazilian_strength column, the peak before the split).
 """
 
-import csv
-import os
 import sys
 
 import matplotlib
@@ -20,13 +18,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from grainfrac_output import labelled, read_history  # noqa: E402
+
 
 def read(directory):
-    with open(os.path.join(directory, "history.csv")) as stream:
-        rows = list(csv.DictReader(stream))
-    if not rows or "brazilian_tensile_stress" not in rows[0]:
-        sys.exit("error: %s/history.csv has no brazilian_tensile_stress "
-                 "column (add the `brazilian test' postprocessor)" % directory)
+    rows = read_history(directory, ["brazilian_tensile_stress"],
+                        "brazilian test")
     return ([float(r["time"]) for r in rows],
             [float(r["brazilian_tensile_stress"]) for r in rows],
             float(rows[-1]["brazilian_strength"]))
@@ -38,7 +35,7 @@ def main():
     image, t_c = sys.argv[1], float(sys.argv[2])
     figure, axes = plt.subplots(figsize=(7, 4.5))
     for argument in sys.argv[3:]:
-        label, directory = argument.rsplit("=", 1)
+        label, directory = labelled(argument)
         time, stress, strength = read(directory)
         line, = axes.plot([1e3 * t for t in time], [s / t_c for s in stress],
                           label="%s: sigma_t = %.2f t_c" % (label, strength / t_c))

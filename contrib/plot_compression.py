@@ -10,8 +10,6 @@ panel: the numbers of tensile and shear cracks and of damaged interfaces
 against the same strain.
 """
 
-import csv
-import os
 import sys
 
 import matplotlib
@@ -19,15 +17,14 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from grainfrac_output import read_history  # noqa: E402
+
 
 def main():
     if len(sys.argv) != 3:
         sys.exit(__doc__)
-    with open(os.path.join(sys.argv[1], "history.csv")) as stream:
-        rows = list(csv.DictReader(stream))
-    for column in ("axial_stress", "axial_strain", "tensile_cracks"):
-        if not rows or column not in rows[0]:
-            sys.exit("error: history.csv has no column %s" % column)
+    rows = read_history(sys.argv[1], ["axial_stress", "axial_strain",
+                                      "tensile_cracks"], "compression test")
     strain = [1e3 * float(r["axial_strain"]) for r in rows]
     figure, (upper, lower) = plt.subplots(2, 1, sharex=True, figsize=(7, 6),
                                           gridspec_kw={"height_ratios": [2, 1]})

@@ -12,9 +12,7 @@ is compared with K_I / sqrt(2 pi r), K_I = C_g SIGMA sqrt(pi A) and the
 edge-crack factor C_g(A/W); the band 2 L <= r <= A/5 is shaded.
 """
 
-import csv
 import math
-import os
 import sys
 
 import matplotlib
@@ -22,14 +20,16 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from grainfrac_output import read_history  # noqa: E402
+
 
 def main():
     if len(sys.argv) != 7:
         sys.exit(__doc__)
     directory, image = sys.argv[1], sys.argv[2]
     sigma, a, width, segment = (float(v) for v in sys.argv[3:7])
-    with open(os.path.join(directory, "history.csv")) as stream:
-        last = list(csv.DictReader(stream))[-1]
+    last = read_history(directory, ["crack_tip_stress_1"],
+                        "crack tip stress")[-1]
     x = a / width
     c_g = 1.12 - 0.231 * x + 10.55 * x**2 - 21.72 * x**3 + 30.39 * x**4
     k_i = c_g * sigma * math.sqrt(math.pi * a)

@@ -13,8 +13,6 @@ the pull-back; its depth gives f_td = 1/2 rho S_w (v_max - v_pullback). The
 legend gives each run's f_td by pull-back and the number of spall planes.
 """
 
-import csv
-import os
 import sys
 
 import matplotlib
@@ -22,17 +20,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-
-def read_history(directory):
-    path = os.path.join(directory, "history.csv")
-    if not os.path.isfile(path):
-        sys.exit("error: no history.csv in %s" % directory)
-    with open(path) as stream:
-        rows = list(csv.DictReader(stream))
-    if not rows or "free_surface_velocity" not in rows[0]:
-        sys.exit("error: %s has no free_surface_velocity column "
-                 "(add the `spalling test' postprocessor)" % path)
-    return rows
+from grainfrac_output import labelled, read_history  # noqa: E402
 
 
 def main():
@@ -40,10 +28,9 @@ def main():
         sys.exit(__doc__)
     figure, axes = plt.subplots(figsize=(6.5, 4.5))
     for series in sys.argv[2:]:
-        if "=" not in series:
-            sys.exit("error: %r is not LABEL=OUTPUT_DIR" % series)
-        label, directory = series.rsplit("=", 1)
-        rows = read_history(directory)
+        label, directory = labelled(series)
+        rows = read_history(directory, ["free_surface_velocity"],
+                            "spalling test")
         time = [1e6 * float(r["time"]) for r in rows]
         velocity = [float(r["free_surface_velocity"]) for r in rows]
         last = rows[-1]

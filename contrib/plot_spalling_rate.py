@@ -13,8 +13,6 @@ behind the reflected peak, 2 P / ((T - RISE) E_EFF); the dynamic increase
 factor is f_td by pull-back over T_C.
 """
 
-import csv
-import os
 import sys
 
 import matplotlib
@@ -22,13 +20,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+from grainfrac_output import read_history  # noqa: E402
+
 
 def pullback_strength(directory):
-    with open(os.path.join(directory, "history.csv")) as stream:
-        rows = list(csv.DictReader(stream))
-    if not rows or "pullback_strength" not in rows[0]:
-        sys.exit("error: %s/history.csv has no pullback_strength column "
-                 "(add the `spalling test' postprocessor)" % directory)
+    rows = read_history(directory, ["pullback_strength"], "spalling test")
     return float(rows[-1]["pullback_strength"])
 
 

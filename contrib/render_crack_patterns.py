@@ -32,6 +32,8 @@ matplotlib.use("Agg")
 import matplotlib.image as mpimg  # noqa: E402
 import matplotlib.pyplot as plt  # noqa: E402
 
+from grainfrac_output import labelled  # noqa: E402
+
 
 def trimmed(image, crop_x):
     """The part of a render_solution.py picture that shows the specimen:
@@ -66,8 +68,9 @@ def main():
     parser.add_argument("--min-damage", default="1")
     parser.add_argument("--warp", default="100")
     parser.add_argument("--columns", type=int, default=0)
-    parser.add_argument("--view", default="0.35,-1,0.55")
-    parser.add_argument("--up", default="0,0,1")
+    # Camera: render_solution.py's own defaults unless given.
+    parser.add_argument("--view")
+    parser.add_argument("--up")
     parser.add_argument("--trim", action="store_true")
     parser.add_argument("--crop-x", default="0,1")
     arguments = parser.parse_args()
@@ -80,9 +83,7 @@ def main():
     pictures = []
     with tempfile.TemporaryDirectory() as scratch:
         for index, run in enumerate(arguments.runs):
-            label, separator, directory = run.rpartition("=")
-            if not separator:
-                sys.exit("error: %r is not LABEL=OUTPUT_DIR" % run)
+            label, directory = labelled(run)
             if not os.path.isfile(os.path.join(directory, "cracks.pvd")):
                 sys.exit("error: %s has no cracks.pvd (set Output/Write "
                          "cracks = true)" % directory)
@@ -94,8 +95,10 @@ def main():
                     ["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24",
                      "pvpython", renderer, directory, picture,
                      "--cracks", arguments.field, "--min-damage",
-                     arguments.min_damage, "--warp", arguments.warp,
-                     "--view", arguments.view, "--up", arguments.up],
+                     arguments.min_damage, "--warp", arguments.warp] +
+                    [a for option in ("view", "up")
+                     if getattr(arguments, option)
+                     for a in ("--" + option, getattr(arguments, option))],
                     stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
                     text=True)
                 if os.path.isfile(picture):

@@ -168,8 +168,7 @@ def nice_ticks(lo, hi, target=5):
     return ticks
 
 
-def set_camera(view, bounds, image_size, direction=(0.35, -1.0, 0.55),
-               view_up=(0.0, 0.0, 1.0)):
+def set_camera(view, bounds, image_size, direction, view_up):
     """Isometric-ish view from the front, slightly above and to the right.
 
     A true isometric view (1,1,1) would leave a long bar as a thin diagonal

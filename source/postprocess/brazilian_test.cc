@@ -69,12 +69,7 @@ namespace GrainFrac
       // A split is a drop of the stress once tensile cracks exist: the
       // disc splits in tension, while shear cracks under the arcs and
       // ringing early in the loading do not end the test.
-      const auto counts =
-        simulator.interface_law().statistics(simulator.interfaces());
-      const double local_cracks =
-        counts.count("tensile_cracks") ? counts.at("tensile_cracks") : 0.;
-      const double cracks =
-        dealii::Utilities::MPI::sum(local_cracks, simulator.communicator());
+      const double cracks = crack_counts(simulator).tensile;
       if (!split)
         {
           if (stress > strength)

@@ -66,21 +66,10 @@ namespace GrainFrac
       // rank, so every rank takes the branch.
       if (stress >= strength)
         {
-          strength = stress;
-          const auto counts =
-            simulator.interface_law().statistics(simulator.interfaces());
-          const auto count = [&](const char *key) {
-            const auto entry = counts.find(key);
-            return entry == counts.end() ? 0. : entry->second;
-          };
-          const std::vector<double> local_counts = {count("tensile_cracks"),
-                                                    count("shear_cracks")};
-          std::vector<double>       global_counts(2);
-          dealii::Utilities::MPI::sum(local_counts,
-                                      simulator.communicator(),
-                                      global_counts);
-          tensile_cracks_at_peak = global_counts[0];
-          shear_cracks_at_peak   = global_counts[1];
+          strength                 = stress;
+          const CrackCounts counts = crack_counts(simulator);
+          tensile_cracks_at_peak   = counts.tensile;
+          shear_cracks_at_peak     = counts.shear;
         }
       columns.emplace_back("axial_stress", stress);
       columns.emplace_back("axial_strain", strain);

@@ -39,6 +39,22 @@ namespace GrainFrac
         {global[0] + global[3], global[1] + global[4], global[2] + global[5]}};
     }
 
+    CrackCounts
+    crack_counts(const Simulator &simulator)
+    {
+      const auto counts =
+        simulator.interface_law().statistics(simulator.interfaces());
+      const auto count = [&](const char *key) {
+        const auto entry = counts.find(key);
+        return entry == counts.end() ? 0. : entry->second;
+      };
+      const std::vector<double> local = {count("tensile_cracks"),
+                                         count("shear_cracks")};
+      std::vector<double>       global(2);
+      dealii::Utilities::MPI::sum(local, simulator.communicator(), global);
+      return {global[0], global[1]};
+    }
+
     unsigned int
     active_load_index(const Simulator   &simulator,
                       const std::string &name,

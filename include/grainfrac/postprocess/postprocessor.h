@@ -46,6 +46,20 @@ namespace GrainFrac
     std::array<double, 3>
     mesh_extent(const Simulator &simulator);
 
+    /** Numbers of broken interfaces by failure mode, over all ranks. */
+    struct CrackCounts
+    {
+      double tensile;
+      double shear;
+    };
+
+    /**
+     * The tensile and shear cracks of the interface law's statistics (0 for
+     * a law without damage), summed over the ranks; collective.
+     */
+    CrackCounts
+    crack_counts(const Simulator &simulator);
+
     /**
      * The position of the active load @p name in the simulator's loads; an
      * error names the parameter @p entry if there is none.
