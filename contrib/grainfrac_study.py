@@ -219,10 +219,10 @@ class Study:
         self.output = os.path.abspath(description.get(
             "output directory",
             os.path.splitext(os.path.basename(path))[0]))
-        self.ranks = int(description.get("ranks per run", 1))
-        if self.ranks < 1:
-            raise StudyError("%s: \"ranks per run\" must be at least 1"
-                             % path)
+        self.ranks = description.get("ranks per run", 1)
+        if not isinstance(self.ranks, int) or self.ranks < 1:
+            raise StudyError("%s: \"ranks per run\" must be a whole number "
+                             "of at least 1" % path)
         settings = description.get("settings", {})
         if not isinstance(settings, dict):
             raise StudyError("%s: \"settings\" must be an object of "
@@ -248,6 +248,9 @@ class Study:
                                       ", ".join(labels)))
         linked = {v.label for v in self.variations if len(v.parameters) > 1}
         self.derived = description.get("derived columns", {})
+        if not isinstance(self.derived, dict):
+            raise StudyError("%s: \"derived columns\" must be an object of "
+                             "name: expression" % path)
         with open(self.base, "rb") as stream:
             self.base_digest = hashlib.sha256(stream.read()).hexdigest()
         self.runs = []
