@@ -710,18 +710,8 @@ namespace
               {
                 if (interfaces.count_weight(b)[l] == 0)
                   continue;
-                Law::PointInput input;
-                for (unsigned int c = 0; c < 3; ++c)
-                  {
-                    input.jump[c]   = point.jump[c][l];
-                    input.normal[c] = point.normal[c][l];
-                  }
-                input.k_t             = point.k_t[l];
-                input.k_s             = point.k_s[l];
-                input.k_penalty       = point.k_penalty[l];
-                input.strength_factor = law.strength_factor(b, q, l);
-                input.type            = law.interface_type(b, l);
-                double *state =
+                const auto input = law.point_input(b, q, l, point);
+                double    *state =
                   point_state.data() +
                   ((std::size_t(b) * P + q) * W + l) * Law::n_state_variables;
                 double     traction[3];

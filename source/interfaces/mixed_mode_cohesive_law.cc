@@ -824,6 +824,27 @@ namespace GrainFrac
               {"initial_cracks", counts[3]}};
     }
 
+    MixedModeCohesiveLaw::PointInput
+    MixedModeCohesiveLaw::point_input(
+      const unsigned int                      batch,
+      const unsigned int                      q,
+      const unsigned int                      lane,
+      const InterfaceKernel::PointKinematics &point) const
+    {
+      PointInput input;
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          input.jump[c]   = point.jump[c][lane];
+          input.normal[c] = point.normal[c][lane];
+        }
+      input.k_t             = point.k_t[lane];
+      input.k_s             = point.k_s[lane];
+      input.k_penalty       = point.k_penalty[lane];
+      input.strength_factor = strength_factor(batch, q, lane);
+      input.type            = interface_type(batch, lane);
+      return input;
+    }
+
     std::vector<double>
     MixedModeCohesiveLaw::point_tractions(const InterfaceSet   &interfaces,
                                           const AlignedDoubles &u) const
@@ -839,21 +860,10 @@ namespace GrainFrac
             const InterfaceKernel::PointKinematics &point) {
           for (unsigned int l = 0; l < W; ++l)
             {
-              PointInput input;
-              for (unsigned int c = 0; c < 3; ++c)
-                {
-                  input.jump[c]   = point.jump[c][l];
-                  input.normal[c] = point.normal[c][l];
-                }
-              input.k_t             = point.k_t[l];
-              input.k_s             = point.k_s[l];
-              input.k_penalty       = point.k_penalty[l];
-              input.strength_factor = strength_factor(batch, q, l);
-              input.type            = interface_type(batch, l);
               double copy[n_state_variables];
               for (unsigned int v = 0; v < n_state_variables; ++v)
                 copy[v] = state(batch, q, v, l);
-              evaluate_point(input,
+              evaluate_point(point_input(batch, q, l, point),
                              copy,
                              1,
                              result.data() +

@@ -1,5 +1,6 @@
 #include <deal.II/base/utilities.h>
 
+#include <grainfrac/core/axis.h>
 #include <grainfrac/core/error.h>
 #include <grainfrac/loading/prescribed_velocity.h>
 
@@ -29,7 +30,7 @@ namespace GrainFrac
       components = {{false, false, false}};
       for (const auto &c :
            dealii::Utilities::split_string_list(prm.get("Components")))
-        components[c == "x" ? 0 : (c == "y" ? 1 : 2)] = true;
+        components[axis_index(c)] = true;
       require(components[0] || components[1] || components[2],
               "Boundary conditions/" + name +
                 "/Components is empty: name the velocity components to "

@@ -1,6 +1,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/numbers.h>
 
+#include <grainfrac/core/axis.h>
 #include <grainfrac/core/error.h>
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/postprocess/brazilian_test.h>
@@ -40,7 +41,7 @@ namespace GrainFrac
     BrazilianTest::parse_parameters(dealii::ParameterHandler &prm)
     {
       load_name   = prm.get("Load");
-      loaded_axis = prm.get("Loaded axis") == "x" ? 0 : 1;
+      loaded_axis = axis_index(prm.get("Loaded axis"));
       split_drop  = prm.get_double("Split drop");
     }
 
@@ -83,11 +84,9 @@ namespace GrainFrac
       columns.emplace_back("brazilian_tensile_stress", stress);
       columns.emplace_back("brazilian_strength", strength);
       columns.emplace_back("brazilian_split", split ? 1. : 0.);
+      // With the strength, its time gives the loading rate of a dynamic
+      // test, sigma_t over the time to reach it.
       columns.emplace_back("brazilian_strength_time", strength_time);
-      // The mean rate of the indirect tensile stress up to its peak: the
-      // loading rate of a dynamic test.
-      columns.emplace_back("brazilian_stress_rate",
-                           strength_time > 0 ? strength / strength_time : 0.);
     }
   } // namespace Postprocessors
 } // namespace GrainFrac
@@ -99,6 +98,5 @@ GRAINFRAC_REGISTER_POSTPROCESSOR(
   "arc force P (N), the tensile strength sigma_t (Pa: the peak of the stress "
   "before the disc splits, see Split drop) and whether it has split (0 or "
   "1): columns brazilian_tensile_stress, brazilian_load, brazilian_strength, "
-  "brazilian_split; the time of that peak (s) and the mean stress rate up to "
-  "it, sigma_t over that time (Pa/s): brazilian_strength_time, "
-  "brazilian_stress_rate. D and t come from the mesh.")
+  "brazilian_split; the time of that peak, brazilian_strength_time (s). D "
+  "and t come from the mesh.")

@@ -1,5 +1,6 @@
 #include <deal.II/base/mpi.h>
 
+#include <grainfrac/core/axis.h>
 #include <grainfrac/core/error.h>
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/postprocess/compression_test.h>
@@ -28,9 +29,8 @@ namespace GrainFrac
     void
     CompressionTest::parse_parameters(dealii::ParameterHandler &prm)
     {
-      load_name         = prm.get("Load");
-      const auto choice = prm.get("Axis");
-      axis              = choice == "x" ? 0 : (choice == "y" ? 1 : 2);
+      load_name = prm.get("Load");
+      axis      = axis_index(prm.get("Axis"));
     }
 
     void

@@ -1,6 +1,7 @@
 #include <deal.II/base/geometry_info.h>
 #include <deal.II/base/mpi.h>
 
+#include <grainfrac/core/axis.h>
 #include <grainfrac/core/error.h>
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/postprocess/spalling_test.h>
@@ -48,10 +49,9 @@ namespace GrainFrac
     void
     SpallingTest::parse_parameters(dealii::ParameterHandler &prm)
     {
-      free_end_id       = prm.get_integer("Free end boundary id");
-      const auto choice = prm.get("Axis");
-      axis              = choice == "x" ? 0 : (choice == "y" ? 1 : 2);
-      wave_speed        = prm.get_double("Wave speed");
+      free_end_id = prm.get_integer("Free end boundary id");
+      axis        = axis_index(prm.get("Axis"));
+      wave_speed  = prm.get_double("Wave speed");
       require(wave_speed > 0,
               "Postprocess/spalling test/Wave speed must be set to the "
               "speed of the bar wave (m/s).");

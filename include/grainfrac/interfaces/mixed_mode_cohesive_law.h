@@ -165,6 +165,16 @@ namespace GrainFrac
         unsigned int type;            // interface type
       };
 
+      /**
+       * The input of point @p q of face @p lane of @p batch, from the
+       * batch's kinematics and the law's own per-point data.
+       */
+      PointInput
+      point_input(unsigned int                            batch,
+                  unsigned int                            q,
+                  unsigned int                            lane,
+                  const InterfaceKernel::PointKinematics &point) const;
+
       /** Energy a point dissipated in one step, per area (J/m^2). */
       struct Dissipation
       {

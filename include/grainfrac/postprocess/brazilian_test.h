@@ -15,8 +15,8 @@ namespace GrainFrac
      * disc's diameter D and thickness t taken from the mesh (its extent
      * across the loaded diameter and along z). The peak of the column in
      * summary.json is the indirect tensile strength sigma_t = 2 P_max /
-     * (pi D t); its time and the mean stress rate up to it give the loading
-     * rate of a dynamic test.
+     * (pi D t); with its time it gives the loading rate of a dynamic test,
+     * sigma_t over that time.
      */
     class BrazilianTest : public Postprocessor
     {
