@@ -2,12 +2,15 @@
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/utilities.h>
 
+#include <grainfrac/checkpoint/stop_signal.h>
 #include <grainfrac/core/command_line.h>
 #include <grainfrac/core/error.h>
 #include <grainfrac/core/input_path.h>
 #include <grainfrac/core/simulator.h>
 
 #include <dlfcn.h>
+
+#include <csignal>
 
 #include <filesystem>
 #include <fstream>
@@ -32,6 +35,11 @@ namespace GrainFrac
       "  --print-parameters        print every parameter with its "
       "documentation\n"
       "                            and default value, then exit\n"
+      "  --resume                  continue the run of FILE from the newest\n"
+      "                            complete checkpoint in its output "
+      "directory\n"
+      "                            (give the same --set options; End time and\n"
+      "                            Maximum number of steps may be raised)\n"
       "  --set \"Section/Entry=value\"\n"
       "                            override one entry (repeatable); "
       "subsections\n"
@@ -148,6 +156,7 @@ namespace GrainFrac
         std::string           file_name;
         std::vector<Override> overrides;
         bool                  print_parameters = false;
+        bool                  resume           = false;
         for (int i = 1; i < argc; ++i)
           {
             const std::string argument = argv[i];
@@ -159,6 +168,8 @@ namespace GrainFrac
               }
             else if (argument == "--print-parameters")
               print_parameters = true;
+            else if (argument == "--resume")
+              resume = true;
             else if (argument == "--set")
               {
                 require(i + 1 < argc,
@@ -207,8 +218,24 @@ namespace GrainFrac
         prm.print_parameters(used, dealii::ParameterHandler::ShortPRM);
 
         Simulator simulator(prm, communicator);
-        simulator.run(used.str());
+        simulator.run(used.str(),
+                      resume ? Simulator::Start::from_checkpoint
+                             : Simulator::Start::fresh);
         return 0;
+      }
+    catch (const StoppedBySignal &stop)
+      {
+        if (is_root)
+          std::cout << "grainfrac: stopped by "
+                    << (stop.signal_number == SIGTERM ? std::string("SIGTERM")
+                        : stop.signal_number == SIGINT
+                          ? std::string("SIGINT")
+                          : "signal " + std::to_string(stop.signal_number))
+                    << " at step " << stop.step << " (t = " << stop.time
+                    << " s) after writing " << stop.checkpoint_file
+                    << "; continue with the same command and --resume."
+                    << std::endl;
+        return stopped_by_signal_exit_code;
       }
     catch (const InputError &error)
       {

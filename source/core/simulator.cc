@@ -4,6 +4,7 @@
 
 #include <deal.II/fe/fe_dgq.h>
 
+#include <grainfrac/checkpoint/stop_signal.h>
 #include <grainfrac/core/error.h>
 #include <grainfrac/core/expression.h>
 #include <grainfrac/core/simulator.h>
@@ -119,6 +120,28 @@ namespace GrainFrac
                       "Wall-clock time between progress lines (s).");
     prm.leave_subsection();
 
+    prm.enter_subsection("Checkpointing");
+    prm.declare_entry("Steps between checkpoints",
+                      "0",
+                      dealii::Patterns::Integer(0),
+                      "Write a checkpoint every this many steps (steps); 0 "
+                      "writes none by step count. Checkpoints go to "
+                      "<Output directory>/checkpoints/ and `grainfrac "
+                      "--resume FILE' continues from the newest.");
+    prm.declare_entry("Wall time between checkpoints",
+                      "0",
+                      dealii::Patterns::Double(0),
+                      "Write a checkpoint when this much wall-clock time has "
+                      "passed since the last one (s); 0 writes none by time. "
+                      "With either interval set, the run also writes one at "
+                      "its end, which a longer End time can continue.");
+    prm.declare_entry("Checkpoints to keep",
+                      "2",
+                      dealii::Patterns::Integer(1),
+                      "How many of the newest checkpoints stay on disk; older "
+                      "ones are removed once a newer one is complete.");
+    prm.leave_subsection();
+
     prm.enter_subsection("Initial conditions");
     prm.declare_entry(
       "Velocity",
@@ -199,6 +222,12 @@ namespace GrainFrac
     output_interval   = prm.get_double("Solution interval");
     history_interval  = prm.get_double("History interval");
     progress_interval = prm.get_double("Progress interval");
+    prm.leave_subsection();
+
+    prm.enter_subsection("Checkpointing");
+    checkpoint_step_interval = prm.get_integer("Steps between checkpoints");
+    checkpoint_wall_interval = prm.get_double("Wall time between checkpoints");
+    checkpoints_to_keep      = prm.get_integer("Checkpoints to keep");
     prm.leave_subsection();
 
     prm.enter_subsection("Initial conditions");
@@ -434,8 +463,31 @@ namespace GrainFrac
     throw InputError(full.str());
   }
 
+  std::pair<double, double>
+  Simulator::kinetic_energy_and_speed(const AlignedDoubles &velocity) const
+  {
+    const auto &mass         = grain_operator.lumped_mass();
+    double      local_energy = 0, local_speed_squared = 0;
+    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+      for (unsigned int node = 0; node < 8; ++node)
+        {
+          double speed_squared = 0;
+          for (unsigned int c = 0; c < 3; ++c)
+            {
+              const std::size_t i = layout.offset(s, c, node);
+              speed_squared += velocity[i] * velocity[i];
+              local_energy += 0.5 * mass[i] * velocity[i] * velocity[i];
+            }
+          local_speed_squared = std::max(local_speed_squared, speed_squared);
+        }
+    return std::make_pair(
+      dealii::Utilities::MPI::sum(local_energy, mpi_communicator),
+      std::sqrt(
+        dealii::Utilities::MPI::max(local_speed_squared, mpi_communicator)));
+  }
+
   void
-  Simulator::run(const std::string &used_parameters)
+  Simulator::run(const std::string &used_parameters, const Start start)
   {
     const auto wall_start = std::chrono::steady_clock::now();
     // Every check of the input happens here, on all ranks together, before
@@ -446,165 +498,36 @@ namespace GrainFrac
       for (auto &postprocessor : postprocessors)
         postprocessor->initialize(*this);
     });
+    parameters_text               = used_parameters;
+    std::size_t history_rows_kept = 0;
+    if (start == Start::from_checkpoint)
+      run_collectively(mpi_communicator, [&]() {
+        history_rows_kept = restore_checkpoint(used_parameters);
+      });
+    open_output(used_parameters, history_rows_kept);
+    install_stop_signal_handlers();
 
-    run_collectively(mpi_communicator, [&]() {
-      if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
-        {
-          std::filesystem::create_directories(output_folder);
-          std::ofstream parameters(output_folder + "/parameters.prm");
-          require(static_cast<bool>(parameters),
-                  "Output directory: cannot write to `" + output_folder + "'.");
-          parameters << used_parameters;
-        }
-      history = std::make_unique<HistoryFile>(output_folder + "/history.csv",
-                                              mpi_communicator);
-      law->write_initial_output(output_folder, mpi_communicator);
-    });
-    solution_output =
-      std::make_unique<SolutionOutput>(output_folder, mpi_communicator);
-    // Collective: a rank without interfaces has no face damage either.
-    const bool law_has_damage =
-      dealii::Utilities::MPI::max(law->face_damage(interface_set).empty() ? 0
-                                                                          : 1,
-                                  mpi_communicator) > 0;
-    if (write_cracks && law_has_damage)
-      crack_output =
-        std::make_unique<CrackOutput>(output_folder, mpi_communicator);
-
-    const std::size_t n_owned =
-      std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
-    const auto &mass                     = grain_operator.lumped_mass();
-    const auto  kinetic_energy_and_speed = [&](const AlignedDoubles &velocity) {
-      double local_energy = 0, local_speed_squared = 0;
-      for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
-        for (unsigned int node = 0; node < 8; ++node)
-          {
-            double speed_squared = 0;
-            for (unsigned int c = 0; c < 3; ++c)
-              {
-                const std::size_t i = layout.offset(s, c, node);
-                speed_squared += velocity[i] * velocity[i];
-                local_energy += 0.5 * mass[i] * velocity[i] * velocity[i];
-              }
-            local_speed_squared = std::max(local_speed_squared, speed_squared);
-          }
-      return std::make_pair(
-        dealii::Utilities::MPI::sum(local_energy, mpi_communicator),
-        std::sqrt(
-          dealii::Utilities::MPI::max(local_speed_squared, mpi_communicator)));
-    };
-
-    double     next_output   = 0;
-    double     next_history  = 0;
-    auto       last_progress = std::chrono::steady_clock::now();
-    const auto loop_start    = std::chrono::steady_clock::now();
-
-    current_time = 0;
-    step_number  = 0;
-    compute_forces();
-    // The prescribed velocities of the first half step, and the reactions and
-    // work of step 0; each later step does the same right after its forces.
-    loads.advance(0.5 * dt, 0.5 * dt, f, d, v);
+    loop_start = last_progress = last_checkpoint_wall_time =
+      std::chrono::steady_clock::now();
+    const unsigned int first_step = step_number;
+    if (start == Start::fresh)
+      {
+        current_time = 0;
+        step_number  = 0;
+        compute_step_forces();
+      }
+    // A checkpoint is taken between the forces of a step and its history
+    // row and output, so that a resumed run writes the rows and output of
+    // that step itself, as the uninterrupted run does.
     for (;;)
       {
-        const bool is_last =
-          current_time >= end_time * (1 - 1e-12) ||
-          (maximum_steps > 0 && step_number >= maximum_steps);
-        const bool do_output =
-          write_solution &&
-          (is_last || current_time >= next_output * (1 - 1e-12));
-        const bool do_history =
-          is_last || current_time >= next_history * (1 - 1e-12);
-        const bool do_check = step_number % stability_check_interval == 0;
-
-        if (do_output || do_history || do_check)
-          {
-            if (step_number == 0)
-              std::copy(v.begin(),
-                        v.begin() + n_owned,
-                        velocity_at_step.begin());
-            else
-              compute_velocity_at_step(0.5 * dt);
-            loads.prescribed_velocity_at_step(step_number == 0,
-                                              velocity_at_step);
-            const auto [kinetic, speed] =
-              kinetic_energy_and_speed(velocity_at_step);
-            kinetic_energy_at_step = kinetic;
-            if (step_number == 0)
-              reference_energy = kinetic;
-            check_stability(kinetic, speed);
-          }
-        if (do_history)
-          {
-            HistoryColumns columns = {{"time", current_time},
-                                      {"step", double(step_number)}};
-            for (auto &postprocessor : postprocessors)
-              postprocessor->evaluate(*this, columns);
-            for (const auto &[name, value] : columns)
-              require(std::isfinite(value),
-                      "The run became unstable at step " +
-                        std::to_string(step_number) + ": history column `" +
-                        name + "' is not finite.");
-            history->write_row(columns);
-            if (peak_values.empty())
-              for (const auto &column : columns)
-                peak_values.emplace_back(column.first, 0.);
-            for (std::size_t i = 0; i < columns.size(); ++i)
-              peak_values[i].second =
-                std::max(peak_values[i].second, std::abs(columns[i].second));
-            next_history =
-              history_interval > 0
-                ? (std::floor(current_time / history_interval + 1e-9) + 1) *
-                    history_interval
-                : current_time;
-          }
-        if (do_output)
-          {
-            solution_output->write(*this);
-            if (crack_output)
-              crack_output->write(*this);
-            next_output =
-              output_interval > 0
-                ? (std::floor(current_time / output_interval + 1e-9) + 1) *
-                    output_interval
-                : std::numeric_limits<double>::max();
-          }
-
-        const auto now = std::chrono::steady_clock::now();
-        if (std::chrono::duration<double>(now - last_progress).count() >
-              progress_interval ||
-            is_last)
-          {
-            const double elapsed =
-              std::chrono::duration<double>(now - loop_start).count();
-            const double left =
-              current_time > 0
-                ? elapsed * (end_time - current_time) / current_time
-                : 0;
-            pcout << "\r  t = " << std::scientific << std::setprecision(3)
-                  << current_time << " s of " << end_time << " s, step "
-                  << step_number << ", " << std::fixed << std::setprecision(0)
-                  << std::min(100., 100. * current_time / end_time) << "%, "
-                  << std::setprecision(1) << std::max(0., left) << " s left   "
-                  << std::flush;
-            std::cout.unsetf(std::ios_base::floatfield);
-            last_progress = now;
-          }
-        if (is_last)
+        if (step_number != last_checkpoint_step || step_number == 0)
+          checkpoint_if_due();
+        finish_step();
+        if (is_last_step())
           break;
-
-        const double velocity_step = step_number == 0 ? 0.5 * dt : dt;
-        const auto   result        = integrator.update(
-          layout, f, inverse_mass, mass, velocity_step, dt, v, d);
-        if (integrator.damping_coefficient() > 0)
-          {
-            loads.restore_prescribed(dt, d, v);
-            local_damping += result.damping_dissipation;
-          }
-        current_time += dt;
-        ++step_number;
-        compute_forces();
-        loads.advance(current_time + 0.5 * dt, dt, f, d, v);
+        advance_one_step();
+        compute_step_forces();
       }
     pcout << std::endl;
 
@@ -613,18 +536,180 @@ namespace GrainFrac
       std::chrono::duration<double>(wall_end - wall_start).count();
     const double loop_time =
       std::chrono::duration<double>(wall_end - loop_start).count();
-    write_summary(wall_time, loop_time);
-    pcout << "  " << step_number << " steps in " << std::fixed
+    const unsigned int steps_run = std::max(1u, step_number - first_step);
+    write_summary(wall_time, loop_time / steps_run);
+    pcout << "  " << step_number - first_step << " steps in " << std::fixed
           << std::setprecision(2) << loop_time << " s (" << std::setprecision(1)
           << 1e9 * loop_time /
-               (double(std::max(1u, step_number)) *
-                triangulation.n_global_active_cells())
+               (double(steps_run) * triangulation.n_global_active_cells())
           << " ns per cell-step including output); results in " << output_folder
           << "/" << std::endl;
   }
 
   void
-  Simulator::write_summary(const double wall_time, const double loop_time) const
+  Simulator::open_output(const std::string &used_parameters,
+                         const std::size_t  history_rows_kept)
+  {
+    const bool resumed = history_rows_kept > 0;
+    run_collectively(mpi_communicator, [&]() {
+      if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+        {
+          std::error_code error;
+          std::filesystem::create_directories(output_folder, error);
+          std::ofstream parameters(output_folder + "/parameters.prm");
+          parameters << used_parameters;
+          require(!error && static_cast<bool>(parameters),
+                  "Output directory: cannot write to `" + output_folder +
+                    "/parameters.prm'.");
+        }
+      history =
+        resumed ? std::make_unique<HistoryFile>(output_folder + "/history.csv",
+                                                mpi_communicator,
+                                                history_rows_kept)
+                : std::make_unique<HistoryFile>(output_folder + "/history.csv",
+                                                mpi_communicator);
+      if (!resumed)
+        law->write_initial_output(output_folder, mpi_communicator);
+    });
+    if (!solution_output)
+      solution_output =
+        std::make_unique<SolutionOutput>(output_folder, mpi_communicator);
+    // Collective: a rank without interfaces has no face damage either.
+    const bool law_has_damage =
+      dealii::Utilities::MPI::max(law->face_damage(interface_set).empty() ? 0
+                                                                          : 1,
+                                  mpi_communicator) > 0;
+    if (write_cracks && law_has_damage && !crack_output)
+      crack_output =
+        std::make_unique<CrackOutput>(output_folder, mpi_communicator);
+  }
+
+  bool
+  Simulator::is_last_step() const
+  {
+    return current_time >= end_time * (1 - 1e-12) ||
+           (maximum_steps > 0 && step_number >= maximum_steps);
+  }
+
+  void
+  Simulator::compute_step_forces()
+  {
+    compute_forces();
+    // The prescribed velocities of the next half step, and the reactions and
+    // work of this step; the first velocity step is half a step long.
+    if (step_number == 0)
+      loads.advance(0.5 * dt, 0.5 * dt, f, d, v);
+    else
+      loads.advance(current_time + 0.5 * dt, dt, f, d, v);
+  }
+
+  void
+  Simulator::advance_one_step()
+  {
+    const double velocity_step = step_number == 0 ? 0.5 * dt : dt;
+    const auto   result        = integrator.update(layout,
+                                          f,
+                                          inverse_mass,
+                                          grain_operator.lumped_mass(),
+                                          velocity_step,
+                                          dt,
+                                          v,
+                                          d);
+    if (integrator.damping_coefficient() > 0)
+      {
+        loads.restore_prescribed(dt, d, v);
+        local_damping += result.damping_dissipation;
+      }
+    current_time += dt;
+    ++step_number;
+  }
+
+  void
+  Simulator::finish_step()
+  {
+    const bool is_last = is_last_step();
+    const bool do_output =
+      write_solution && (is_last || current_time >= next_output * (1 - 1e-12));
+    const bool do_history =
+      is_last || current_time >= next_history * (1 - 1e-12);
+    const bool do_check = step_number % stability_check_interval == 0;
+
+    if (do_output || do_history || do_check)
+      {
+        const std::size_t n_owned =
+          std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
+        if (step_number == 0)
+          std::copy(v.begin(), v.begin() + n_owned, velocity_at_step.begin());
+        else
+          compute_velocity_at_step(0.5 * dt);
+        loads.prescribed_velocity_at_step(step_number == 0, velocity_at_step);
+        const auto [kinetic, speed] =
+          kinetic_energy_and_speed(velocity_at_step);
+        kinetic_energy_at_step = kinetic;
+        if (step_number == 0)
+          reference_energy = kinetic;
+        check_stability(kinetic, speed);
+      }
+    if (do_history)
+      {
+        HistoryColumns columns = {{"time", current_time},
+                                  {"step", double(step_number)}};
+        for (auto &postprocessor : postprocessors)
+          postprocessor->evaluate(*this, columns);
+        for (const auto &[name, value] : columns)
+          require(std::isfinite(value),
+                  "The run became unstable at step " +
+                    std::to_string(step_number) + ": history column `" + name +
+                    "' is not finite.");
+        history->write_row(columns);
+        if (peak_values.empty())
+          for (const auto &column : columns)
+            peak_values.emplace_back(column.first, 0.);
+        for (std::size_t i = 0; i < columns.size(); ++i)
+          peak_values[i].second =
+            std::max(peak_values[i].second, std::abs(columns[i].second));
+        next_history =
+          history_interval > 0
+            ? (std::floor(current_time / history_interval + 1e-9) + 1) *
+                history_interval
+            : current_time;
+      }
+    if (do_output)
+      {
+        solution_output->write(*this);
+        if (crack_output)
+          crack_output->write(*this);
+        next_output =
+          output_interval > 0
+            ? (std::floor(current_time / output_interval + 1e-9) + 1) *
+                output_interval
+            : std::numeric_limits<double>::max();
+      }
+
+    const auto now = std::chrono::steady_clock::now();
+    if (std::chrono::duration<double>(now - last_progress).count() >
+          progress_interval ||
+        is_last)
+      {
+        const double elapsed =
+          std::chrono::duration<double>(now - loop_start).count();
+        const double left =
+          current_time > 0 ? elapsed * (end_time - current_time) / current_time
+                           : 0;
+        pcout << "\r  t = " << std::scientific << std::setprecision(3)
+              << current_time << " s of " << end_time << " s, step "
+              << step_number << ", " << std::fixed << std::setprecision(0)
+              << std::min(100., 100. * current_time / end_time) << "%, "
+              << std::setprecision(1) << std::max(0., left) << " s left   "
+              << std::flush;
+        std::cout.unsetf(std::ios_base::floatfield);
+        last_progress = now;
+      }
+  }
+
+  void
+  Simulator::write_summary(const double wall_time,
+                           const double seconds_per_step) const
   {
     if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) != 0)
       return;
@@ -643,8 +728,8 @@ namespace GrainFrac
          << "  \"eigenvalue_time_step_limit\": " << limits.eigenvalue_step
          << ",\n"
          << "  \"wall_time\": " << wall_time << ",\n"
-         << "  \"ns_per_cell_step\": "
-         << 1e9 * loop_time / (std::max(1u, step_number) * cells) << ",\n"
+         << "  \"ns_per_cell_step\": " << 1e9 * seconds_per_step / cells
+         << ",\n"
          << "  \"peak\": {";
     for (std::size_t i = 0; i < peak_values.size(); ++i)
       json << (i == 0 ? "\n" : ",\n") << "    \"" << peak_values[i].first

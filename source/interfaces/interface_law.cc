@@ -45,5 +45,42 @@ namespace GrainFrac
     InterfaceLaw::write_initial_output(const std::string &, MPI_Comm) const
     {
     }
+
+    unsigned int
+    InterfaceLaw::n_saved_values_per_face() const
+    {
+      return 0;
+    }
+
+    void
+    InterfaceLaw::save_face_state(unsigned int, unsigned int, double *) const
+    {
+    }
+
+    void
+    InterfaceLaw::load_face_state(unsigned int, unsigned int, const double *)
+    {
+    }
+
+    std::vector<double>
+    InterfaceLaw::rank_totals() const
+    {
+      return {};
+    }
+
+    void
+    InterfaceLaw::set_rank_totals(const std::vector<double> &)
+    {
+    }
+
+    void
+    InterfaceLaw::save_state(SavedState &) const
+    {
+    }
+
+    void
+    InterfaceLaw::load_state(const SavedState &)
+    {
+    }
   } // namespace InterfaceLaws
 } // namespace GrainFrac

@@ -353,6 +353,59 @@ namespace GrainFrac
       friction_dissipation         = V{};
     }
 
+    unsigned int
+    MixedModeCohesiveLaw::n_saved_values_per_face() const
+    {
+      return InterfaceSet::points_per_face * n_state_variables;
+    }
+
+    void
+    MixedModeCohesiveLaw::save_face_state(const unsigned int batch,
+                                          const unsigned int lane,
+                                          double            *values) const
+    {
+      for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
+        for (unsigned int v = 0; v < n_state_variables; ++v)
+          values[q * n_state_variables + v] = state(batch, q, v, lane);
+    }
+
+    void
+    MixedModeCohesiveLaw::load_face_state(const unsigned int batch,
+                                          const unsigned int lane,
+                                          const double      *values)
+    {
+      for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
+        for (unsigned int v = 0; v < n_state_variables; ++v)
+          state_values[state_index(batch, q, v) + lane] =
+            values[q * n_state_variables + v];
+    }
+
+    std::vector<double>
+    MixedModeCohesiveLaw::rank_totals() const
+    {
+      std::vector<double> totals;
+      for (const V *total : {&fracture_dissipation_tension,
+                             &fracture_dissipation_shear,
+                             &friction_dissipation})
+        for (unsigned int l = 0; l < simd_width; ++l)
+          totals.push_back((*total)[l]);
+      return totals;
+    }
+
+    void
+    MixedModeCohesiveLaw::set_rank_totals(const std::vector<double> &totals)
+    {
+      require(totals.size() == 3 * simd_width,
+              "checkpoint: the cohesive law's totals were written with "
+              "another SIMD width.");
+      unsigned int i = 0;
+      for (V *total : {&fracture_dissipation_tension,
+                       &fracture_dissipation_shear,
+                       &friction_dissipation})
+        for (unsigned int l = 0; l < simd_width; ++l)
+          (*total)[l] = totals[i++];
+    }
+
     void
     MixedModeCohesiveLaw::traction(
       const unsigned int                      batch,

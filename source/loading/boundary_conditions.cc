@@ -324,6 +324,110 @@ namespace GrainFrac
     return forces;
   }
 
+  namespace
+  {
+    /** The slot and the (component, node) index of a layout offset. */
+    std::pair<unsigned int, unsigned int>
+    slot_and_dof(const std::size_t offset)
+    {
+      const std::size_t batch  = offset / DofLayout::dofs_per_batch;
+      const std::size_t within = offset % DofLayout::dofs_per_batch;
+      return {static_cast<unsigned int>(batch * simd_width +
+                                        within % simd_width),
+              static_cast<unsigned int>(within / simd_width)};
+    }
+  } // namespace
+
+  void
+  BoundaryConditions::save(CheckpointWriter &checkpoint,
+                           const DofLayout  &layout) const
+  {
+    constexpr unsigned int width =
+      DofLayout::dofs_per_cell * saved_values_per_dof;
+    std::vector<double> work;
+    SavedState          plugin_states;
+    for (std::size_t i = 0; i < loads.size(); ++i)
+      {
+        const auto &load = loads[i];
+        // One record per loaded cell; entries of dofs the load does not
+        // touch stay zero and are not read back.
+        std::map<unsigned int, std::size_t> record_of_slot;
+        std::vector<std::uint64_t>          keys;
+        std::vector<double>                 values;
+        for (const auto &dof : load.dofs)
+          {
+            const auto [slot, index] = slot_and_dof(dof.offset);
+            const auto inserted =
+              record_of_slot.emplace(slot, record_of_slot.size());
+            if (inserted.second)
+              {
+                keys.push_back(layout.cell_key(slot));
+                values.resize(values.size() + width, 0.);
+              }
+            double *saved = values.data() + inserted.first->second * width +
+                            index * saved_values_per_dof;
+            saved[0] = dof.previous_velocity;
+            saved[1] = dof.velocity_before;
+            saved[2] = dof.previous_displacement;
+            saved[3] = dof.previous_force;
+            saved[4] = dof.force;
+          }
+        checkpoint.write_records("load_" + std::to_string(i),
+                                 keys,
+                                 values,
+                                 width);
+        work.push_back(load.work);
+        SavedState state;
+        load.plugin->save_state(state);
+        plugin_states[load.plugin->name] = encode_state(state);
+      }
+    checkpoint.write_rank_sums("load_work", work);
+    checkpoint.write_text("load_plugins", encode_state(plugin_states));
+  }
+
+  void
+  BoundaryConditions::load(const CheckpointReader &checkpoint,
+                           const DofLayout        &layout)
+  {
+    constexpr unsigned int width =
+      DofLayout::dofs_per_cell * saved_values_per_dof;
+    const auto work = checkpoint.read_rank_sums("load_work");
+    const auto plugin_states =
+      decode_state(checkpoint.read_text("load_plugins"));
+    require(work.size() == loads.size(),
+            "checkpoint: it was written with another number of active "
+            "loads.");
+    for (std::size_t i = 0; i < loads.size(); ++i)
+      {
+        auto                               &load = loads[i];
+        std::map<unsigned int, std::size_t> record_of_slot;
+        std::vector<std::uint64_t>          keys;
+        for (const auto &dof : load.dofs)
+          {
+            const unsigned int slot = slot_and_dof(dof.offset).first;
+            if (record_of_slot.emplace(slot, record_of_slot.size()).second)
+              keys.push_back(layout.cell_key(slot));
+          }
+        const auto values =
+          checkpoint.read_records("load_" + std::to_string(i), keys, width);
+        for (auto &dof : load.dofs)
+          {
+            const auto [slot, index] = slot_and_dof(dof.offset);
+            const double *saved      = values.data() +
+                                  record_of_slot.at(slot) * width +
+                                  index * saved_values_per_dof;
+            dof.previous_velocity     = saved[0];
+            dof.velocity_before       = saved[1];
+            dof.previous_displacement = saved[2];
+            dof.previous_force        = saved[3];
+            dof.force                 = saved[4];
+          }
+        load.work = work[i];
+        load.plugin->load_state(
+          decode_state(saved_entry(plugin_states, load.plugin->name)));
+      }
+  }
+
   std::vector<std::pair<dealii::Tensor<1, 3>, dealii::Tensor<1, 3>>>
   BoundaryConditions::local_displacement_moments(
     const AlignedDoubles &displacement) const

@@ -3,7 +3,9 @@
 #include <grainfrac/core/error.h>
 #include <grainfrac/output/history_file.h>
 
+#include <cstdio>
 #include <iomanip>
+#include <sstream>
 
 namespace GrainFrac
 {
@@ -18,9 +20,55 @@ namespace GrainFrac
       }
   }
 
+  HistoryFile::HistoryFile(const std::string &file_name,
+                           MPI_Comm           communicator,
+                           const std::size_t  rows_kept)
+      : is_writer(dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
+      , rows(rows_kept)
+  {
+    int complete = 1;
+    if (is_writer && rows_kept > 0)
+      {
+        std::ifstream            old(file_name);
+        std::vector<std::string> lines;
+        std::string              line;
+        while (lines.size() < rows_kept + 1 && std::getline(old, line))
+          lines.push_back(line);
+        complete = lines.size() == rows_kept + 1;
+        if (complete)
+          {
+            std::stringstream first(lines[0]);
+            std::string       name;
+            while (std::getline(first, name, ','))
+              header.push_back(name);
+            const std::string kept = file_name + ".kept";
+            {
+              std::ofstream copy(kept);
+              for (const auto &kept_line : lines)
+                copy << kept_line << '\n';
+              complete = static_cast<bool>(copy);
+            }
+            complete =
+              complete && std::rename(kept.c_str(), file_name.c_str()) == 0;
+          }
+      }
+    complete = dealii::Utilities::MPI::min(complete, communicator);
+    require(complete == 1,
+            "Cannot resume `" + file_name + "': it has fewer than the " +
+              std::to_string(rows_kept) +
+              " rows the checkpoint was taken after.");
+    if (is_writer)
+      {
+        file.open(file_name, rows_kept > 0 ? std::ios::app : std::ios::trunc);
+        require(static_cast<bool>(file), "Cannot write `" + file_name + "'.");
+        file << std::setprecision(12) << std::scientific;
+      }
+  }
+
   void
   HistoryFile::write_row(const HistoryColumns &columns)
   {
+    ++rows;
     if (!is_writer)
       return;
     if (header.empty())
@@ -45,5 +93,7 @@ namespace GrainFrac
       }
     file << '\n';
     file.flush();
+    require(static_cast<bool>(file),
+            "Cannot write `history.csv' (is the disk full?).");
   }
 } // namespace GrainFrac

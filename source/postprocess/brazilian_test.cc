@@ -88,6 +88,23 @@ namespace GrainFrac
       // test, sigma_t over the time to reach it.
       columns.emplace_back("brazilian_strength_time", strength_time);
     }
+
+    void
+    BrazilianTest::save_state(SavedState &state) const
+    {
+      state["strength"]      = exact_text(strength);
+      state["strength_time"] = exact_text(strength_time);
+      state["split"]         = split ? "1" : "0";
+    }
+
+    void
+    BrazilianTest::load_state(const SavedState &state)
+    {
+      strength = exact_value(saved_entry(state, "strength"), "strength");
+      strength_time =
+        exact_value(saved_entry(state, "strength_time"), "strength_time");
+      split = saved_entry(state, "split") == "1";
+    }
   } // namespace Postprocessors
 } // namespace GrainFrac
 

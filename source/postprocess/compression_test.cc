@@ -77,6 +77,26 @@ namespace GrainFrac
       columns.emplace_back("tensile_cracks_at_peak", tensile_cracks_at_peak);
       columns.emplace_back("shear_cracks_at_peak", shear_cracks_at_peak);
     }
+
+    void
+    CompressionTest::save_state(SavedState &state) const
+    {
+      state["strength"]               = exact_text(strength);
+      state["tensile_cracks_at_peak"] = exact_text(tensile_cracks_at_peak);
+      state["shear_cracks_at_peak"]   = exact_text(shear_cracks_at_peak);
+    }
+
+    void
+    CompressionTest::load_state(const SavedState &state)
+    {
+      strength = exact_value(saved_entry(state, "strength"), "strength");
+      tensile_cracks_at_peak =
+        exact_value(saved_entry(state, "tensile_cracks_at_peak"),
+                    "tensile_cracks_at_peak");
+      shear_cracks_at_peak =
+        exact_value(saved_entry(state, "shear_cracks_at_peak"),
+                    "shear_cracks_at_peak");
+    }
   } // namespace Postprocessors
 } // namespace GrainFrac
 

@@ -62,6 +62,21 @@ namespace GrainFrac
                            (accounted - external_work - initial_energy) /
                              scale);
     }
+
+    void
+    EnergyBalance::save_state(SavedState &state) const
+    {
+      state["initial_energy"]     = exact_text(initial_energy);
+      state["has_initial_energy"] = has_initial_energy ? "1" : "0";
+    }
+
+    void
+    EnergyBalance::load_state(const SavedState &state)
+    {
+      initial_energy =
+        exact_value(saved_entry(state, "initial_energy"), "initial_energy");
+      has_initial_energy = saved_entry(state, "has_initial_energy") == "1";
+    }
   } // namespace Postprocessors
 } // namespace GrainFrac
 

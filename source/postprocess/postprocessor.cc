@@ -66,5 +66,15 @@ namespace GrainFrac
               entry + ": `" + name + "' is not one of the active loads.");
       return found - names.begin();
     }
+
+    void
+    Postprocessor::save_state(SavedState &) const
+    {
+    }
+
+    void
+    Postprocessor::load_state(const SavedState &)
+    {
+    }
   } // namespace Postprocessors
 } // namespace GrainFrac

@@ -237,6 +237,28 @@ namespace GrainFrac
                              k < spall_planes.size() ? distance(spall_planes[k])
                                                      : 0.);
     }
+
+    void
+    SpallingTest::save_state(SavedState &state) const
+    {
+      state["peak_velocity"]     = exact_text(peak_velocity);
+      state["pullback_velocity"] = exact_text(pullback_velocity);
+      std::vector<double> planes(spall_planes.begin(), spall_planes.end());
+      state["spall_planes"] = exact_text(planes);
+    }
+
+    void
+    SpallingTest::load_state(const SavedState &state)
+    {
+      peak_velocity =
+        exact_value(saved_entry(state, "peak_velocity"), "peak_velocity");
+      pullback_velocity = exact_value(saved_entry(state, "pullback_velocity"),
+                                      "pullback_velocity");
+      spall_planes.clear();
+      for (const double plane :
+           exact_values(saved_entry(state, "spall_planes"), "spall_planes"))
+        spall_planes.push_back(static_cast<unsigned int>(plane));
+    }
   } // namespace Postprocessors
 } // namespace GrainFrac
 

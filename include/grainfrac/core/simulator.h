@@ -25,6 +25,7 @@
 #include <grainfrac/time_integration/central_difference.h>
 #include <grainfrac/time_integration/stable_time_step.h>
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -55,9 +56,23 @@ namespace GrainFrac
     /** Reads and checks the parameters; throws InputError naming an entry. */
     Simulator(dealii::ParameterHandler &prm, MPI_Comm communicator);
 
-    /** Sets up the run, writes parameters.prm (given as text), and runs. */
+    /** How run() starts. */
+    enum class Start
+    {
+      fresh,          // from the initial conditions, output written anew
+      from_checkpoint // from the newest complete checkpoint in the output
+                      // directory (grainfrac --resume)
+    };
+
+    /**
+     * Sets up the run, writes parameters.prm (given as text), and runs.
+     * With Start::from_checkpoint the run continues the one that wrote the
+     * newest checkpoint; @p used_parameters must then equal that run's
+     * parameters but for the End time, the Maximum number of steps and the
+     * Checkpointing and Progress entries.
+     */
     void
-    run(const std::string &used_parameters);
+    run(const std::string &used_parameters, Start start = Start::fresh);
 
     // --- state at the current whole step, for postprocessors ---------------
     double
@@ -167,6 +182,42 @@ namespace GrainFrac
   private:
     void
     setup();
+    /** The folder of the checkpoints, below the output directory. */
+    std::string
+    checkpoint_directory() const;
+    /** Creates the output folder and files; continues them on restart. */
+    void
+    open_output(const std::string &used_parameters,
+                std::size_t        history_rows_kept);
+    /** The forces and loads of the current step. */
+    void
+    compute_step_forces();
+    /** Stability check, history row, output and progress of the step. */
+    void
+    finish_step();
+    /** The central difference update to the next step. */
+    void
+    advance_one_step();
+    bool
+    is_last_step() const;
+    /**
+     * Writes a checkpoint if one is due (step count, wall time, or a stop
+     * signal on any rank); after a signal, stops the run. Collective.
+     */
+    void
+    checkpoint_if_due();
+    /** Writes the state after the current step; returns the file name. */
+    std::string
+    write_checkpoint();
+    /**
+     * Restores the state of the newest complete checkpoint after setup();
+     * returns the number of history rows it was taken after.
+     */
+    std::size_t
+    restore_checkpoint(const std::string &used_parameters);
+    /** Kinetic energy (J) and largest nodal speed (m/s) of @p velocity. */
+    std::pair<double, double>
+    kinetic_energy_and_speed(const AlignedDoubles &velocity) const;
     void
     compute_forces();
     void
@@ -174,7 +225,7 @@ namespace GrainFrac
     void
     check_stability(double kinetic_energy, double max_speed) const;
     void
-    write_summary(double wall_time, double loop_time) const;
+    write_summary(double wall_time, double seconds_per_step) const;
 
     MPI_Comm                                        mpi_communicator;
     dealii::ConditionalOStream                      pcout;
@@ -207,6 +258,15 @@ namespace GrainFrac
     double       progress_interval;
     unsigned int stability_check_interval;
 
+    // Checkpointing.
+    unsigned int                          checkpoint_step_interval;
+    double                                checkpoint_wall_interval;
+    unsigned int                          checkpoints_to_keep;
+    unsigned int                          last_checkpoint_step = 0;
+    std::chrono::steady_clock::time_point last_checkpoint_wall_time;
+    std::string                           last_checkpoint_file;
+    std::string parameters_text; // the used parameters, as in parameters.prm
+
     DofLayout            layout;
     ElasticGrainOperator grain_operator;
     InterfaceSet         interface_set;
@@ -221,6 +281,12 @@ namespace GrainFrac
     double         reference_energy       = 0;
     double         kinetic_energy_at_step = 0;
     double         max_wave_speed         = 0;
+
+    // Schedule of the periodic actions, in simulated and wall-clock time.
+    double                                next_output  = 0;
+    double                                next_history = 0;
+    std::chrono::steady_clock::time_point loop_start;
+    std::chrono::steady_clock::time_point last_progress;
 
     std::unique_ptr<SolutionOutput>             solution_output;
     std::unique_ptr<CrackOutput>                crack_output;

@@ -3,6 +3,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <grainfrac/checkpoint/saved_state.h>
 #include <grainfrac/core/plugin_registry.h>
 #include <grainfrac/core/simd.h>
 #include <grainfrac/interfaces/interface_kernel.h>
@@ -107,6 +108,50 @@ namespace GrainFrac
       virtual std::map<std::string, double>
       energies(const InterfaceSet   &interfaces,
                const AlignedDoubles &u) const = 0;
+
+      // --- checkpoint and restart ------------------------------------------
+
+      /**
+       * How many doubles of history a face keeps (all its points together):
+       * what a checkpoint stores per face under the face's partition-
+       * independent key. 0 (the default) for a law without history.
+       */
+      virtual unsigned int
+      n_saved_values_per_face() const;
+
+      /** Copies the history of face @p lane of @p batch into @p values. */
+      virtual void
+      save_face_state(unsigned int batch,
+                      unsigned int lane,
+                      double      *values) const;
+
+      /** The inverse of save_face_state(), after initialize() on restart. */
+      virtual void
+      load_face_state(unsigned int  batch,
+                      unsigned int  lane,
+                      const double *values);
+
+      /**
+       * Totals this rank has accumulated (dissipated energies) whose sum
+       * over the ranks the law reports; restored per rank on the same
+       * number of ranks (bitwise), as totals on rank 0 otherwise.
+       */
+      virtual std::vector<double>
+      rank_totals() const;
+
+      virtual void
+      set_rank_totals(const std::vector<double> &totals);
+
+      /**
+       * Adds what the plugin must keep across a restart (global
+       * scalars) to @p state; nothing by default. The values are the same on
+       * every rank. load_state() gets them back after initialize() on restart.
+       */
+      virtual void
+      save_state(SavedState &state) const;
+
+      virtual void
+      load_state(const SavedState &state);
     };
 
     /**

@@ -123,6 +123,23 @@ namespace GrainFrac
       write_initial_output(const std::string &directory,
                            MPI_Comm           communicator) const override;
 
+      /** Every state variable of the four points of a face. */
+      unsigned int
+      n_saved_values_per_face() const override;
+      void
+      save_face_state(unsigned int batch,
+                      unsigned int lane,
+                      double      *values) const override;
+      void
+      load_face_state(unsigned int  batch,
+                      unsigned int  lane,
+                      const double *values) override;
+      /** The three dissipation totals, lane by lane. */
+      std::vector<double>
+      rank_totals() const override;
+      void
+      set_rank_totals(const std::vector<double> &totals) override;
+
       /**
        * The Weibull factor eta / eta_0 (or eta / mean) of a point, which
        * scales its strengths (1 for a homogeneous material).

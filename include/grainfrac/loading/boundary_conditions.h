@@ -6,6 +6,8 @@
 
 #include <deal.II/grid/tria.h>
 
+#include <grainfrac/checkpoint/checkpoint_reader.h>
+#include <grainfrac/checkpoint/checkpoint_writer.h>
 #include <grainfrac/core/dof_layout.h>
 #include <grainfrac/grains/elastic_grain_operator.h>
 #include <grainfrac/loading/boundary_load.h>
@@ -109,6 +111,18 @@ namespace GrainFrac
     std::vector<std::pair<dealii::Tensor<1, 3>, dealii::Tensor<1, 3>>>
     local_displacement_moments(const AlignedDoubles &displacement) const;
 
+    /**
+     * Writes the loads' history into @p checkpoint: per loaded node the last
+     * half-step velocity, displacement and force (records keyed by cell),
+     * the work per rank, and each plugin's saved state.
+     */
+    void
+    save(CheckpointWriter &checkpoint, const DofLayout &layout) const;
+
+    /** The inverse of save(), after setup() on restart. */
+    void
+    load(const CheckpointReader &checkpoint, const DofLayout &layout);
+
   private:
     struct LoadedDof
     {
@@ -140,6 +154,9 @@ namespace GrainFrac
       std::vector<TractionPoint>                   points;
       double                                       work = 0;
     };
+
+    /** Doubles per loaded dof in a checkpoint; see save(). */
+    static constexpr unsigned int saved_values_per_dof = 5;
 
     std::vector<ActiveLoad> loads;
   };

@@ -6,6 +6,7 @@
 #include <deal.II/base/tensor.h>
 #include <deal.II/base/types.h>
 
+#include <grainfrac/checkpoint/saved_state.h>
 #include <grainfrac/core/plugin_registry.h>
 
 #include <array>
@@ -71,6 +72,18 @@ namespace GrainFrac
       /** The common time factor of the load (1 by default). */
       virtual double
       time_factor(double time) const;
+
+      /**
+       * Adds what the plugin must keep across a restart (a load that
+       * follows the run's response) to @p state; nothing by default. The values
+       * are the same on every rank. load_state() gets them back after
+       * initialize() on restart.
+       */
+      virtual void
+      save_state(SavedState &state) const;
+
+      virtual void
+      load_state(const SavedState &state);
 
       const std::set<dealii::types::boundary_id> &
       boundary_ids() const

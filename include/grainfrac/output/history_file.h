@@ -22,15 +22,34 @@ namespace GrainFrac
   class HistoryFile
   {
   public:
+    /** Starts a new history.csv. */
     HistoryFile(const std::string &file_name, MPI_Comm communicator);
+
+    /**
+     * Continues the history.csv of a run that restarts from a checkpoint
+     * taken after @p rows_kept rows: later rows (written after the
+     * checkpoint, before the run stopped) are dropped, so that none is
+     * duplicated. An error if the file has fewer rows.
+     */
+    HistoryFile(const std::string &file_name,
+                MPI_Comm           communicator,
+                std::size_t        rows_kept);
 
     void
     write_row(const HistoryColumns &columns);
+
+    /** Rows written so far, those kept on restart included. */
+    std::size_t
+    n_rows() const
+    {
+      return rows;
+    }
 
   private:
     bool                     is_writer;
     std::ofstream            file;
     std::vector<std::string> header;
+    std::size_t              rows = 0;
   };
 } // namespace GrainFrac
 

@@ -26,6 +26,21 @@ namespace GrainFrac
     void
     write(const Simulator &simulator);
 
+    /** The records written so far, for a checkpoint. */
+    const std::vector<std::pair<double, std::string>> &
+    written_records() const
+    {
+      return records;
+    }
+
+    /** Continues the series of a run restarted from a checkpoint. */
+    void
+    continue_records(
+      const std::vector<std::pair<double, std::string>> &earlier_records)
+    {
+      records = earlier_records;
+    }
+
   private:
     std::string                                 directory;
     MPI_Comm                                    communicator;

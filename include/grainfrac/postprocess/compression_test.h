@@ -33,6 +33,12 @@ namespace GrainFrac
       void
       evaluate(const Simulator &simulator, HistoryColumns &columns) override;
 
+      void
+      save_state(SavedState &state) const override;
+
+      void
+      load_state(const SavedState &state) override;
+
     private:
       std::string  load_name;
       unsigned int axis                   = 1;

@@ -26,6 +26,12 @@ namespace GrainFrac
       void
       evaluate(const Simulator &simulator, HistoryColumns &columns) override;
 
+      void
+      save_state(SavedState &state) const override;
+
+      void
+      load_state(const SavedState &state) override;
+
     private:
       bool   has_initial_energy = false;
       double initial_energy     = 0;

@@ -3,6 +3,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <grainfrac/checkpoint/saved_state.h>
 #include <grainfrac/core/plugin_registry.h>
 #include <grainfrac/output/history_file.h>
 
@@ -36,6 +37,17 @@ namespace GrainFrac
 
       virtual void
       evaluate(const Simulator &simulator, HistoryColumns &columns) = 0;
+
+      /**
+       * Adds what the plugin must keep across a restart (running peaks,
+       * flags) to @p state; nothing by default. The values are the same on
+       * every rank. load_state() gets them back after initialize() on restart.
+       */
+      virtual void
+      save_state(SavedState &state) const;
+
+      virtual void
+      load_state(const SavedState &state);
 
       std::string name;
     };

@@ -42,6 +42,12 @@ namespace GrainFrac
       void
       evaluate(const Simulator &simulator, HistoryColumns &columns) override;
 
+      void
+      save_state(SavedState &state) const override;
+
+      void
+      load_state(const SavedState &state) override;
+
     private:
       /** The cross-sections of axis-normal interfaces and their areas. */
       void

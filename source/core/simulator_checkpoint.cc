@@ -1,0 +1,321 @@
+// The Simulator's checkpoint and restart: what "the state of a run" is.
+//
+// A checkpoint is taken in the middle of step n: its forces and loads are
+// done, its history row and output are not (the resumed run writes them).
+// It holds d_n, v_(n-1/2) and f_n of every cell, the history of every
+// interface point and loaded node, the per-rank totals, and the saved states
+// of the plugins and of the output series. The mesh is not stored: it is a
+// function of the parameters, which must be unchanged, and every record is
+// found by its partition-independent cell or face key, so that a restart may
+// use another number of ranks.
+
+#include <deal.II/base/mpi.h>
+#include <deal.II/base/utilities.h>
+
+#include <grainfrac/checkpoint/checkpoint_reader.h>
+#include <grainfrac/checkpoint/checkpoint_writer.h>
+#include <grainfrac/checkpoint/saved_state.h>
+#include <grainfrac/checkpoint/stop_signal.h>
+#include <grainfrac/core/error.h>
+#include <grainfrac/core/parameter_text.h>
+#include <grainfrac/core/simulator.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <iomanip>
+#include <regex>
+
+namespace GrainFrac
+{
+  namespace
+  {
+    /** Per cell in a checkpoint: d, v and f, 24 values each. */
+    constexpr unsigned int saved_values_per_cell = 3 * DofLayout::dofs_per_cell;
+
+    /** The entries a resumed run may change. */
+    const std::vector<std::string> entries_that_may_change = {
+      "End time",
+      "Output directory",
+      "Time stepping/Maximum number of steps",
+      "Output/Progress interval",
+      "Checkpointing/"};
+
+    /** Complete checkpoints of @p directory, newest first (rank 0 looks). */
+    std::vector<std::string>
+    complete_checkpoints(const std::string &directory, MPI_Comm communicator)
+    {
+      std::string listing;
+      if (dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
+        {
+          std::vector<std::string> names;
+          const std::regex         pattern("checkpoint-[0-9]{9}\\.h5");
+          std::error_code          error;
+          for (const auto &entry :
+               std::filesystem::directory_iterator(directory, error))
+            if (std::regex_match(entry.path().filename().string(), pattern))
+              names.push_back(entry.path().string());
+          std::sort(names.rbegin(), names.rend());
+          for (const auto &name : names)
+            listing += name + '\n';
+        }
+      listing = dealii::Utilities::MPI::broadcast(communicator, listing, 0);
+      std::vector<std::string> names;
+      std::istringstream       lines(listing);
+      for (std::string line; std::getline(lines, line);)
+        names.push_back(line);
+      return names;
+    }
+  } // namespace
+
+  std::string
+  Simulator::checkpoint_directory() const
+  {
+    return output_folder + "/checkpoints";
+  }
+
+  void
+  Simulator::checkpoint_if_due()
+  {
+    int        wanted = received_stop_signal() != 0 ? 2 : 0;
+    const bool periodic =
+      checkpoint_step_interval > 0 || checkpoint_wall_interval > 0;
+    // The last step too, so that a longer End time can continue the run.
+    if (periodic && is_last_step())
+      wanted = std::max(wanted, 1);
+    if (checkpoint_step_interval > 0 && step_number > 0 &&
+        step_number % checkpoint_step_interval == 0)
+      wanted = std::max(wanted, 1);
+    if (checkpoint_wall_interval > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                      last_checkpoint_wall_time)
+            .count() >= checkpoint_wall_interval)
+      wanted = std::max(wanted, 1);
+    // One rank's clock or signal decides for all of them.
+    wanted = dealii::Utilities::MPI::max(wanted, mpi_communicator);
+    if (wanted == 0)
+      return;
+    const std::string file = write_checkpoint();
+    if (wanted == 2)
+      throw StoppedBySignal{dealii::Utilities::MPI::max(received_stop_signal(),
+                                                        mpi_communicator),
+                            step_number,
+                            current_time,
+                            file};
+  }
+
+  std::string
+  Simulator::write_checkpoint()
+  {
+    const std::string directory = checkpoint_directory();
+    run_collectively(mpi_communicator, [&]() {
+      if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+        {
+          std::error_code error;
+          std::filesystem::create_directories(directory, error);
+          require(!error,
+                  "Checkpointing: cannot create `" + directory +
+                    "': " + error.message() + ".");
+        }
+    });
+    const std::string file_name =
+      directory + "/checkpoint-" +
+      dealii::Utilities::int_to_string(step_number, 9) + ".h5";
+    {
+      CheckpointWriter checkpoint(file_name, mpi_communicator);
+
+      std::vector<std::uint64_t> keys;
+      std::vector<double>        values;
+      for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+        if (!layout.is_padding(s))
+          {
+            keys.push_back(layout.cell_key(s));
+            for (const AlignedDoubles *field : {&d, &v, &f})
+              for (unsigned int c = 0; c < 3; ++c)
+                for (unsigned int node = 0; node < 8; ++node)
+                  values.push_back((*field)[layout.offset(s, c, node)]);
+          }
+      checkpoint.write_records("cells", keys, values, saved_values_per_cell);
+
+      const unsigned int face_width = law->n_saved_values_per_face();
+      if (face_width > 0)
+        {
+          keys.clear();
+          values.clear();
+          for (unsigned int b = 0; b < interface_set.n_batches(); ++b)
+            for (unsigned int l = 0; l < simd_width; ++l)
+              if (interface_set.count_weight(b)[l] > 0)
+                {
+                  keys.push_back(interface_set.face(b, l).key);
+                  values.resize(values.size() + face_width);
+                  law->save_face_state(
+                    b, l, values.data() + values.size() - face_width);
+                }
+          checkpoint.write_records("interfaces", keys, values, face_width);
+        }
+      checkpoint.write_rank_sums("interface_law_totals", law->rank_totals());
+      checkpoint.write_rank_sums("mass_damping", {local_damping});
+      loads.save(checkpoint, layout);
+
+      SavedState state;
+      state["parameters"]       = parameters_text;
+      state["time"]             = exact_text(current_time);
+      state["step"]             = std::to_string(step_number);
+      state["time_step"]        = exact_text(dt);
+      state["reference_energy"] = exact_text(reference_energy);
+      state["next_output"]      = exact_text(next_output);
+      state["next_history"]     = exact_text(next_history);
+      state["history_rows"]     = std::to_string(history->n_rows());
+      std::string         peak_names;
+      std::vector<double> peaks;
+      for (const auto &[name, value] : peak_values)
+        {
+          peak_names += name + '\n';
+          peaks.push_back(value);
+        }
+      state["peak_names"]  = peak_names;
+      state["peak_values"] = exact_text(peaks);
+      const std::vector<std::pair<double, std::string>> no_records;
+      state["solution_records"] = encode_records(
+        solution_output ? solution_output->written_records() : no_records);
+      state["crack_records"] = encode_records(
+        crack_output ? crack_output->written_records() : no_records);
+      SavedState law_state;
+      law->save_state(law_state);
+      state["law"] = encode_state(law_state);
+      for (const auto &postprocessor : postprocessors)
+        {
+          SavedState saved;
+          postprocessor->save_state(saved);
+          state["postprocessor:" + postprocessor->name] = encode_state(saved);
+        }
+      checkpoint.write_text("run", encode_state(state));
+      checkpoint.commit();
+    }
+
+    // Only now that the new one is complete may the old ones go.
+    if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+      {
+        const auto names = complete_checkpoints(directory, MPI_COMM_SELF);
+        for (std::size_t i = checkpoints_to_keep; i < names.size(); ++i)
+          std::filesystem::remove(names[i]);
+      }
+    last_checkpoint_step      = step_number;
+    last_checkpoint_wall_time = std::chrono::steady_clock::now();
+    last_checkpoint_file      = file_name;
+    return file_name;
+  }
+
+  std::size_t
+  Simulator::restore_checkpoint(const std::string &used_parameters)
+  {
+    const auto names =
+      complete_checkpoints(checkpoint_directory(), mpi_communicator);
+    require(!names.empty(),
+            "--resume: there is no complete checkpoint in `" +
+              checkpoint_directory() +
+              "'; run without --resume to start the run from the beginning.");
+    const CheckpointReader checkpoint(names.front(), mpi_communicator);
+    const SavedState       state = decode_state(checkpoint.read_text("run"));
+
+    const std::string changed =
+      first_changed_entry(saved_entry(state, "parameters"),
+                          used_parameters,
+                          entries_that_may_change);
+    require(changed.empty(),
+            "--resume: " + changed + " since the checkpoint `" + names.front() +
+              "' was written; only End time, Time stepping/Maximum number of "
+              "steps, Output/Progress interval and the Checkpointing entries "
+              "may change.");
+
+    current_time = exact_value(saved_entry(state, "time"), "time");
+    step_number  = std::stoul(saved_entry(state, "step"));
+    dt           = exact_value(saved_entry(state, "time_step"), "time_step");
+    reference_energy =
+      exact_value(saved_entry(state, "reference_energy"), "reference_energy");
+    next_output = exact_value(saved_entry(state, "next_output"), "next_output");
+    next_history =
+      exact_value(saved_entry(state, "next_history"), "next_history");
+
+    std::vector<std::uint64_t> keys;
+    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+      if (!layout.is_padding(s))
+        keys.push_back(layout.cell_key(s));
+    const auto cell_values =
+      checkpoint.read_records("cells", keys, saved_values_per_cell);
+    std::size_t i = 0;
+    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+      if (!layout.is_padding(s))
+        for (AlignedDoubles *field : {&d, &v, &f})
+          for (unsigned int c = 0; c < 3; ++c)
+            for (unsigned int node = 0; node < 8; ++node)
+              (*field)[layout.offset(s, c, node)] = cell_values[i++];
+    // The step's postprocessors read the neighbours' displacement, as after
+    // compute_forces().
+    layout.exchange_ghosts_start(d);
+    layout.exchange_ghosts_finish(d);
+
+    // Every face this rank evaluates, those it shares with a neighbour
+    // included, gets its state from the one record of the face.
+    const unsigned int face_width = law->n_saved_values_per_face();
+    if (face_width > 0)
+      {
+        keys.clear();
+        for (unsigned int b = 0; b < interface_set.n_batches(); ++b)
+          for (unsigned int l = 0; l < simd_width; ++l)
+            if (interface_set.face(b, l).area > 0)
+              keys.push_back(interface_set.face(b, l).key);
+        const auto face_values =
+          checkpoint.read_records("interfaces", keys, face_width);
+        std::size_t face = 0;
+        for (unsigned int b = 0; b < interface_set.n_batches(); ++b)
+          for (unsigned int l = 0; l < simd_width; ++l)
+            if (interface_set.face(b, l).area > 0)
+              law->load_face_state(b,
+                                   l,
+                                   face_values.data() + face++ * face_width);
+      }
+    const auto law_totals = checkpoint.read_rank_sums("interface_law_totals");
+    if (!law_totals.empty())
+      law->set_rank_totals(law_totals);
+    local_damping = checkpoint.read_rank_sums("mass_damping").at(0);
+    loads.load(checkpoint, layout);
+
+    law->load_state(decode_state(saved_entry(state, "law")));
+    for (auto &postprocessor : postprocessors)
+      postprocessor->load_state(decode_state(
+        saved_entry(state, "postprocessor:" + postprocessor->name)));
+
+    const auto peaks =
+      exact_values(saved_entry(state, "peak_values"), "peak_values");
+    std::istringstream peak_names(saved_entry(state, "peak_names"));
+    peak_values.clear();
+    for (const double peak : peaks)
+      {
+        std::string name;
+        std::getline(peak_names, name);
+        peak_values.emplace_back(name, peak);
+      }
+
+    solution_output =
+      std::make_unique<SolutionOutput>(output_folder, mpi_communicator);
+    solution_output->continue_records(
+      decode_records(saved_entry(state, "solution_records")));
+    const auto crack_records =
+      decode_records(saved_entry(state, "crack_records"));
+    if (!crack_records.empty())
+      {
+        crack_output =
+          std::make_unique<CrackOutput>(output_folder, mpi_communicator);
+        crack_output->continue_records(crack_records);
+      }
+
+    last_checkpoint_step = step_number;
+    last_checkpoint_file = names.front();
+    pcout << "  resumed from " << names.front() << " (written on "
+          << checkpoint.writer_ranks() << " rank(s)) at step " << step_number
+          << ", t = " << std::scientific << std::setprecision(4) << current_time
+          << " s" << std::endl;
+    std::cout.unsetf(std::ios_base::floatfield);
+    return std::stoul(saved_entry(state, "history_rows"));
+  }
+} // namespace GrainFrac
