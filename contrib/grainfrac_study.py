@@ -61,7 +61,10 @@ the variations; every combination of the variations is one run:
   exited with 0, left a summary.json, and its settings and base file are
   still those of the study: an interrupted study (Ctrl-C, SIGTERM, SIGHUP),
   started again, resumes with the runs it has not finished; failed runs,
-  and runs whose base file has changed, run again. One driver works on a
+  and runs whose base file has changed, run again. An unfinished run that
+  left a checkpoint (grainfrac writes one when the driver stops it with
+  SIGTERM, and periodically if the base file asks for it) continues from
+  it with grainfrac --resume; --rerun starts it from the beginning. One driver works on a
   study at a time (OUTPUT/.lock).
 - The table OUTPUT/table.csv has one row per run: run, status ("finished";
   "unfinished": started but failed, interrupted or still running; "not
@@ -78,6 +81,7 @@ import argparse
 import concurrent.futures
 import csv
 import fcntl
+import glob
 import hashlib
 import itertools
 import json
@@ -334,11 +338,23 @@ def find_grainfrac(option):
                      "contrib/build.sh) or pass --grainfrac PATH")
 
 
-def command(study, run, grainfrac, mpiexec):
+def resumable(study, run):
+    """An unfinished run with this study's settings and base file that left
+    a checkpoint (it was stopped by SIGTERM, or killed) continues from it
+    with grainfrac --resume instead of starting again."""
+    recorded = study.recorded(run)
+    if not isinstance(recorded, dict):
+        return False
+    recorded.pop("returncode", None)
+    return recorded == study.record(run) and bool(glob.glob(os.path.join(
+        study.directory(run), "output", "checkpoints", "checkpoint-*.h5")))
+
+
+def command(study, run, grainfrac, mpiexec, resume=False):
     line = []
     if study.ranks > 1:
         line += shlex.split(mpiexec) + ["-np", str(study.ranks)]
-    line += [grainfrac, study.base, "--set",
+    line += [grainfrac] + (["--resume"] if resume else []) + [study.base, "--set",
              "Output directory=" + os.path.join(study.directory(run),
                                                 "output")]
     for setting in run["settings"]:
@@ -346,11 +362,12 @@ def command(study, run, grainfrac, mpiexec):
     return line
 
 
-def execute(study, run, grainfrac, mpiexec):
+def execute(study, run, grainfrac, mpiexec, may_resume=True):
     """Runs one case; returns (run, success, seconds, message)."""
     if INTERRUPTED.is_set():
         return run, False, 0., "not started: interrupted"
     folder = study.directory(run)
+    resume = may_resume and resumable(study, run)
     study.prepare(run)
     summary = os.path.join(folder, "output", "summary.json")
     start = time.time()
@@ -360,7 +377,7 @@ def execute(study, run, grainfrac, mpiexec):
                 return run, False, 0., "not started: interrupted"
             try:
                 process = subprocess.Popen(
-                    command(study, run, grainfrac, mpiexec), stdout=log,
+                    command(study, run, grainfrac, mpiexec, resume), stdout=log,
                     stderr=subprocess.STDOUT)
             except OSError as error:
                 return run, False, 0., "cannot start %s: %s" % (
@@ -523,8 +540,10 @@ def run_all(study, pending, grainfrac, arguments):
     progress = Progress(len(pending), jobs)
     pool = concurrent.futures.ThreadPoolExecutor(jobs)
     try:
+        # --rerun starts every run again, even one that left a checkpoint.
         futures = [pool.submit(execute, study, run, grainfrac,
-                               arguments.mpiexec) for run in pending]
+                               arguments.mpiexec, not arguments.rerun)
+                   for run in pending]
         for future in concurrent.futures.as_completed(futures):
             progress.update(*future.result())
     except KeyboardInterrupt:
@@ -587,10 +606,12 @@ def main():
                 marker = [sys.executable, os.path.abspath(__file__),
                           os.path.abspath(arguments.study), "--mark-finished"]
                 for run in pending:
+                    resume = not arguments.rerun and resumable(study, run)
                     study.prepare(run)
                     print("%s && %s" % (
                         " ".join(shlex.quote(a) for a in command(
-                            study, run, grainfrac, arguments.mpiexec)),
+                            study, run, grainfrac, arguments.mpiexec,
+                            resume)),
                         " ".join(shlex.quote(a) for a in
                                  marker + [run["name"]])))
                 return 0

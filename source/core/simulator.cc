@@ -277,6 +277,65 @@ namespace GrainFrac
     return dealii::Utilities::MPI::sum(local_damping, mpi_communicator);
   }
 
+  namespace
+  {
+    /**
+     * Memory a grain costs (bytes), mesh, DoF handler, nodal arrays,
+     * interfaces and cohesive state together: the peak resident size per
+     * cell of a 10^6-grain cohesive run, measured (doc/benchmark.md), with a
+     * margin.
+     */
+    constexpr double bytes_per_grain_estimate = 12e3;
+
+    /** MemAvailable of /proc/meminfo (bytes); 0 if unknown. */
+    double
+    available_memory()
+    {
+      std::ifstream meminfo("/proc/meminfo");
+      std::string   name;
+      double        kilobytes = 0;
+      while (meminfo >> name)
+        {
+          if (name == "MemAvailable:" && meminfo >> kilobytes)
+            return 1024. * kilobytes;
+          meminfo.ignore(std::numeric_limits<std::streamsize>::max(), '\n');
+        }
+      return 0;
+    }
+
+    /**
+     * Refuses a mesh that would not fit into the memory of the machines
+     * before it is refined: the estimated share of this node (its ranks'
+     * part of the cells) against what the node has available.
+     */
+    void
+    check_memory(const double       coarse_cells,
+                 const unsigned int refinements,
+                 MPI_Comm           communicator)
+    {
+      const double cells = coarse_cells * std::pow(8., refinements);
+      MPI_Comm     node;
+      MPI_Comm_split_type(
+        communicator, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+      const double ranks_here = dealii::Utilities::MPI::n_mpi_processes(node);
+      MPI_Comm_free(&node);
+      const double needed =
+        bytes_per_grain_estimate * cells * ranks_here /
+        dealii::Utilities::MPI::n_mpi_processes(communicator);
+      const double available =
+        dealii::Utilities::MPI::min(available_memory(), communicator);
+      std::ostringstream message;
+      message << std::setprecision(3)
+              << "Geometry/Global refinements = " << refinements << " makes "
+              << cells << " grains, which need an estimated "
+              << needed / (1 << 30) << " GiB on this machine; it has "
+              << available / (1 << 30)
+              << " GiB available. Lower Global refinements (or the cells "
+                 "of the geometry), or run on more machines.";
+      require(available <= 0 || needed <= available, message.str());
+    }
+  } // namespace
+
   void
   Simulator::setup()
   {
@@ -284,6 +343,9 @@ namespace GrainFrac
       dealii::Triangulation<3> coarse_mesh;
       geometry->create_coarse_mesh(coarse_mesh);
       require(coarse_mesh.n_active_cells() > 0, "Geometry: the mesh is empty.");
+      check_memory(coarse_mesh.n_active_cells(),
+                   global_refinements,
+                   mpi_communicator);
       triangulation.copy_triangulation(coarse_mesh);
     }
     geometry->attach_manifolds(triangulation);

@@ -120,6 +120,7 @@ namespace GrainFrac
     const std::string file_name =
       directory + "/checkpoint-" +
       dealii::Utilities::int_to_string(step_number, 9) + ".h5";
+    const auto write_start = std::chrono::steady_clock::now();
     {
       CheckpointWriter checkpoint(file_name, mpi_communicator);
 
@@ -201,7 +202,20 @@ namespace GrainFrac
       }
     last_checkpoint_step      = step_number;
     last_checkpoint_wall_time = std::chrono::steady_clock::now();
-    last_checkpoint_file      = file_name;
+    if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+      {
+        std::error_code error;
+        const auto      bytes = std::filesystem::file_size(file_name, error);
+        pcout << "\n  checkpoint " << file_name << ": " << std::fixed
+              << std::setprecision(1) << (error ? 0. : bytes / 1048576.)
+              << " MiB in " << std::setprecision(2)
+              << std::chrono::duration<double>(last_checkpoint_wall_time -
+                                               write_start)
+                   .count()
+              << " s" << std::endl;
+        std::cout.unsetf(std::ios_base::floatfield);
+      }
+    last_checkpoint_file = file_name;
     return file_name;
   }
 
