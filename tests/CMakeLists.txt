@@ -29,7 +29,7 @@ foreach(case wave_in_bar energy_conservation stability mpi_consistency
              fracture_energy initial_crack weibull_partition dynamic_break
              traction_separation brazilian_test brazilian_disc
              compression_test spalling_test spalling_bar crack_tip
-             heterogeneity_study uniaxial_compression restart)
+             heterogeneity_study uniaxial_compression restart input_fuzz)
   add_test(NAME run/${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${case}.py)
   set_tests_properties(run/${case} PROPERTIES
@@ -38,7 +38,8 @@ foreach(case wave_in_bar energy_conservation stability mpi_consistency
     TIMEOUT 600)
 endforeach()
 set_tests_properties(run/mpi_consistency run/weibull_partition
-  run/heterogeneity_study run/spalling_bar run/restart PROPERTIES PROCESSORS 2)
+  run/heterogeneity_study run/spalling_bar run/restart run/input_fuzz
+  PROPERTIES PROCESSORS 2)
 set_property(TEST run/user_plugin APPEND PROPERTY
   ENVIRONMENT "GRAINFRAC_PLUGIN=$<TARGET_FILE:grainfrac-momentum>")
 

@@ -421,6 +421,15 @@ namespace GrainFrac
       }
     else
       dt = time_step_scale * stable_step;
+    // Steps are counted in an unsigned int, and a run of more steps than it
+    // holds would not end in any useful time either.
+    const double steps_to_end = end_time / dt;
+    require(steps_to_end < 4e9 ||
+              (maximum_steps > 0 && maximum_steps < 4000000000u),
+            "End time = " + to_text(end_time) + " s takes " +
+              to_text(steps_to_end) + " steps of " + to_text(dt) +
+              " s, more than the 4e9 a run can count; lower End time or set "
+              "Time stepping/Maximum number of steps.");
 
     const auto n_cells      = triangulation.n_global_active_cells();
     const auto n_interfaces = dealii::Utilities::MPI::sum(
