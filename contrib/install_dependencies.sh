@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Installs what GrainFrac needs on Debian 12, from Debian's packages only:
 # deal.II 9.4 (with Trilinos, p4est, PETSc, HDF5, Boost, muparser, OpenMPI),
-# the compiler and CMake, ccache for fast rebuilds, and Python 3 for the tests.
+# the compiler and CMake, ccache for fast rebuilds, and Python 3 for the tests
+# (with h5py, which reads the HDF5 output in a test).
 # Idempotent: installs only what is missing. Run as root (or with sudo).
 set -euo pipefail
 
-packages=(libdeal.ii-dev cmake g++ make ccache python3 openmpi-bin)
+packages=(libdeal.ii-dev cmake g++ make ccache python3 openmpi-bin python3-h5py)
 
 missing=()
 for package in "${packages[@]}"; do

@@ -37,9 +37,20 @@ foreach(case wave_in_bar energy_conservation stability mpi_consistency
     WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
     TIMEOUT 600)
 endforeach()
+# The HDF5 output is read with Debian's python3-h5py, which belongs to the
+# system Python (another python3 may come first on the PATH).
+find_program(GRAINFRAC_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin
+  NO_DEFAULT_PATH REQUIRED)
+add_test(NAME run/hdf5_output
+  COMMAND ${GRAINFRAC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_hdf5_output.py)
+set_tests_properties(run/hdf5_output PROPERTIES
+  ENVIRONMENT "${GRAINFRAC_TEST_ENVIRONMENT}"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  TIMEOUT 600)
+
 set_tests_properties(run/mpi_consistency run/weibull_partition
   run/heterogeneity_study run/spalling_bar run/restart run/input_fuzz
-  PROPERTIES PROCESSORS 2)
+  run/hdf5_output PROPERTIES PROCESSORS 2)
 set_property(TEST run/user_plugin APPEND PROPERTY
   ENVIRONMENT "GRAINFRAC_PLUGIN=$<TARGET_FILE:grainfrac-momentum>")
 

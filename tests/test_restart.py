@@ -110,6 +110,20 @@ check("resumed from" in resumed.stdout and "step 900" in resumed.stdout,
       [l for l in resumed.stdout.splitlines() if "resumed" in l])
 same_as(uninterrupted, stopped, "step limit and resume")
 
+# The HDF5/XDMF series continues as the VTU one does.
+hdf5 = ["Output/Format=hdf5"]
+hdf5_reference = os.path.join(work, "hdf5_uninterrupted")
+run(FRACTURE_SETTINGS + hdf5, hdf5_reference)
+hdf5_stopped = os.path.join(work, "hdf5_step_limit")
+run(FRACTURE_SETTINGS + hdf5 + every + ["Time stepping/Maximum number of steps=900"],
+    hdf5_stopped)
+run(FRACTURE_SETTINGS + hdf5 + every, hdf5_stopped, resume=True)
+for series in ("solution.xdmf", "cracks.xdmf"):
+    check(text(os.path.join(hdf5_stopped, series)) ==
+          text(os.path.join(hdf5_reference, series)),
+          "hdf5 output: %s of the resumed run equals the uninterrupted one's"
+          % series)
+
 # 2. SIGTERM: a checkpoint, a message and exit code 75; resume is bitwise.
 terminated = os.path.join(work, "sigterm")
 process = subprocess.Popen(command(FRACTURE_SETTINGS +

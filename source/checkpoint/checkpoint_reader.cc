@@ -1,6 +1,6 @@
 #include <grainfrac/checkpoint/checkpoint_reader.h>
 
-#include "hdf5_calls.h"
+#include "../core/parallel_hdf5.h"
 
 #include <algorithm>
 #include <cstdlib>

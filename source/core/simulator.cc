@@ -98,6 +98,15 @@ namespace GrainFrac
                       dealii::Patterns::Double(0),
                       "Simulated time between ParaView outputs (s); 0 writes "
                       "only the first and the last step.");
+    prm.declare_entry("Format",
+                      "vtu",
+                      dealii::Patterns::Selection("vtu|hdf5"),
+                      "File format of the solution and crack output: `vtu' "
+                      "writes solution.pvd and cracks.pvd with a .pvtu "
+                      "record per time and a .vtu piece per rank; `hdf5' "
+                      "writes solution.xdmf and cracks.xdmf with one .h5 "
+                      "file per time from all ranks (parallel HDF5), for "
+                      "large runs. ParaView opens both.");
     prm.declare_entry("Write solution",
                       "true",
                       dealii::Patterns::Bool(),
@@ -217,6 +226,7 @@ namespace GrainFrac
             "Time stepping/Time step scale factor must be positive.");
 
     prm.enter_subsection("Output");
+    format            = output_format(prm.get("Format"));
     write_solution    = prm.get_bool("Write solution");
     write_cracks      = prm.get_bool("Write cracks");
     output_interval   = prm.get_double("Solution interval");
@@ -643,8 +653,9 @@ namespace GrainFrac
         law->write_initial_output(output_folder, mpi_communicator);
     });
     if (!solution_output)
-      solution_output =
-        std::make_unique<SolutionOutput>(output_folder, mpi_communicator);
+      solution_output = std::make_unique<SolutionOutput>(output_folder,
+                                                         mpi_communicator,
+                                                         format);
     // Collective: a rank without interfaces has no face damage either.
     const bool law_has_damage =
       dealii::Utilities::MPI::max(law->face_damage(interface_set).empty() ? 0
@@ -652,7 +663,7 @@ namespace GrainFrac
                                   mpi_communicator) > 0;
     if (write_cracks && law_has_damage && !crack_output)
       crack_output =
-        std::make_unique<CrackOutput>(output_folder, mpi_communicator);
+        std::make_unique<CrackOutput>(output_folder, mpi_communicator, format);
   }
 
   bool

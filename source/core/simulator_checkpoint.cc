@@ -311,15 +311,16 @@ namespace GrainFrac
       }
 
     solution_output =
-      std::make_unique<SolutionOutput>(output_folder, mpi_communicator);
+      std::make_unique<SolutionOutput>(output_folder, mpi_communicator, format);
     solution_output->continue_records(
       decode_records(saved_entry(state, "solution_records")));
     const auto crack_records =
       decode_records(saved_entry(state, "crack_records"));
     if (!crack_records.empty())
       {
-        crack_output =
-          std::make_unique<CrackOutput>(output_folder, mpi_communicator);
+        crack_output = std::make_unique<CrackOutput>(output_folder,
+                                                     mpi_communicator,
+                                                     format);
         crack_output->continue_records(crack_records);
       }
 

@@ -31,9 +31,13 @@ namespace GrainFrac
     };
   } // namespace
 
-  CrackOutput::CrackOutput(const std::string &directory, MPI_Comm communicator)
+  CrackOutput::CrackOutput(const std::string &directory,
+                           MPI_Comm           communicator,
+                           const OutputFormat format)
       : directory(directory)
       , communicator(communicator)
+      , format(format)
+      , xdmf(directory, "cracks", communicator)
   {
   }
 
@@ -143,6 +147,12 @@ namespace GrainFrac
          displacement_x + 2,
          "displacement",
          dealii::DataComponentInterpretation::component_is_part_of_vector}};
+
+    if (format == OutputFormat::hdf5)
+      {
+        xdmf.write(patches, names, vectors, simulator.time());
+        return;
+      }
 
     dealii::DataOutBase::VtkFlags flags;
     flags.time  = simulator.time();

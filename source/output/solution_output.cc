@@ -14,10 +14,24 @@
 
 namespace GrainFrac
 {
+  namespace
+  {
+    /** DataOut with the names and vector ranges of its fields public. */
+    class GrainDataOut : public dealii::DataOut<3>
+    {
+    public:
+      using dealii::DataOut<3>::get_dataset_names;
+      using dealii::DataOut<3>::get_nonscalar_data_ranges;
+    };
+  } // namespace
+
   SolutionOutput::SolutionOutput(const std::string &directory,
-                                 MPI_Comm           communicator)
+                                 MPI_Comm           communicator,
+                                 const OutputFormat format)
       : directory(directory)
       , communicator(communicator)
+      , format(format)
+      , xdmf(directory, "solution", communicator)
   {
   }
 
@@ -85,7 +99,7 @@ namespace GrainFrac
                 }
           }
 
-    dealii::DataOut<3> data_out;
+    GrainDataOut data_out;
     data_out.attach_dof_handler(dofs);
     const std::vector<
       dealii::DataComponentInterpretation::DataComponentInterpretation>
@@ -120,6 +134,14 @@ namespace GrainFrac
                              "mpi_rank",
                              dealii::DataOut<3>::type_cell_data);
     data_out.build_patches();
+    if (format == OutputFormat::hdf5)
+      {
+        xdmf.write(data_out.get_patches(),
+                   data_out.get_dataset_names(),
+                   data_out.get_nonscalar_data_ranges(),
+                   simulator.time());
+        return;
+      }
 
     dealii::DataOutBase::VtkFlags flags;
     flags.time  = simulator.time();

@@ -251,6 +251,7 @@ namespace GrainFrac
     bool         allow_unstable_step;
     unsigned int power_iterations;
     unsigned int maximum_steps;
+    OutputFormat format;
     bool         write_solution;
     bool         write_cracks;
     double       output_interval;

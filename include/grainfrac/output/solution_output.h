@@ -1,6 +1,9 @@
 #ifndef grainfrac_output_solution_output_h
 #define grainfrac_output_solution_output_h
 
+#include <grainfrac/output/output_format.h>
+#include <grainfrac/output/xdmf_series.h>
+
 #include <mpi.h>
 
 #include <string>
@@ -21,7 +24,9 @@ namespace GrainFrac
   class SolutionOutput
   {
   public:
-    SolutionOutput(const std::string &directory, MPI_Comm communicator);
+    SolutionOutput(const std::string &directory,
+                   MPI_Comm           communicator,
+                   OutputFormat       format = OutputFormat::vtu);
 
     void
     write(const Simulator &simulator);
@@ -30,7 +35,7 @@ namespace GrainFrac
     const std::vector<std::pair<double, std::string>> &
     written_records() const
     {
-      return records;
+      return format == OutputFormat::vtu ? records : xdmf.written_records();
     }
 
     /** Continues the series of a run restarted from a checkpoint. */
@@ -38,13 +43,18 @@ namespace GrainFrac
     continue_records(
       const std::vector<std::pair<double, std::string>> &earlier_records)
     {
-      records = earlier_records;
+      if (format == OutputFormat::vtu)
+        records = earlier_records;
+      else
+        xdmf.continue_records(earlier_records);
     }
 
   private:
     std::string                                 directory;
     MPI_Comm                                    communicator;
-    std::vector<std::pair<double, std::string>> records;
+    OutputFormat                                format;
+    std::vector<std::pair<double, std::string>> records; // .pvd, for vtu
+    XdmfSeries                                  xdmf;    // for hdf5
   };
 } // namespace GrainFrac
 
