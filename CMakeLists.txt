@@ -13,7 +13,9 @@ if(NOT CMAKE_BUILD_TYPE)
   set(CMAKE_BUILD_TYPE "Release" CACHE STRING "Debug or Release" FORCE)
 endif()
 deal_ii_initialize_cached_variables()
-project(grainfrac CXX)
+project(grainfrac VERSION 0.4 LANGUAGES CXX)
+set(GRAINFRAC_VERSION ${PROJECT_VERSION})
+include(GNUInstallDirs)
 
 foreach(_feature MPI P4EST TRILINOS)
   if(NOT DEAL_II_WITH_${_feature})
@@ -58,7 +60,9 @@ set_source_files_properties(
 add_library(grainfrac_library SHARED ${GRAINFRAC_LIBRARY_SOURCES}
   ${CMAKE_BINARY_DIR}/generated/default_case.cc)
 set_target_properties(grainfrac_library PROPERTIES OUTPUT_NAME grainfrac)
-target_include_directories(grainfrac_library PUBLIC ${CMAKE_SOURCE_DIR}/include)
+target_include_directories(grainfrac_library PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(grainfrac_library PUBLIC GRAINFRAC_SIMD_WIDTH=${GRAINFRAC_SIMD_WIDTH})
 target_compile_options(grainfrac_library PUBLIC -march=${GRAINFRAC_CPU_TARGET} -Wall -Wextra)
 target_link_libraries(grainfrac_library ${CMAKE_DL_LIBS})
@@ -72,10 +76,24 @@ add_executable(grainfrac-benchmark benchmarks/operator_benchmark.cc)
 target_link_libraries(grainfrac-benchmark grainfrac_library)
 deal_ii_setup_target(grainfrac-benchmark)
 
+# `cmake --install build --prefix DIR' puts the programs, the library, the
+# headers and a CMake package in DIR, against which plugins are built with
+# find_package(GrainFrac) and GRAINFRAC_SETUP_PLUGIN (doc/plugins.md).
+set_target_properties(grainfrac grainfrac-benchmark PROPERTIES
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+install(TARGETS grainfrac_library EXPORT GrainFracTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS grainfrac grainfrac-benchmark
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/grainfrac DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+set(GRAINFRAC_PACKAGE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/GrainFrac)
+install(EXPORT GrainFracTargets NAMESPACE GrainFrac::
+  DESTINATION ${GRAINFRAC_PACKAGE_DIR})
+configure_file(cmake/GrainFracConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/GrainFracConfig.cmake @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/GrainFracConfig.cmake
+  DESTINATION ${GRAINFRAC_PACKAGE_DIR})
+set_target_properties(grainfrac_library PROPERTIES EXPORT_NAME grainfrac)
+
 enable_testing()
 add_subdirectory(tests)
-
-# The example user plugin (contrib/plugin_example), which a test loads.
-add_library(grainfrac-momentum MODULE contrib/plugin_example/momentum.cc)
-target_link_libraries(grainfrac-momentum grainfrac_library)
-deal_ii_setup_target(grainfrac-momentum)

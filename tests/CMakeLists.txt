@@ -51,8 +51,13 @@ set_tests_properties(run/hdf5_output PROPERTIES
 set_tests_properties(run/mpi_consistency run/weibull_partition
   run/heterogeneity_study run/spalling_bar run/restart run/input_fuzz
   run/hdf5_output PROPERTIES PROCESSORS 2)
-set_property(TEST run/user_plugin APPEND PROPERTY
-  ENVIRONMENT "GRAINFRAC_PLUGIN=$<TARGET_FILE:grainfrac-momentum>")
+# The example plugin is built the way a user builds one: against GrainFrac
+# installed from this build, out of the source tree.
+set_property(TEST run/user_plugin APPEND PROPERTY ENVIRONMENT
+  "GRAINFRAC_BUILD_DIR=${CMAKE_BINARY_DIR}"
+  "GRAINFRAC_PLUGIN_SOURCE=${CMAKE_SOURCE_DIR}/contrib/plugin_example"
+  "GRAINFRAC_CMAKE=${CMAKE_COMMAND}"
+  "GRAINFRAC_DEAL_II_DIR=${deal.II_DIR}")
 
 find_program(GRAINFRAC_CLANG_FORMAT NAMES clang-format-14 clang-format)
 if(GRAINFRAC_CLANG_FORMAT)

@@ -66,6 +66,15 @@ namespace GrainFrac
   }
 
   void
+  CheckpointWriter::create_group(const std::string &name)
+  {
+    H5Gclose(checked(
+      H5Gcreate2(file, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+      "create " + name,
+      partial_name));
+  }
+
+  void
   CheckpointWriter::write_records(const std::string                &name,
                                   const std::vector<std::uint64_t> &keys,
                                   const std::vector<double>        &values,
@@ -95,11 +104,7 @@ namespace GrainFrac
     const auto [offset, total] =
       HDF5Calls::offset_and_total(local, communicator);
 
-    const hid_t group = checked(
-      H5Gcreate2(file, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-      "create " + name,
-      partial_name);
-    H5Gclose(group);
+    create_group(name);
     write_rows(file,
                HDF5Calls::dataset_name(name, "keys"),
                H5T_NATIVE_UINT64,
@@ -134,11 +139,7 @@ namespace GrainFrac
             "checkpoint: rank sums `" + name + "' differ in length.");
     if (longest == 0)
       return; // nothing to keep; the reader returns an empty vector
-    const hid_t group = checked(
-      H5Gcreate2(file, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-      "create " + name,
-      partial_name);
-    H5Gclose(group);
+    create_group(name);
     write_rows(file,
                HDF5Calls::dataset_name(name, "values"),
                H5T_NATIVE_DOUBLE,
@@ -157,11 +158,7 @@ namespace GrainFrac
     MPI_Comm_rank(communicator, &rank);
     unsigned long long length = text.size();
     MPI_Bcast(&length, 1, MPI_UNSIGNED_LONG_LONG, 0, communicator);
-    const hid_t group = checked(
-      H5Gcreate2(file, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
-      "create " + name,
-      partial_name);
-    H5Gclose(group);
+    create_group(name);
     write_rows(file,
                HDF5Calls::dataset_name(name, "text"),
                H5T_NATIVE_UCHAR,

@@ -63,6 +63,10 @@ namespace GrainFrac
     void
     close();
 
+    /** The group that holds the data sets of item @p name. */
+    void
+    create_group(const std::string &name);
+
     std::string final_name;
     std::string partial_name;
     MPI_Comm    communicator;
