@@ -7,6 +7,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
 #include <deal.II/base/symmetric_tensor.h>
+#include <deal.II/base/utilities.h>
 
 #include <deal.II/distributed/tria.h>
 
@@ -272,17 +273,56 @@ namespace
     std::ostringstream second;
     again.print_parameters(second, dealii::ParameterHandler::ShortPRM);
     check(first.str() == second.str(), "declared defaults read back unchanged");
-    bool constructed = true;
+    // The defaults also form a run that sets up and steps: with no load and
+    // no initial velocity the specimen stays at rest, so every row of the
+    // history has exactly zero kinetic and strain energy.
+    const std::string folder = "parameter_defaults_output";
+    prm.set("Output directory", folder);
+    prm.enter_subsection("Time stepping");
+    prm.set("Maximum number of steps", "5");
+    prm.leave_subsection();
+    prm.enter_subsection("Output");
+    prm.set("Write solution", "false");
+    prm.set("History interval", "0");
+    prm.leave_subsection();
+    bool ran = true;
     try
       {
+        std::ostringstream used;
+        prm.print_parameters(used, dealii::ParameterHandler::ShortPRM);
         Simulator simulator(prm, MPI_COMM_WORLD);
+        simulator.run(used.str());
       }
     catch (const std::exception &error)
       {
         std::cout << error.what() << std::endl;
-        constructed = false;
+        ran = false;
       }
-    check(constructed, "the declared defaults form a valid run");
+    check(ran, "the declared defaults form a run that sets up and steps");
+    std::ifstream history(folder + "/history.csv");
+    std::string   header, line;
+    std::getline(history, header);
+    const auto columns = dealii::Utilities::split_string_list(header);
+    const auto kinetic =
+      std::find(columns.begin(), columns.end(), "kinetic_energy");
+    const auto strain =
+      std::find(columns.begin(), columns.end(), "grain_strain_energy");
+    unsigned int rows           = 0;
+    double       largest_energy = -1;
+    while (std::getline(history, line) && kinetic != columns.end() &&
+           strain != columns.end())
+      {
+        const auto values = dealii::Utilities::split_string_list(line);
+        largest_energy =
+          std::max({largest_energy,
+                    std::abs(std::stod(values[kinetic - columns.begin()])),
+                    std::abs(std::stod(values[strain - columns.begin()]))});
+        ++rows;
+      }
+    check(rows == 6 && largest_energy == 0,
+          "the default run stays at rest: " + std::to_string(rows) +
+            " history rows (6 expected), largest energy " +
+            std::to_string(largest_energy) + " J (0 expected)");
   }
 
   void
