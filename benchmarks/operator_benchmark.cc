@@ -40,6 +40,7 @@
 #include <deal.II/lac/vector.h>
 
 #include <grainfrac/core/dof_layout.h>
+#include <grainfrac/core/key_hash.h>
 #include <grainfrac/grains/elastic_grain_operator.h>
 #include <grainfrac/interfaces/interface_set.h>
 #include <grainfrac/interfaces/linear_elastic_law.h>
@@ -85,11 +86,9 @@ namespace
   }
 
   double
-  hashed_value(std::uint64_t key)
+  hashed_value(const std::uint64_t key)
   {
-    key = (key ^ (key >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    key = (key ^ (key >> 27)) * 0x94d049bb133111ebULL;
-    return double((key ^ (key >> 31)) >> 11) / double(1ULL << 53) - 0.5;
+    return unit_interval(mix_bits(key)) - 0.5;
   }
 
   /** The linear interface law of GrainFrac in the textbook form. */

@@ -2,6 +2,7 @@
 
 #include <grainfrac/core/error.h>
 #include <grainfrac/core/trilinear_geometry.h>
+#include <grainfrac/core/voigt.h>
 #include <grainfrac/grains/elastic_grain_operator.h>
 #include <grainfrac/grains/elastic_kernel.h>
 
@@ -230,12 +231,10 @@ namespace GrainFrac
     loop<false, true, false>(u, nullptr, sums.data(), nullptr);
     std::vector<dealii::SymmetricTensor<2, 3>> stresses(
       layout->n_owned_slots());
-    const unsigned int index[6][2] = {
-      {0, 0}, {1, 1}, {2, 2}, {1, 2}, {0, 2}, {0, 1}};
     for (unsigned int s = 0; s < layout->n_owned_slots(); ++s)
       if (!layout->is_padding(s))
         for (unsigned int i = 0; i < 6; ++i)
-          stresses[s][index[i][0]][index[i][1]] =
+          stresses[s][voigt_pairs[i][0]][voigt_pairs[i][1]] =
             sums[6 * (s / simd_width) + i][s % simd_width] / volumes[s];
     return stresses;
   }

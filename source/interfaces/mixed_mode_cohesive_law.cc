@@ -2,6 +2,7 @@
 #include <deal.II/base/utilities.h>
 
 #include <grainfrac/core/error.h>
+#include <grainfrac/core/key_hash.h>
 #include <grainfrac/interfaces/mixed_mode_cohesive_law.h>
 
 #include <deal.II/base/mpi.h>
@@ -17,17 +18,6 @@ namespace GrainFrac
   {
     namespace
     {
-      /** A number in (0, 1) from a seed and a key (splitmix64). */
-      double
-      uniform_from_key(const std::uint64_t seed, const std::uint64_t key)
-      {
-        std::uint64_t x = key + 0x9e3779b97f4a7c15ULL * (seed + 1);
-        x               = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-        x               = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-        x               = x ^ (x >> 31);
-        return (double(x >> 11) + 0.5) / double(1ULL << 53);
-      }
-
       double
       tan_degrees(const double angle)
       {

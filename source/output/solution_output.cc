@@ -6,6 +6,7 @@
 #include <deal.II/numerics/data_out.h>
 
 #include <grainfrac/core/simulator.h>
+#include <grainfrac/core/voigt.h>
 #include <grainfrac/output/solution_output.h>
 
 #include <algorithm>
@@ -51,9 +52,6 @@ namespace GrainFrac
 
     const auto stresses =
       simulator.grains().cell_stresses(simulator.displacement());
-    const std::string component_names[6] = {"xx", "yy", "zz", "yz", "xz", "xy"};
-    const unsigned int index[6][2]       = {
-            {0, 0}, {1, 1}, {2, 2}, {1, 2}, {0, 2}, {0, 1}};
     std::vector<dealii::Vector<float>> stress(
       6, dealii::Vector<float>(mesh.n_active_cells()));
     dealii::Vector<float> von_mises(mesh.n_active_cells()),
@@ -68,7 +66,7 @@ namespace GrainFrac
           const unsigned int i     = cell->active_cell_index();
           const auto        &sigma = stresses[s];
           for (unsigned int c = 0; c < 6; ++c)
-            stress[c][i] = sigma[index[c][0]][index[c][1]];
+            stress[c][i] = sigma[voigt_pairs[c][0]][voigt_pairs[c][1]];
           von_mises[i] =
             std::sqrt(1.5 * dealii::scalar_product(dealii::deviator(sigma),
                                                    dealii::deviator(sigma)));
@@ -115,7 +113,7 @@ namespace GrainFrac
                              vector_field);
     for (unsigned int c = 0; c < 6; ++c)
       data_out.add_data_vector(stress[c],
-                               "stress_" + component_names[c],
+                               std::string("stress_") + voigt_names[c],
                                dealii::DataOut<3>::type_cell_data);
     data_out.add_data_vector(von_mises,
                              "von_mises_stress",

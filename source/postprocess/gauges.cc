@@ -9,6 +9,7 @@
 #include <grainfrac/core/error.h>
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/core/trilinear_geometry.h>
+#include <grainfrac/core/voigt.h>
 #include <grainfrac/postprocess/gauges.h>
 
 #include <limits>
@@ -174,14 +175,13 @@ namespace GrainFrac
                   }
               const auto &material = simulator.materials().material(
                 layout.cell(gauge.slot)->material_id());
-              const double lambda            = material.lame_lambda(),
-                           mu                = material.shear_modulus();
-              const double       trace       = dealii::trace(gradient);
-              const unsigned int index[6][2] = {
-                {0, 0}, {1, 1}, {2, 2}, {1, 2}, {0, 2}, {0, 1}};
+              const double lambda = material.lame_lambda(),
+                           mu     = material.shear_modulus();
+              const double trace  = dealii::trace(gradient);
               for (unsigned int i = 0; i < 6; ++i)
                 {
-                  const unsigned int a = index[i][0], b = index[i][1];
+                  const unsigned int a = voigt_pairs[i][0],
+                                     b = voigt_pairs[i][1];
                   values[6 + i] = mu * (gradient[a][b] + gradient[b][a]) +
                                   (a == b ? lambda * trace : 0.);
                 }

@@ -1,5 +1,6 @@
 #include <deal.II/base/mpi.h>
 
+#include <grainfrac/core/key_hash.h>
 #include <grainfrac/time_integration/stable_time_step.h>
 
 #include <cmath>
@@ -9,15 +10,11 @@ namespace GrainFrac
 {
   namespace
   {
-    /** A reproducible number in [-1, 1] from a key (splitmix64). */
+    /** A reproducible number in [-1, 1) from a key (splitmix64). */
     double
-    hashed_unit_value(std::uint64_t key)
+    hashed_unit_value(const std::uint64_t key)
     {
-      key += 0x9e3779b97f4a7c15ULL;
-      key = (key ^ (key >> 30)) * 0xbf58476d1ce4e5b9ULL;
-      key = (key ^ (key >> 27)) * 0x94d049bb133111ebULL;
-      key = key ^ (key >> 31);
-      return 2. * (double(key >> 11) / double(1ULL << 53)) - 1.;
+      return 2. * unit_interval(mix_bits(key + golden_gamma)) - 1.;
     }
   } // namespace
 
