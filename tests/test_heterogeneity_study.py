@@ -108,6 +108,48 @@ check(code == 0 and "1 to run" in text and
       "a run whose summary was lost runs again, to the same f_td %s Pa"
       % again[lost]["pullback_strength"])
 
+# An interrupted study continues its runs from their checkpoints: the
+# driver stops the running case with SIGTERM, grainfrac writes a checkpoint
+# and exits 75, and the next start resumes it, to the same figures.
+import signal  # noqa: E402
+import time  # noqa: E402
+
+interrupted_file = os.path.join(folder, "interrupted.json")
+interrupted = dict(study, **{"output directory": os.path.join(folder, "stop"),
+                             "exclude": [{"homogeneity_index": 1.5},
+                                         {"seed": [2, 3, 4]}]})
+with open(interrupted_file, "w") as stream:
+    json.dump(interrupted, stream)
+driver = subprocess.Popen([sys.executable, DRIVER, interrupted_file],
+                          stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                          text=True)
+run_history = os.path.join(folder, "stop", "runs", homogeneous["run"],
+                           "output", "history.csv")
+deadline = time.time() + 120
+while not os.path.exists(run_history) and time.time() < deadline:
+    time.sleep(0.05)
+time.sleep(0.5)
+driver.send_signal(signal.SIGTERM)
+driver.communicate(timeout=120)
+log_file = os.path.join(folder, "stop", "runs", homogeneous["run"], "log.txt")
+with open(log_file) as stream:
+    first_log = stream.read()
+check("stopped by SIGTERM" in first_log,
+      "the driver's SIGTERM stops the run after a checkpoint: %s" %
+      [line for line in first_log.splitlines() if "stopped" in line])
+result = subprocess.run([sys.executable, DRIVER, interrupted_file],
+                        stdout=subprocess.PIPE, stderr=subprocess.STDOUT,
+                        text=True)
+with open(log_file) as stream:
+    second_log = stream.read()
+with open(os.path.join(folder, "stop", "table.csv")) as stream:
+    resumed_rows = list(csv.DictReader(stream))
+check(result.returncode == 0 and "resumed from" in second_log and
+      resumed_rows[0]["status"] == "finished" and
+      resumed_rows[0]["pullback_strength"] == homogeneous["pullback_strength"],
+      "started again, the driver resumes the run from its checkpoint, to the "
+      "same f_td %s Pa" % resumed_rows[0].get("pullback_strength"))
+
 # The same homogeneous run as an MPI job of two ranks: the driver starts it
 # with mpirun, and it gives the figure of the one-rank run.
 parallel_file = os.path.join(folder, "parallel.json")
