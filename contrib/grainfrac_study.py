@@ -70,7 +70,8 @@ the variations; every combination of the variations is one run:
   "unfinished": started but failed, interrupted or still running; "not
   run"), the labels,
   the scalar entries of summary.json (cells, steps, wall_time, ...), the
-  peak of every history column under its own name, and the derived columns,
+  summary value of every history column (summary.json's `summary', as
+  each postprocessor declares it) under its own name, and the derived columns,
   Python expressions of those names (math functions allowed).
 
 The progress line (on stderr) shows the runs done, failed, and the time left

@@ -31,7 +31,7 @@ def disc(speed):
         "Boundary conditions/velocity/Pulse/Rise time=%g" % (2e-6 / speed),
         "End time=%g" % (4.5e-5 / speed),
     ])
-    return summary(output)["peak"]["brazilian_strength"], history(output)
+    return summary(output)["summary"]["brazilian_strength"], history(output)
 
 
 strength, h = disc(0.1)

@@ -23,5 +23,5 @@ scale = max(h["brazilian_tensile_stress"])
 check(scale > 1e6 and worst <= 1e-10 * scale,
       "brazilian_tensile_stress = 2 |P| / (pi D t) with D and t from the mesh "
       "(largest difference %.1e Pa of %.3e Pa)" % (worst, scale))
-check(abs(summary(output)["peak"]["brazilian_tensile_stress"] - scale)
+check(abs(summary(output)["summary"]["brazilian_tensile_stress"] - scale)
       <= 1e-10 * scale, "summary.json reports the peak")

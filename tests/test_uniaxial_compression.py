@@ -21,7 +21,7 @@ _, output = run(parameter_file("brazilian_disc.prm"), interfaces + [
     "Boundary conditions/velocity/Pulse/Rise time=2e-5",
     "End time=4.5e-4",
 ])
-sigma_t = summary(output)["peak"]["brazilian_strength"]
+sigma_t = summary(output)["summary"]["brazilian_strength"]
 
 
 def prism(speed):

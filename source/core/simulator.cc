@@ -734,22 +734,23 @@ namespace GrainFrac
       }
     if (do_history)
       {
-        HistoryColumns columns = {{"time", current_time},
-                                  {"step", double(step_number)}};
+        HistoryColumns           columns = {{"time", current_time},
+                                            {"step", double(step_number)}};
+        std::vector<SummaryKind> kinds   = {SummaryKind::final,
+                                            SummaryKind::final};
         for (auto &postprocessor : postprocessors)
-          postprocessor->evaluate(*this, columns);
+          {
+            postprocessor->evaluate(*this, columns);
+            for (std::size_t i = kinds.size(); i < columns.size(); ++i)
+              kinds.push_back(postprocessor->summary_kind(columns[i].first));
+          }
         for (const auto &[name, value] : columns)
           require(std::isfinite(value),
                   "The run became unstable at step " +
                     std::to_string(step_number) + ": history column `" + name +
                     "' is not finite.");
         history->write_row(columns);
-        if (peak_values.empty())
-          for (const auto &column : columns)
-            peak_values.emplace_back(column.first, 0.);
-        for (std::size_t i = 0; i < columns.size(); ++i)
-          peak_values[i].second =
-            std::max(peak_values[i].second, std::abs(columns[i].second));
+        summary_values.add_row(columns, kinds);
         next_history =
           history_interval > 0
             ? (std::floor(current_time / history_interval + 1e-9) + 1) *
@@ -812,10 +813,11 @@ namespace GrainFrac
          << "  \"wall_time\": " << wall_time << ",\n"
          << "  \"ns_per_cell_step\": " << 1e9 * seconds_per_step / cells
          << ",\n"
-         << "  \"peak\": {";
-    for (std::size_t i = 0; i < peak_values.size(); ++i)
-      json << (i == 0 ? "\n" : ",\n") << "    \"" << peak_values[i].first
-           << "\": " << peak_values[i].second;
+         << "  \"summary\": {";
+    const auto &summary = summary_values.values();
+    for (std::size_t i = 0; i < summary.size(); ++i)
+      json << (i == 0 ? "\n" : ",\n") << "    \"" << summary[i].first
+           << "\": " << summary[i].second;
     json << "\n  }\n}\n";
   }
 } // namespace GrainFrac

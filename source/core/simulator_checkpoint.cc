@@ -166,15 +166,15 @@ namespace GrainFrac
       state["next_output"]      = exact_text(next_output);
       state["next_history"]     = exact_text(next_history);
       state["history_rows"]     = std::to_string(history->n_rows());
-      std::string         peak_names;
-      std::vector<double> peaks;
-      for (const auto &[name, value] : peak_values)
+      std::string         summary_names;
+      std::vector<double> summaries;
+      for (const auto &[name, value] : summary_values.values())
         {
-          peak_names += name + '\n';
-          peaks.push_back(value);
+          summary_names += name + '\n';
+          summaries.push_back(value);
         }
-      state["peak_names"]  = peak_names;
-      state["peak_values"] = exact_text(peaks);
+      state["summary_names"]  = summary_names;
+      state["summary_values"] = exact_text(summaries);
       const std::vector<std::pair<double, std::string>> no_records;
       state["solution_records"] = encode_records(
         solution_output ? solution_output->written_records() : no_records);
@@ -300,15 +300,16 @@ namespace GrainFrac
         saved_entry(state, "postprocessor:" + postprocessor->name)));
 
     const auto peaks =
-      exact_values(saved_entry(state, "peak_values"), "peak_values");
-    std::istringstream peak_names(saved_entry(state, "peak_names"));
-    peak_values.clear();
+      exact_values(saved_entry(state, "summary_values"), "summary_values");
+    std::istringstream peak_names(saved_entry(state, "summary_names"));
+    std::vector<std::pair<std::string, double>> summary;
     for (const double peak : peaks)
       {
         std::string name;
         std::getline(peak_names, name);
-        peak_values.emplace_back(name, peak);
+        summary.emplace_back(name, peak);
       }
+    summary_values.restore(summary);
 
     solution_output =
       std::make_unique<SolutionOutput>(output_folder, mpi_communicator, format);

@@ -35,6 +35,13 @@ namespace GrainFrac
             columns.emplace_back(column + axis[c], global[3 * l + c]);
         }
     }
+
+    SummaryKind
+    BoundaryForces::summary_kind(const std::string &) const
+    {
+      // Signed reactions: the peak load is the largest magnitude.
+      return SummaryKind::largest_magnitude;
+    }
   } // namespace Postprocessors
 } // namespace GrainFrac
 

@@ -105,6 +105,15 @@ namespace GrainFrac
         exact_value(saved_entry(state, "strength_time"), "strength_time");
       split = saved_entry(state, "split") == "1";
     }
+
+    SummaryKind
+    BrazilianTest::summary_kind(const std::string &column) const
+    {
+      // The strength, its time and the split flag are running values.
+      return column == "brazilian_load" || column == "brazilian_tensile_stress"
+               ? SummaryKind::maximum
+               : SummaryKind::final;
+    }
   } // namespace Postprocessors
 } // namespace GrainFrac
 

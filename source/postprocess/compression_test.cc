@@ -97,6 +97,15 @@ namespace GrainFrac
         exact_value(saved_entry(state, "shear_cracks_at_peak"),
                     "shear_cracks_at_peak");
     }
+
+    SummaryKind
+    CompressionTest::summary_kind(const std::string &column) const
+    {
+      // The strength and the counts at its peak are running values already.
+      return column == "axial_stress" || column == "axial_strain"
+               ? SummaryKind::largest_magnitude
+               : SummaryKind::final;
+    }
   } // namespace Postprocessors
 } // namespace GrainFrac
 

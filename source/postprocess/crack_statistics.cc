@@ -71,6 +71,15 @@ namespace GrainFrac
                              total_weight > 0 ? global[i + 5 + d] / total_weight
                                               : 0.);
     }
+
+    SummaryKind
+    CrackStatistics::summary_kind(const std::string &column) const
+    {
+      // Partly damaged faces become cracks: their count peaks. Cracks,
+      // their area and centroids are what the run ends with.
+      return column == "damaged_interfaces" ? SummaryKind::maximum
+                                            : SummaryKind::final;
+    }
   } // namespace Postprocessors
 } // namespace GrainFrac
 

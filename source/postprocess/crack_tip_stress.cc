@@ -95,6 +95,12 @@ namespace GrainFrac
                                ? global[2 * k] / global[2 * k + 1]
                                : 0.);
     }
+
+    SummaryKind
+    CrackTipStress::summary_kind(const std::string &) const
+    {
+      return SummaryKind::maximum;
+    }
   } // namespace Postprocessors
 } // namespace GrainFrac
 

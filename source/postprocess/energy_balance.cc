@@ -77,6 +77,20 @@ namespace GrainFrac
         exact_value(saved_entry(state, "initial_energy"), "initial_energy");
       has_initial_energy = saved_entry(state, "has_initial_energy") == "1";
     }
+
+    SummaryKind
+    EnergyBalance::summary_kind(const std::string &column) const
+    {
+      // Dissipated energies and the work only grow: their final values.
+      // Stored energies rise and fall: their maxima. The balance error is
+      // signed.
+      if (column == "energy_balance_error")
+        return SummaryKind::largest_magnitude;
+      if (column.find("dissipation") != std::string::npos ||
+          column == "external_work")
+        return SummaryKind::final;
+      return SummaryKind::maximum;
+    }
   } // namespace Postprocessors
 } // namespace GrainFrac
 

@@ -207,6 +207,13 @@ namespace GrainFrac
           columns.emplace_back("gauge_" + gauges[g].name + "_" + suffix[i],
                                global[12 * g + i]);
     }
+
+    SummaryKind
+    Gauges::summary_kind(const std::string &) const
+    {
+      // Signed displacements, velocities and stresses at a point.
+      return SummaryKind::largest_magnitude;
+    }
   } // namespace Postprocessors
 } // namespace GrainFrac
 

@@ -67,6 +67,12 @@ namespace GrainFrac
       return found - names.begin();
     }
 
+    SummaryKind
+    Postprocessor::summary_kind(const std::string &) const
+    {
+      return SummaryKind::final;
+    }
+
     void
     Postprocessor::save_state(SavedState &) const
     {

@@ -259,6 +259,18 @@ namespace GrainFrac
            exact_values(saved_entry(state, "spall_planes"), "spall_planes"))
         spall_planes.push_back(static_cast<unsigned int>(plane));
     }
+
+    SummaryKind
+    SpallingTest::summary_kind(const std::string &column) const
+    {
+      // The pull-back drop restarts at every new velocity peak: its largest
+      // value is the pull-back of the test. Planes and distances only grow.
+      return column == "free_surface_velocity" ||
+                 column == "pullback_velocity_drop" ||
+                 column == "pullback_strength"
+               ? SummaryKind::maximum
+               : SummaryKind::final;
+    }
   } // namespace Postprocessors
 } // namespace GrainFrac
 

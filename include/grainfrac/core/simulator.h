@@ -21,6 +21,7 @@
 #include <grainfrac/output/crack_output.h>
 #include <grainfrac/output/history_file.h>
 #include <grainfrac/output/solution_output.h>
+#include <grainfrac/output/summary_values.h>
 #include <grainfrac/postprocess/postprocessor.h>
 #include <grainfrac/time_integration/central_difference.h>
 #include <grainfrac/time_integration/stable_time_step.h>
@@ -289,10 +290,10 @@ namespace GrainFrac
     std::chrono::steady_clock::time_point loop_start;
     std::chrono::steady_clock::time_point last_progress;
 
-    std::unique_ptr<SolutionOutput>             solution_output;
-    std::unique_ptr<CrackOutput>                crack_output;
-    std::unique_ptr<HistoryFile>                history;
-    std::vector<std::pair<std::string, double>> peak_values;
+    std::unique_ptr<SolutionOutput> solution_output;
+    std::unique_ptr<CrackOutput>    crack_output;
+    std::unique_ptr<HistoryFile>    history;
+    SummaryValues                   summary_values;
   };
 } // namespace GrainFrac
 

@@ -20,6 +20,9 @@ namespace GrainFrac
 
       void
       evaluate(const Simulator &simulator, HistoryColumns &columns) override;
+
+      SummaryKind
+      summary_kind(const std::string &column) const override;
     };
   } // namespace Postprocessors
 } // namespace GrainFrac

@@ -27,6 +27,9 @@ namespace GrainFrac
       void
       evaluate(const Simulator &simulator, HistoryColumns &columns) override;
 
+      SummaryKind
+      summary_kind(const std::string &column) const override;
+
     private:
       double       plane_y        = 0;
       double       tip_x          = 0;

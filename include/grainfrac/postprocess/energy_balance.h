@@ -26,6 +26,9 @@ namespace GrainFrac
       void
       evaluate(const Simulator &simulator, HistoryColumns &columns) override;
 
+      SummaryKind
+      summary_kind(const std::string &column) const override;
+
       void
       save_state(SavedState &state) const override;
 

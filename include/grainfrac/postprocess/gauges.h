@@ -34,6 +34,9 @@ namespace GrainFrac
       void
       evaluate(const Simulator &simulator, HistoryColumns &columns) override;
 
+      SummaryKind
+      summary_kind(const std::string &column) const override;
+
     private:
       struct Gauge
       {

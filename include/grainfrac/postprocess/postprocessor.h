@@ -6,6 +6,7 @@
 #include <grainfrac/checkpoint/saved_state.h>
 #include <grainfrac/core/plugin_registry.h>
 #include <grainfrac/output/history_file.h>
+#include <grainfrac/output/summary_values.h>
 
 #include <array>
 #include <string>
@@ -18,9 +19,9 @@ namespace GrainFrac
   {
     /**
      * Computes figures of the run at each history time and appends them as
-     * named columns of history.csv; summary.json reports the peak of every
-     * column. Values must be reduced over all MPI ranks (every rank returns
-     * the same numbers).
+     * named columns of history.csv; summary.json reports one value of each
+     * column, as summary_kind() declares. Values must be reduced over all MPI
+     * ranks (every rank returns the same numbers).
      */
     class Postprocessor
     {
@@ -37,6 +38,14 @@ namespace GrainFrac
 
       virtual void
       evaluate(const Simulator &simulator, HistoryColumns &columns) = 0;
+
+      /**
+       * How summary.json condenses the column @p column that this
+       * postprocessor adds: its maximum, its largest magnitude or its final
+       * value. `final' unless a postprocessor says otherwise.
+       */
+      virtual SummaryKind
+      summary_kind(const std::string &column) const;
 
       /**
        * Adds what the plugin must keep across a restart (running peaks,
