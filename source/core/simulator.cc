@@ -28,128 +28,7 @@ namespace GrainFrac
     InterfaceLaws::Registry::instance().check_unique_names("interface law");
     Postprocessors::Registry::instance().check_unique_names("postprocessor");
 
-    prm.declare_entry("Output directory",
-                      "output",
-                      dealii::Patterns::FileName(),
-                      "Folder that receives parameters.prm, solution.pvd, "
-                      "history.csv and summary.json; created if needed.");
-    prm.declare_entry("End time",
-                      "1e-4",
-                      dealii::Patterns::Double(0),
-                      "Simulated time at which the run stops (s).");
-    prm.declare_entry("Additional shared libraries",
-                      "",
-                      dealii::Patterns::List(dealii::Patterns::FileName()),
-                      "Shared libraries with user plugins (geometries, loads, "
-                      "interface laws, postprocessors), loaded before the "
-                      "parameters are read; relative to the folder of the "
-                      "parameter file.");
-
-    prm.enter_subsection("Time stepping");
-    prm.declare_entry(
-      "Time step scale factor",
-      "0.5",
-      dealii::Patterns::Double(0, 1),
-      "C in dt = C * dt_stable (dimensionless, at most 1), "
-      "where dt_stable = 2 / sqrt(lambda_max(M^-1 K)) of grains "
-      "and interfaces together. The paper uses C = 0.1 with its "
-      "bulk-only limit h_e / c_p.");
-    prm.declare_entry(
-      "Fixed time step",
-      "0",
-      dealii::Patterns::Double(0),
-      "If positive, the time step (s) instead of C * dt_stable.");
-    prm.declare_entry("Allow unstable time step",
-                      "false",
-                      dealii::Patterns::Bool(),
-                      "Run even when the Fixed time step exceeds the stable "
-                      "estimate; the run then stops at the first sign of "
-                      "instability. For tests of the instability detection.");
-    prm.declare_entry("Mass damping coefficient",
-                      "0",
-                      dealii::Patterns::Double(0),
-                      "alpha of the mass-proportional damping force -alpha M v "
-                      "(1/s), for quasi-static loading. Dynamic problems run "
-                      "undamped (0).");
-    prm.declare_entry(
-      "Maximum number of steps",
-      "0",
-      dealii::Patterns::Integer(0),
-      "If positive, the run stops after this many steps even "
-      "before the End time (steps); for short checks of a case.");
-    prm.declare_entry(
-      "Power iterations",
-      "100",
-      dealii::Patterns::Integer(5),
-      "Iterations of the power method that estimates "
-      "lambda_max(M^-1 K); always all of them, so that the step "
-      "does not depend on the number of ranks.");
-    prm.declare_entry(
-      "Stability check interval",
-      "20",
-      dealii::Patterns::Integer(1),
-      "Every this many steps the kinetic energy and the largest "
-      "speed are checked for signs of instability (steps).");
-    prm.leave_subsection();
-
-    prm.enter_subsection("Output");
-    prm.declare_entry("Solution interval",
-                      "1e-5",
-                      dealii::Patterns::Double(0),
-                      "Simulated time between ParaView outputs (s); 0 writes "
-                      "only the first and the last step.");
-    prm.declare_entry("Format",
-                      "vtu",
-                      dealii::Patterns::Selection("vtu|hdf5"),
-                      "File format of the solution and crack output: `vtu' "
-                      "writes solution.pvd and cracks.pvd with a .pvtu "
-                      "record per time and a .vtu piece per rank; `hdf5' "
-                      "writes solution.xdmf and cracks.xdmf with one .h5 "
-                      "file per time from all ranks (parallel HDF5), for "
-                      "large runs. ParaView opens both.");
-    prm.declare_entry("Write solution",
-                      "true",
-                      dealii::Patterns::Bool(),
-                      "Whether to write solution.pvd at all.");
-    prm.declare_entry("Write cracks",
-                      "true",
-                      dealii::Patterns::Bool(),
-                      "Whether to write cracks.pvd, the damaged and broken "
-                      "interfaces as surfaces, at the times of solution.pvd "
-                      "(laws with damage only; Write solution = false "
-                      "writes neither).");
-    prm.declare_entry("History interval",
-                      "0",
-                      dealii::Patterns::Double(0),
-                      "Simulated time between rows of history.csv (s); 0 "
-                      "writes a row every step.");
-    prm.declare_entry("Progress interval",
-                      "2",
-                      dealii::Patterns::Double(0),
-                      "Wall-clock time between progress lines (s).");
-    prm.leave_subsection();
-
-    prm.enter_subsection("Checkpointing");
-    prm.declare_entry("Steps between checkpoints",
-                      "0",
-                      dealii::Patterns::Integer(0),
-                      "Write a checkpoint every this many steps (steps); 0 "
-                      "writes none by step count. Checkpoints go to "
-                      "<Output directory>/checkpoints/ and `grainfrac "
-                      "--resume FILE' continues from the newest.");
-    prm.declare_entry("Wall time between checkpoints",
-                      "0",
-                      dealii::Patterns::Double(0),
-                      "Write a checkpoint when this much wall-clock time has "
-                      "passed since the last one (s); 0 writes none by time. "
-                      "With either interval set, the run also writes one at "
-                      "its end, which a longer End time can continue.");
-    prm.declare_entry("Checkpoints to keep",
-                      "2",
-                      dealii::Patterns::Integer(1),
-                      "How many of the newest checkpoints stay on disk; older "
-                      "ones are removed once a newer one is complete.");
-    prm.leave_subsection();
+    RunParameters::declare_parameters(prm);
 
     prm.enter_subsection("Initial conditions");
     prm.declare_entry(
@@ -209,36 +88,19 @@ namespace GrainFrac
       , triangulation(communicator)
       , fe(dealii::FE_DGQ<3>(1), 3)
   {
-    output_folder = prm.get("Output directory");
-    end_time      = prm.get_double("End time");
-    require(end_time > 0, "End time must be positive (s).");
-
-    prm.enter_subsection("Time stepping");
-    time_step_scale     = prm.get_double("Time step scale factor");
-    fixed_time_step     = prm.get_double("Fixed time step");
-    allow_unstable_step = prm.get_bool("Allow unstable time step");
-    integrator = CentralDifference(prm.get_double("Mass damping coefficient"));
-    power_iterations         = prm.get_integer("Power iterations");
-    maximum_steps            = prm.get_integer("Maximum number of steps");
-    stability_check_interval = prm.get_integer("Stability check interval");
-    prm.leave_subsection();
-    require(time_step_scale > 0,
-            "Time stepping/Time step scale factor must be positive.");
-
-    prm.enter_subsection("Output");
-    format            = output_format(prm.get("Format"));
-    write_solution    = prm.get_bool("Write solution");
-    write_cracks      = prm.get_bool("Write cracks");
-    output_interval   = prm.get_double("Solution interval");
-    history_interval  = prm.get_double("History interval");
-    progress_interval = prm.get_double("Progress interval");
-    prm.leave_subsection();
-
-    prm.enter_subsection("Checkpointing");
-    checkpoint_step_interval = prm.get_integer("Steps between checkpoints");
-    checkpoint_wall_interval = prm.get_double("Wall time between checkpoints");
-    checkpoints_to_keep      = prm.get_integer("Checkpoints to keep");
-    prm.leave_subsection();
+    parameters.parse_parameters(prm);
+    integrator =
+      CentralDifference(parameters.time_stepping.mass_damping_coefficient);
+    const auto &output = parameters.output;
+    history_schedule =
+      PeriodicSchedule(output.history_interval,
+                       PeriodicSchedule::AtZeroInterval::every_step);
+    output_schedule =
+      PeriodicSchedule(output.solution_interval,
+                       PeriodicSchedule::AtZeroInterval::first_step_only);
+    progress_schedule = WallClockSchedule(output.progress_interval, false);
+    checkpoint_clock =
+      WallClockSchedule(parameters.checkpointing.wall_time_interval, true);
 
     prm.enter_subsection("Initial conditions");
     initial_velocity_expression = prm.get("Velocity");
@@ -409,34 +271,38 @@ namespace GrainFrac
         std::max(local_speed, grain_materials.material(m).p_wave_speed());
     max_wave_speed = local_speed;
 
-    limits                   = estimate_stable_time_step(layout,
-                                       grain_operator,
-                                       interface_set,
-                                       mpi_communicator,
-                                       power_iterations);
+    limits =
+      estimate_stable_time_step(layout,
+                                grain_operator,
+                                interface_set,
+                                mpi_communicator,
+                                parameters.time_stepping.power_iterations);
     const double stable_step = limits.eigenvalue_step;
-    if (fixed_time_step > 0)
+    if (parameters.time_stepping.fixed_time_step > 0)
       {
-        dt = fixed_time_step;
+        dt = parameters.time_stepping.fixed_time_step;
         std::ostringstream message;
         message
           << std::scientific << std::setprecision(4)
-          << "Time stepping/Fixed time step = " << fixed_time_step
+          << "Time stepping/Fixed time step = "
+          << parameters.time_stepping.fixed_time_step
           << " s exceeds the stable limit " << stable_step
           << " s of grains and interfaces (interface spring estimate "
           << limits
                .interface << " s). Lower it, or leave it 0 for the automatic step.";
-        require(fixed_time_step <= stable_step || allow_unstable_step,
+        require(parameters.time_stepping.fixed_time_step <= stable_step ||
+                  parameters.time_stepping.allow_unstable_step,
                 message.str());
       }
     else
-      dt = time_step_scale * stable_step;
+      dt = parameters.time_stepping.scale_factor * stable_step;
     // Steps are counted in an unsigned int, and a run of more steps than it
     // holds would not end in any useful time either.
-    const double steps_to_end = end_time / dt;
+    const double steps_to_end = parameters.end_time / dt;
     require(steps_to_end < 4e9 ||
-              (maximum_steps > 0 && maximum_steps < 4000000000u),
-            "End time = " + to_text(end_time) + " s takes " +
+              (parameters.time_stepping.maximum_steps > 0 &&
+               parameters.time_stepping.maximum_steps < 4000000000u),
+            "End time = " + to_text(parameters.end_time) + " s takes " +
               to_text(steps_to_end) + " steps of " + to_text(dt) +
               " s, more than the 4e9 a run can count; lower End time or set "
               "Time stepping/Maximum number of steps.");
@@ -463,11 +329,12 @@ namespace GrainFrac
           << " power iterations, last relative change " << limits.last_change
           << ")\n"
           << "  time step used: " << dt << " s"
-          << (fixed_time_step > 0
+          << (parameters.time_stepping.fixed_time_step > 0
                 ? " (fixed)"
-                : " (scale factor " + to_text(time_step_scale) + ")")
-          << ", " << static_cast<unsigned long>(std::ceil(end_time / dt))
-          << " steps to " << end_time << " s" << std::endl;
+                : " (scale factor " +
+                    to_text(parameters.time_stepping.scale_factor) + ")")
+          << ", " << to_text(std::ceil(parameters.end_time / dt))
+          << " steps to " << parameters.end_time << " s" << std::endl;
     std::cout.unsetf(std::ios_base::floatfield);
   }
 
@@ -588,8 +455,9 @@ namespace GrainFrac
     open_output(used_parameters, history_rows_kept);
     install_stop_signal_handlers();
 
-    loop_start = last_progress = last_checkpoint_wall_time =
-      std::chrono::steady_clock::now();
+    loop_start = std::chrono::steady_clock::now();
+    progress_schedule.start();
+    checkpoint_clock.start();
     const unsigned int first_step = step_number;
     if (start == Start::fresh)
       {
@@ -604,14 +472,22 @@ namespace GrainFrac
       {
         if (step_number != last_checkpoint_step || step_number == 0)
           checkpoint_if_due();
-        finish_step();
+        postprocess_step();
+        write_output();
+        report_progress();
         if (is_last_step())
           break;
         advance_one_step();
         compute_step_forces();
       }
-    pcout << std::endl;
+    finish_run(wall_start, first_step);
+  }
 
+  void
+  Simulator::finish_run(const std::chrono::steady_clock::time_point wall_start,
+                        const unsigned int first_step) const
+  {
+    pcout << std::endl;
     const auto   wall_end = std::chrono::steady_clock::now();
     const double wall_time =
       std::chrono::duration<double>(wall_end - wall_start).count();
@@ -623,8 +499,8 @@ namespace GrainFrac
           << std::setprecision(2) << loop_time << " s (" << std::setprecision(1)
           << 1e9 * loop_time /
                (double(steps_run) * triangulation.n_global_active_cells())
-          << " ns per cell-step including output); results in " << output_folder
-          << "/" << std::endl;
+          << " ns per cell-step including output); results in "
+          << parameters.output_directory << "/" << std::endl;
   }
 
   void
@@ -636,41 +512,48 @@ namespace GrainFrac
       if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
         {
           std::error_code error;
-          std::filesystem::create_directories(output_folder, error);
-          std::ofstream parameters(output_folder + "/parameters.prm");
-          parameters << used_parameters;
-          require(!error && static_cast<bool>(parameters),
-                  "Output directory: cannot write to `" + output_folder +
-                    "/parameters.prm'.");
+          std::filesystem::create_directories(parameters.output_directory,
+                                              error);
+          std::ofstream file(parameters.output_directory + "/parameters.prm");
+          file << used_parameters;
+          require(!error && static_cast<bool>(file),
+                  "Output directory: cannot write to `" +
+                    parameters.output_directory + "/parameters.prm'.");
         }
-      history =
-        resumed ? std::make_unique<HistoryFile>(output_folder + "/history.csv",
-                                                mpi_communicator,
-                                                history_rows_kept)
-                : std::make_unique<HistoryFile>(output_folder + "/history.csv",
-                                                mpi_communicator);
+      history = resumed
+                  ? std::make_unique<HistoryFile>(parameters.output_directory +
+                                                    "/history.csv",
+                                                  mpi_communicator,
+                                                  history_rows_kept)
+                  : std::make_unique<HistoryFile>(parameters.output_directory +
+                                                    "/history.csv",
+                                                  mpi_communicator);
       if (!resumed)
-        law->write_initial_output(output_folder, mpi_communicator);
+        law->write_initial_output(parameters.output_directory,
+                                  mpi_communicator);
     });
     if (!solution_output)
-      solution_output = std::make_unique<SolutionOutput>(output_folder,
-                                                         mpi_communicator,
-                                                         format);
+      solution_output =
+        std::make_unique<SolutionOutput>(parameters.output_directory,
+                                         mpi_communicator,
+                                         parameters.output.format);
     // Collective: a rank without interfaces has no face damage either.
     const bool law_has_damage =
       dealii::Utilities::MPI::max(law->face_damage(interface_set).empty() ? 0
                                                                           : 1,
                                   mpi_communicator) > 0;
-    if (write_cracks && law_has_damage && !crack_output)
-      crack_output =
-        std::make_unique<CrackOutput>(output_folder, mpi_communicator, format);
+    if (parameters.output.write_cracks && law_has_damage && !crack_output)
+      crack_output = std::make_unique<CrackOutput>(parameters.output_directory,
+                                                   mpi_communicator,
+                                                   parameters.output.format);
   }
 
   bool
   Simulator::is_last_step() const
   {
-    return current_time >= end_time * (1 - 1e-12) ||
-           (maximum_steps > 0 && step_number >= maximum_steps);
+    return current_time >= parameters.end_time * (1 - 1e-12) ||
+           (parameters.time_stepping.maximum_steps > 0 &&
+            step_number >= parameters.time_stepping.maximum_steps);
   }
 
   void
@@ -706,15 +589,23 @@ namespace GrainFrac
     ++step_number;
   }
 
-  void
-  Simulator::finish_step()
+  bool
+  Simulator::output_due() const
   {
-    const bool is_last = is_last_step();
-    const bool do_output =
-      write_solution && (is_last || current_time >= next_output * (1 - 1e-12));
+    return parameters.output.write_solution &&
+           (is_last_step() || output_schedule.due(current_time));
+  }
+
+  void
+  Simulator::postprocess_step()
+  {
+    // The velocity at the whole step serves the stability check, the
+    // history row and the output.
+    const bool do_output = output_due();
     const bool do_history =
-      is_last || current_time >= next_history * (1 - 1e-12);
-    const bool do_check = step_number % stability_check_interval == 0;
+      is_last_step() || history_schedule.due(current_time);
+    const bool do_check =
+      step_number % parameters.time_stepping.stability_check_interval == 0;
 
     if (do_output || do_history || do_check)
       {
@@ -751,42 +642,42 @@ namespace GrainFrac
                     "' is not finite.");
         history->write_row(columns);
         summary_values.add_row(columns, kinds);
-        next_history =
-          history_interval > 0
-            ? (std::floor(current_time / history_interval + 1e-9) + 1) *
-                history_interval
-            : current_time;
+        history_schedule.done(current_time);
       }
-    if (do_output)
+  }
+
+  void
+  Simulator::write_output()
+  {
+    if (output_due())
       {
         solution_output->write(*this);
         if (crack_output)
           crack_output->write(*this);
-        next_output =
-          output_interval > 0
-            ? (std::floor(current_time / output_interval + 1e-9) + 1) *
-                output_interval
-            : std::numeric_limits<double>::max();
+        output_schedule.done(current_time);
       }
+  }
 
-    const auto now = std::chrono::steady_clock::now();
-    if (std::chrono::duration<double>(now - last_progress).count() >
-          progress_interval ||
-        is_last)
+  void
+  Simulator::report_progress()
+  {
+    if (progress_schedule.due() || is_last_step())
       {
-        const double elapsed =
-          std::chrono::duration<double>(now - loop_start).count();
+        const double elapsed = std::chrono::duration<double>(
+                                 std::chrono::steady_clock::now() - loop_start)
+                                 .count();
         const double left =
-          current_time > 0 ? elapsed * (end_time - current_time) / current_time
-                           : 0;
+          current_time > 0
+            ? elapsed * (parameters.end_time - current_time) / current_time
+            : 0;
         pcout << "\r  t = " << std::scientific << std::setprecision(3)
-              << current_time << " s of " << end_time << " s, step "
+              << current_time << " s of " << parameters.end_time << " s, step "
               << step_number << ", " << std::fixed << std::setprecision(0)
-              << std::min(100., 100. * current_time / end_time) << "%, "
-              << std::setprecision(1) << std::max(0., left) << " s left   "
-              << std::flush;
+              << std::min(100., 100. * current_time / parameters.end_time)
+              << "%, " << std::setprecision(1) << std::max(0., left)
+              << " s left   " << std::flush;
         std::cout.unsetf(std::ios_base::floatfield);
-        last_progress = now;
+        progress_schedule.done();
       }
   }
 
@@ -796,7 +687,7 @@ namespace GrainFrac
   {
     if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) != 0)
       return;
-    std::ofstream json(output_folder + "/summary.json");
+    std::ofstream json(parameters.output_directory + "/summary.json");
     json << std::setprecision(12);
     const double cells = triangulation.n_global_active_cells();
     json << "{\n"

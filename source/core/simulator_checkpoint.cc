@@ -70,25 +70,20 @@ namespace GrainFrac
   std::string
   Simulator::checkpoint_directory() const
   {
-    return output_folder + "/checkpoints";
+    return parameters.output_directory + "/checkpoints";
   }
 
   void
   Simulator::checkpoint_if_due()
   {
-    int        wanted = received_stop_signal() != 0 ? 2 : 0;
-    const bool periodic =
-      checkpoint_step_interval > 0 || checkpoint_wall_interval > 0;
+    int wanted = received_stop_signal() != 0 ? 2 : 0;
     // The last step too, so that a longer End time can continue the run.
-    if (periodic && is_last_step())
+    if (parameters.checkpointing.periodic() && is_last_step())
       wanted = std::max(wanted, 1);
-    if (checkpoint_step_interval > 0 && step_number > 0 &&
-        step_number % checkpoint_step_interval == 0)
+    if (parameters.checkpointing.step_interval > 0 && step_number > 0 &&
+        step_number % parameters.checkpointing.step_interval == 0)
       wanted = std::max(wanted, 1);
-    if (checkpoint_wall_interval > 0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() -
-                                      last_checkpoint_wall_time)
-            .count() >= checkpoint_wall_interval)
+    if (checkpoint_clock.due())
       wanted = std::max(wanted, 1);
     // One rank's clock or signal decides for all of them.
     wanted = dealii::Utilities::MPI::max(wanted, mpi_communicator);
@@ -163,8 +158,8 @@ namespace GrainFrac
       state["step"]             = std::to_string(step_number);
       state["time_step"]        = exact_text(dt);
       state["reference_energy"] = exact_text(reference_energy);
-      state["next_output"]      = exact_text(next_output);
-      state["next_history"]     = exact_text(next_history);
+      state["next_output"]      = exact_text(output_schedule.next_time());
+      state["next_history"]     = exact_text(history_schedule.next_time());
       state["history_rows"]     = std::to_string(history->n_rows());
       std::string         summary_names;
       std::vector<double> summaries;
@@ -197,11 +192,13 @@ namespace GrainFrac
     if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
       {
         const auto names = complete_checkpoints(directory, MPI_COMM_SELF);
-        for (std::size_t i = checkpoints_to_keep; i < names.size(); ++i)
+        for (std::size_t i = parameters.checkpointing.to_keep; i < names.size();
+             ++i)
           std::filesystem::remove(names[i]);
       }
-    last_checkpoint_step      = step_number;
-    last_checkpoint_wall_time = std::chrono::steady_clock::now();
+    last_checkpoint_step = step_number;
+    checkpoint_clock.done();
+    const auto written_at = std::chrono::steady_clock::now();
     if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
       {
         std::error_code error;
@@ -209,9 +206,7 @@ namespace GrainFrac
         pcout << "\n  checkpoint " << file_name << ": " << std::fixed
               << std::setprecision(1) << (error ? 0. : bytes / 1048576.)
               << " MiB in " << std::setprecision(2)
-              << std::chrono::duration<double>(last_checkpoint_wall_time -
-                                               write_start)
-                   .count()
+              << std::chrono::duration<double>(written_at - write_start).count()
               << " s" << std::endl;
         std::cout.unsetf(std::ios_base::floatfield);
       }
@@ -246,9 +241,10 @@ namespace GrainFrac
     dt           = exact_value(saved_entry(state, "time_step"), "time_step");
     reference_energy =
       exact_value(saved_entry(state, "reference_energy"), "reference_energy");
-    next_output = exact_value(saved_entry(state, "next_output"), "next_output");
-    next_history =
-      exact_value(saved_entry(state, "next_history"), "next_history");
+    output_schedule.restore(
+      exact_value(saved_entry(state, "next_output"), "next_output"));
+    history_schedule.restore(
+      exact_value(saved_entry(state, "next_history"), "next_history"));
 
     std::vector<std::uint64_t> keys;
     for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
@@ -312,16 +308,19 @@ namespace GrainFrac
     summary_values.restore(summary);
 
     solution_output =
-      std::make_unique<SolutionOutput>(output_folder, mpi_communicator, format);
+      std::make_unique<SolutionOutput>(parameters.output_directory,
+                                       mpi_communicator,
+                                       parameters.output.format);
     solution_output->continue_records(
       decode_records(saved_entry(state, "solution_records")));
     const auto crack_records =
       decode_records(saved_entry(state, "crack_records"));
     if (!crack_records.empty())
       {
-        crack_output = std::make_unique<CrackOutput>(output_folder,
-                                                     mpi_communicator,
-                                                     format);
+        crack_output =
+          std::make_unique<CrackOutput>(parameters.output_directory,
+                                        mpi_communicator,
+                                        parameters.output.format);
         crack_output->continue_records(crack_records);
       }
 

@@ -11,6 +11,9 @@
 #include <deal.II/fe/fe_system.h>
 
 #include <grainfrac/core/dof_layout.h>
+#include <grainfrac/core/periodic_schedule.h>
+#include <grainfrac/core/run_parameters.h>
+#include <grainfrac/core/wall_clock_schedule.h>
 #include <grainfrac/geometry/geometry_model.h>
 #include <grainfrac/grains/elastic_grain_operator.h>
 #include <grainfrac/grains/grain_map.h>
@@ -177,7 +180,7 @@ namespace GrainFrac
     const std::string &
     output_directory() const
     {
-      return output_folder;
+      return parameters.output_directory;
     }
 
   private:
@@ -193,9 +196,22 @@ namespace GrainFrac
     /** The forces and loads of the current step. */
     void
     compute_step_forces();
-    /** Stability check, history row, output and progress of the step. */
+    /** Stability check and history row of the step (as scheduled). */
     void
-    finish_step();
+    postprocess_step();
+    /** Whether the step writes solution (and crack) output. */
+    bool
+    output_due() const;
+    /** Solution and crack output of the step (as scheduled). */
+    void
+    write_output();
+    /** The progress line (as scheduled, and at the last step). */
+    void
+    report_progress();
+    /** summary.json and the closing line of the run. */
+    void
+    finish_run(std::chrono::steady_clock::time_point wall_start,
+               unsigned int                          first_step) const;
     /** The central difference update to the next step. */
     void
     advance_one_step();
@@ -244,30 +260,11 @@ namespace GrainFrac
     std::vector<std::unique_ptr<Postprocessors::Postprocessor>> postprocessors;
     std::string initial_velocity_expression;
 
-    // Run control.
-    std::string  output_folder;
-    double       end_time;
-    double       time_step_scale;
-    double       fixed_time_step;
-    bool         allow_unstable_step;
-    unsigned int power_iterations;
-    unsigned int maximum_steps;
-    OutputFormat format;
-    bool         write_solution;
-    bool         write_cracks;
-    double       output_interval;
-    double       history_interval;
-    double       progress_interval;
-    unsigned int stability_check_interval;
-
-    // Checkpointing.
-    unsigned int                          checkpoint_step_interval;
-    double                                checkpoint_wall_interval;
-    unsigned int                          checkpoints_to_keep;
-    unsigned int                          last_checkpoint_step = 0;
-    std::chrono::steady_clock::time_point last_checkpoint_wall_time;
-    std::string                           last_checkpoint_file;
-    std::string parameters_text; // the used parameters, as in parameters.prm
+    // Run control, time stepping, output and checkpoint settings.
+    RunParameters parameters;
+    std::string   parameters_text; // the used parameters, as in parameters.prm
+    unsigned int  last_checkpoint_step = 0;
+    std::string   last_checkpoint_file;
 
     DofLayout            layout;
     ElasticGrainOperator grain_operator;
@@ -284,11 +281,12 @@ namespace GrainFrac
     double         kinetic_energy_at_step = 0;
     double         max_wave_speed         = 0;
 
-    // Schedule of the periodic actions, in simulated and wall-clock time.
-    double                                next_output  = 0;
-    double                                next_history = 0;
+    // The periodic actions, each scheduled by its own object.
+    PeriodicSchedule                      history_schedule;
+    PeriodicSchedule                      output_schedule;
+    WallClockSchedule                     progress_schedule;
+    WallClockSchedule                     checkpoint_clock;
     std::chrono::steady_clock::time_point loop_start;
-    std::chrono::steady_clock::time_point last_progress;
 
     std::unique_ptr<SolutionOutput> solution_output;
     std::unique_ptr<CrackOutput>    crack_output;
