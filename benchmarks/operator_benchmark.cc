@@ -745,7 +745,7 @@ main(int argc, char **argv)
     grains.apply(u_fracture, force);
     cohesive.add_forces(
       interfaces, u_fracture, force, 0, interfaces.n_batches());
-    const auto fresh_statistics = cohesive.statistics(interfaces);
+    const auto fresh_statistics = cohesive.damage_statistics(interfaces);
     textbook_cohesive(reference_force, u_fracture_dealii);
     double fracture_scale = 0, fracture_difference = 0;
     for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
@@ -774,24 +774,25 @@ main(int argc, char **argv)
     std::fill(textbook_state.begin(), textbook_state.end(), 0.);
     const double dt         = 0.5 * interfaces.local_time_step_limit();
     const auto   ours       = time_our_step(cohesive, u_fracture, dt);
-    const auto   statistics = cohesive.statistics(interfaces);
+    const auto   statistics = cohesive.damage_statistics(interfaces);
     const double reference  = time_dealii_step(std::max(1u, steps / 50),
                                               u_fracture_dealii,
                                               dt,
                                               textbook_cohesive);
-    const auto   share      = [&](const std::map<std::string, double> &counts) {
-      return (counts.at("damaged_interfaces") + counts.at("tensile_cracks") +
-              counts.at("shear_cracks")) /
-             interfaces.n_faces();
-    };
+    const auto   share =
+      [&](const InterfaceLaws::InterfaceLaw::DamageStatistics &counts) {
+        return (counts.partly_damaged + counts.tensile_cracks +
+                counts.shear_cracks) /
+               interfaces.n_faces();
+      };
     cohesive.initialize(interfaces);
     const auto   all_inelastic = time_our_step(cohesive, u_everywhere, dt);
-    const double share_all     = share(cohesive.statistics(interfaces));
+    const double share_all     = share(cohesive.damage_statistics(interfaces));
     std::ostringstream extra;
     extra << ", \"damaged_share_first_step\": " << share(fresh_statistics)
           << ", \"damaged_share_end\": " << share(statistics)
           << ", \"broken_share_end\": "
-          << (statistics.at("tensile_cracks") + statistics.at("shear_cracks")) /
+          << (statistics.tensile_cracks + statistics.shear_cracks) /
                interfaces.n_faces()
           << ", \"all_damaged_ns_per_cell_step\": " << ns(all_inelastic.full)
           << ", \"all_damaged_interface_ns_per_cell_step\": "

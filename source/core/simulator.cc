@@ -537,11 +537,7 @@ namespace GrainFrac
         std::make_unique<SolutionOutput>(parameters.output_directory,
                                          mpi_communicator,
                                          parameters.output.format);
-    // Collective: a rank without interfaces has no face damage either.
-    const bool law_has_damage =
-      dealii::Utilities::MPI::max(law->face_damage(interface_set).empty() ? 0
-                                                                          : 1,
-                                  mpi_communicator) > 0;
+    const bool law_has_damage = law->has_damage();
     if (parameters.output.write_cracks && law_has_damage && !crack_output)
       crack_output = std::make_unique<CrackOutput>(parameters.output_directory,
                                                    mpi_communicator,

@@ -14,8 +14,14 @@ namespace GrainFrac
     {
     }
 
-    std::map<std::string, double>
-    InterfaceLaw::statistics(const InterfaceSet &) const
+    bool
+    InterfaceLaw::has_damage() const
+    {
+      return false;
+    }
+
+    InterfaceLaw::DamageStatistics
+    InterfaceLaw::damage_statistics(const InterfaceSet &) const
     {
       return {};
     }

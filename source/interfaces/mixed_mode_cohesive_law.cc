@@ -837,8 +837,9 @@ namespace GrainFrac
       return {dissipated[0], dissipated[1], dissipated[2]};
     }
 
-    std::map<std::string, double>
-    MixedModeCohesiveLaw::statistics(const InterfaceSet &interfaces) const
+    InterfaceLaw::DamageStatistics
+    MixedModeCohesiveLaw::damage_statistics(
+      const InterfaceSet &interfaces) const
     {
       // A face counts once, by its most advanced point: broken before
       // damaged, and a broken face by the mode of its first failed point.
@@ -861,10 +862,12 @@ namespace GrainFrac
             else if (largest > 0)
               damaged += 1;
           }
-      return {{"damaged_interfaces", damaged},
-              {"tensile_cracks", counts[1]},
-              {"shear_cracks", counts[2]},
-              {"initial_cracks", counts[3]}};
+      DamageStatistics statistics;
+      statistics.partly_damaged = damaged;
+      statistics.tensile_cracks = counts[1];
+      statistics.shear_cracks   = counts[2];
+      statistics.initial_cracks = counts[3];
+      return statistics;
     }
 
     MixedModeCohesiveLaw::PointInput

@@ -17,14 +17,28 @@ namespace GrainFrac
                               HistoryColumns  &columns)
     {
       const auto &interfaces = simulator.interfaces();
-      const auto  counts     = simulator.interface_law().statistics(interfaces);
+      const auto &law        = simulator.interface_law();
+      const auto  counts     = law.damage_statistics(interfaces);
+      // The count columns only for laws that damage interfaces.
+      const std::vector<std::pair<const char *, double>> count_columns =
+        law.has_damage()
+          ? std::vector<
+              std::pair<const char *, double>>{{"damaged_interfaces",
+                                                counts.partly_damaged},
+                                               {"initial_cracks",
+                                                counts.initial_cracks},
+                                               {"shear_cracks",
+                                                counts.shear_cracks},
+                                               {"tensile_cracks",
+                                                counts.tensile_cracks}}
+          : std::vector<std::pair<const char *, double>>{};
       std::vector<double> local;
-      for (const auto &entry : counts)
+      for (const auto &entry : count_columns)
         local.push_back(entry.second);
 
       // Where the damage is: the area of the broken faces and its centroid,
       // and the centroid of the faces weighted by area times damage.
-      const auto damage = simulator.interface_law().face_damage(interfaces);
+      const auto damage = law.face_damage(interfaces);
       double     weight = 0, moment[3] = {0, 0, 0}, broken_area = 0,
              broken_moment[3] = {0, 0, 0};
       if (!damage.empty())
@@ -58,7 +72,7 @@ namespace GrainFrac
       std::vector<double> global(local.size());
       dealii::Utilities::MPI::sum(local, simulator.communicator(), global);
       std::size_t i = 0;
-      for (const auto &entry : counts)
+      for (const auto &entry : count_columns)
         columns.emplace_back(entry.first, global[i++]);
       const double area = global[i], total_weight = global[i + 4];
       const char  *axes[3] = {"x", "y", "z"};

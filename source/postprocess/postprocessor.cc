@@ -43,13 +43,9 @@ namespace GrainFrac
     crack_counts(const Simulator &simulator)
     {
       const auto counts =
-        simulator.interface_law().statistics(simulator.interfaces());
-      const auto count = [&](const char *key) {
-        const auto entry = counts.find(key);
-        return entry == counts.end() ? 0. : entry->second;
-      };
-      const std::vector<double> local = {count("tensile_cracks"),
-                                         count("shear_cracks")};
+        simulator.interface_law().damage_statistics(simulator.interfaces());
+      const std::vector<double> local = {counts.tensile_cracks,
+                                         counts.shear_cracks};
       std::vector<double>       global(2);
       dealii::Utilities::MPI::sum(local, simulator.communicator(), global);
       return {global[0], global[1]};

@@ -120,8 +120,7 @@ namespace GrainFrac
 
       const auto &interfaces = simulator.interfaces();
       // Laws without damage (linear elastic) never break a section.
-      law_has_damage =
-        !simulator.interface_law().face_damage(interfaces).empty();
+      law_has_damage = simulator.interface_law().has_damage();
       std::vector<double> local_positions;
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
         for (unsigned int l = 0; l < simd_width; ++l)

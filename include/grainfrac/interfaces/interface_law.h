@@ -52,12 +52,29 @@ namespace GrainFrac
                  unsigned int          end) = 0;
 
       /**
-       * Counts the law reports at a history time (damaged points, cracks by
-       * mode...), summed over the faces this rank counts: history.csv columns
-       * of the `crack statistics' postprocessor. None by default.
+       * Whether the law damages interfaces at all; a law that does provides
+       * damage_statistics(), face_damage() and point_state(). False by
+       * default.
        */
-      virtual std::map<std::string, double>
-      statistics(const InterfaceSet &interfaces) const;
+      virtual bool
+      has_damage() const;
+
+      /** Faces by state, each counted once by its most advanced point. */
+      struct DamageStatistics
+      {
+        double partly_damaged = 0; // some point damaged, none broken
+        double tensile_cracks = 0; // broken, first point in tension
+        double shear_cracks   = 0; // broken, first point in shear
+        double initial_cracks = 0; // cracked from the start
+      };
+
+      /**
+       * The counts over the faces this rank counts (not reduced over the
+       * ranks): history.csv columns of the `crack statistics' postprocessor.
+       * Zeros by default.
+       */
+      virtual DamageStatistics
+      damage_statistics(const InterfaceSet &interfaces) const;
 
       /**
        * The damage (0 intact, 1 broken) of each face, the largest over its

@@ -97,8 +97,14 @@ namespace GrainFrac
        * `shear_cracks' and `initial_cracks' (faces with a failed point, by the
        * mode of its failure).
        */
-      std::map<std::string, double>
-      statistics(const InterfaceSet &interfaces) const override;
+      bool
+      has_damage() const override
+      {
+        return true;
+      }
+
+      DamageStatistics
+      damage_statistics(const InterfaceSet &interfaces) const override;
 
       std::vector<double>
       face_damage(const InterfaceSet &interfaces) const override;
