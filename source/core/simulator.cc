@@ -109,10 +109,9 @@ namespace GrainFrac
     prm.enter_subsection("Geometry");
     const std::string model = prm.get("Model");
     global_refinements      = prm.get_integer("Global refinements");
-    geometry = Geometry::Registry::instance().create(model, "geometry model");
-    prm.enter_subsection(model);
-    geometry->parse_parameters(prm);
-    prm.leave_subsection();
+    geometry = Geometry::Registry::instance().create_and_parse(model,
+                                                               "geometry model",
+                                                               prm);
     prm.leave_subsection();
 
     grain_materials.parse_parameters(prm);
@@ -120,10 +119,9 @@ namespace GrainFrac
     prm.enter_subsection("Interfaces");
     const std::string law_name = prm.get("Law");
     stiffness_parameters.parse_parameters(prm);
-    law = InterfaceLaws::Registry::instance().create(law_name, "interface law");
-    prm.enter_subsection(law_name);
-    law->parse_parameters(prm);
-    prm.leave_subsection();
+    law = InterfaceLaws::Registry::instance().create_and_parse(law_name,
+                                                               "interface law",
+                                                               prm);
     prm.leave_subsection();
 
     loads.parse_parameters(prm);
@@ -132,13 +130,10 @@ namespace GrainFrac
     for (const auto &name : dealii::Utilities::split_string_list(
            prm.get("List of postprocessors")))
       {
-        auto postprocessor =
-          Postprocessors::Registry::instance().create(name, "postprocessor");
-        postprocessor->name = name;
-        prm.enter_subsection(name);
-        postprocessor->parse_parameters(prm);
-        prm.leave_subsection();
-        postprocessors.push_back(std::move(postprocessor));
+        postprocessors.push_back(
+          Postprocessors::Registry::instance().create_and_parse(name,
+                                                                "postprocessor",
+                                                                prm));
       }
     prm.leave_subsection();
   }

@@ -39,11 +39,7 @@ namespace GrainFrac
          dealii::Utilities::split_string_list(prm.get("Active loads")))
       {
         ActiveLoad load;
-        load.plugin       = registry.create(name, "boundary load");
-        load.plugin->name = name;
-        prm.enter_subsection(name);
-        load.plugin->parse_parameters(prm);
-        prm.leave_subsection();
+        load.plugin = registry.create_and_parse(name, "boundary load", prm);
         loads.push_back(std::move(load));
       }
     prm.leave_subsection();

@@ -9,6 +9,8 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace GrainFrac
@@ -110,6 +112,26 @@ namespace GrainFrac
       return entry->second.create();
     }
 
+    /**
+     * The one create-enter-parse step of every plugin system: creates the
+     * plugin @p name, gives it its name (for plugins that have one, used in
+     * their messages and history columns), and lets it read its entries
+     * from the subsection of that name of the current one in @p prm.
+     */
+    std::unique_ptr<InterfaceType>
+    create_and_parse(const std::string        &name,
+                     const std::string        &what,
+                     dealii::ParameterHandler &prm) const
+    {
+      auto plugin = create(name, what);
+      if constexpr (has_name_member<InterfaceType>::value)
+        plugin->name = name;
+      prm.enter_subsection(name);
+      plugin->parse_parameters(prm);
+      prm.leave_subsection();
+      return plugin;
+    }
+
     const std::map<std::string, Entry> &
     all() const
     {
@@ -117,6 +139,16 @@ namespace GrainFrac
     }
 
   private:
+    template <typename T, typename = void>
+    struct has_name_member : std::false_type
+    {
+    };
+    template <typename T>
+    struct has_name_member<T, std::void_t<decltype(std::declval<T &>().name)>>
+        : std::true_type
+    {
+    };
+
     std::map<std::string, Entry> entries;
     std::vector<std::string>     duplicates;
   };
