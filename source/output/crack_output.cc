@@ -29,6 +29,44 @@ namespace GrainFrac
       displacement_x = opening_x + 3,
       n_crack_fields = displacement_x + 3
     };
+
+    /** The crack surfaces as deal.II's intermediate format, for its writers. */
+    class CrackPatches : public dealii::DataOutInterface<2, 3>
+    {
+    public:
+      CrackPatches(std::vector<dealii::DataOutBase::Patch<2, 3>> &&patches,
+                   const std::vector<std::string>                 &names,
+                   const XdmfSeries::VectorRanges                 &vectors)
+          : patches(std::move(patches))
+          , names(names)
+          , vectors(vectors)
+      {
+      }
+
+    protected:
+      const std::vector<dealii::DataOutBase::Patch<2, 3>> &
+      get_patches() const override
+      {
+        return patches;
+      }
+
+      std::vector<std::string>
+      get_dataset_names() const override
+      {
+        return names;
+      }
+
+      XdmfSeries::VectorRanges
+      get_nonscalar_data_ranges() const override
+      {
+        return vectors;
+      }
+
+    private:
+      std::vector<dealii::DataOutBase::Patch<2, 3>> patches;
+      std::vector<std::string>                      names;
+      XdmfSeries::VectorRanges                      vectors;
+    };
   } // namespace
 
   CrackOutput::CrackOutput(const std::string &directory,
@@ -148,62 +186,27 @@ namespace GrainFrac
          "displacement",
          dealii::DataComponentInterpretation::component_is_part_of_vector}};
 
+    // Times without a damaged interface anywhere have no record.
+    if (dealii::Utilities::MPI::sum(patches.size(), communicator) == 0)
+      return;
     if (format == OutputFormat::hdf5)
       {
         xdmf.write(patches, names, vectors, simulator.time());
         return;
       }
 
+    // One .vtu for all ranks (deal.II's MPI-IO writer, which leaves out the
+    // pieces of ranks without cracks) and its .pvtu record.
+    CrackPatches                  surfaces(std::move(patches), names, vectors);
     dealii::DataOutBase::VtkFlags flags;
     flags.time  = simulator.time();
     flags.cycle = simulator.step();
-
-    const unsigned int rank =
-                         dealii::Utilities::MPI::this_mpi_process(communicator),
-                       n_ranks =
-                         dealii::Utilities::MPI::n_mpi_processes(communicator);
-    const std::string stem =
-      "cracks_" + dealii::Utilities::int_to_string(records.size(), 5);
-    const auto piece = [&](const unsigned int r) {
-      return stem + "." + dealii::Utilities::int_to_string(r, 4) + ".vtu";
-    };
-    std::ofstream vtu(directory + "/" + piece(rank));
-    if (!patches.empty())
-      dealii::DataOutBase::write_vtu(patches, names, vectors, flags, vtu);
-    else
-      {
-        // deal.II writes an empty patch list without the cell offsets that
-        // VTK readers require; an empty piece is written here instead.
-        vtu << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" "
-               "version=\"0.1\" byte_order=\"LittleEndian\">\n"
-               "<UnstructuredGrid><Piece NumberOfPoints=\"0\" "
-               "NumberOfCells=\"0\">\n<Points><DataArray type=\"Float32\" "
-               "NumberOfComponents=\"3\" format=\"ascii\"/></Points>\n"
-               "<Cells><DataArray type=\"Int32\" Name=\"connectivity\" "
-               "format=\"ascii\"/><DataArray type=\"Int32\" "
-               "Name=\"offsets\" format=\"ascii\"/><DataArray "
-               "type=\"UInt8\" Name=\"types\" format=\"ascii\"/></Cells>\n"
-               "<PointData>\n";
-        for (unsigned int i = 0; i < names.size(); ++i)
-          if (i < opening_x)
-            vtu << "<DataArray type=\"Float32\" Name=\"" << names[i]
-                << "\" format=\"ascii\"/>\n";
-          else if (i == opening_x || i == displacement_x)
-            vtu << "<DataArray type=\"Float32\" Name=\"" << names[i]
-                << "\" NumberOfComponents=\"3\" format=\"ascii\"/>\n";
-        vtu << "</PointData>\n</Piece></UnstructuredGrid>\n</VTKFile>\n";
-      }
-    vtu.close();
-    const std::string record = stem + ".pvtu";
+    surfaces.set_flags(flags);
+    const std::string record = surfaces.write_vtu_with_pvtu_record(
+      directory + "/", "cracks", records.size(), communicator, 5, 1);
     records.emplace_back(simulator.time(), record);
-    if (rank == 0)
+    if (dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
       {
-        std::vector<std::string> pieces;
-        for (unsigned int r = 0; r < n_ranks; ++r)
-          pieces.push_back(piece(r));
-        std::ofstream pvtu(directory + "/" + record);
-        dealii::DataOutBase::write_pvtu_record(
-          pvtu, pieces, names, vectors, flags);
         std::ofstream pvd(directory + "/cracks.pvd");
         dealii::DataOutBase::write_pvd_record(pvd, records);
       }

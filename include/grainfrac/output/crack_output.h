@@ -15,9 +15,12 @@ namespace GrainFrac
   class Simulator;
 
   /**
-   * The ParaView time series cracks.pvd: the damaged and broken interfaces
-   * as quadrilateral surfaces, one .pvtu record per output time with a .vtu
-   * piece per rank (each face written once, by the rank that counts it).
+   * The ParaView time series cracks.pvd (or cracks.xdmf): the damaged and
+   * broken interfaces as quadrilateral surfaces, as deal.II patches written
+   * by its own writers: per output time one .vtu that all ranks write
+   * together (MPI-IO) with its .pvtu record, or one .h5 (XdmfSeries). Each
+   * face is written once, by the rank that counts it; a time without any
+   * damaged interface has no record.
    * Point fields at the face vertices: from the integration point next to
    * the vertex, damage D, failure mode (0 intact, 1 tensile, 2 shear,
    * 3 initial crack), the signed normal opening [[u]].n and the shear
