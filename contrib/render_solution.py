@@ -328,6 +328,10 @@ def main():
                    for entry in ElementTree.parse(crack_file).iter("DataSet")]
         chosen = records[-1] if time is None else min(
             records, key=lambda record: abs(record[0] - time))
+        # Times before the first damage have no record.
+        if time is not None and time < records[0][0] * (1 - 1e-9):
+            fail("no interface is damaged yet at t = %g s (the first crack "
+                 "record is at %g s)" % (time, records[0][0]))
         cracks = OpenDataFile(os.path.join(os.path.dirname(crack_file),
                                            chosen[1]))
         cracks.UpdatePipeline()
