@@ -141,6 +141,30 @@ namespace GrainFrac
                              path + "': " + dlerror());
         }
     }
+
+    /**
+     * The loads of "Boundary conditions/Active loads" in the file and the
+     * overrides, read ahead (as the plugin libraries are), so that the
+     * subsections of named instances can be declared before the file is.
+     */
+    std::vector<BoundaryConditions::LoadInstance>
+    read_load_instances(const std::string           &file_name,
+                        const std::vector<Override> &overrides)
+    {
+      dealii::ParameterHandler prm;
+      prm.enter_subsection("Boundary conditions");
+      prm.declare_entry("Active loads", "", dealii::Patterns::Anything());
+      prm.leave_subsection();
+      parse(prm, file_name, true);
+      for (const auto &o : overrides)
+        if (o.path.size() == 2 && o.path[0] == "Boundary conditions" &&
+            o.path[1] == "Active loads")
+          apply_override(prm, o, true);
+      prm.enter_subsection("Boundary conditions");
+      const std::string text = prm.get("Active loads");
+      prm.leave_subsection();
+      return BoundaryConditions::active_loads(text);
+    }
   } // namespace
 
   int
@@ -201,8 +225,12 @@ namespace GrainFrac
         if (!print_parameters || !file_name.empty())
           load_plugin_libraries(file_name, overrides);
 
+        const auto load_instances =
+          print_parameters && file_name.empty()
+            ? std::vector<BoundaryConditions::LoadInstance>()
+            : read_load_instances(file_name, overrides);
         dealii::ParameterHandler prm;
-        Simulator::declare_parameters(prm);
+        Simulator::declare_parameters(prm, load_instances);
         if (print_parameters)
           {
             if (is_root)

@@ -21,7 +21,9 @@
 namespace GrainFrac
 {
   void
-  Simulator::declare_parameters(dealii::ParameterHandler &prm)
+  Simulator::declare_parameters(
+    dealii::ParameterHandler                            &prm,
+    const std::vector<BoundaryConditions::LoadInstance> &load_instances)
   {
     Geometry::Registry::instance().check_unique_names("geometry");
     BoundaryLoads::Registry::instance().check_unique_names("boundary load");
@@ -68,7 +70,7 @@ namespace GrainFrac
     InterfaceLaws::Registry::instance().declare_all_parameters(prm);
     prm.leave_subsection();
 
-    BoundaryConditions::declare_parameters(prm);
+    BoundaryConditions::declare_parameters(prm, load_instances);
 
     prm.enter_subsection("Postprocess");
     prm.declare_entry("List of postprocessors",

@@ -11,21 +11,71 @@
 
 namespace GrainFrac
 {
+  std::vector<BoundaryConditions::LoadInstance>
+  BoundaryConditions::active_loads(const std::string &text)
+  {
+    const auto               &registry = BoundaryLoads::Registry::instance();
+    std::vector<LoadInstance> instances;
+    for (const auto &entry : dealii::Utilities::split_string_list(text))
+      {
+        const auto   colon = entry.find(':');
+        LoadInstance instance;
+        instance.name = dealii::Utilities::trim(entry.substr(0, colon));
+        instance.load = colon == std::string::npos
+                          ? instance.name
+                          : dealii::Utilities::trim(entry.substr(colon + 1));
+        require(registry.all().count(instance.load) > 0,
+                "Boundary conditions/Active loads: `" + instance.load +
+                  "' is not a boundary load (known: " +
+                  registry.pattern_string() + ").");
+        require(!instance.name.empty() &&
+                  instance.name.find_first_of("/=#") == std::string::npos,
+                "Boundary conditions/Active loads: `" + entry +
+                  "' needs a name without `/', `=' or `#'.");
+        require(colon == std::string::npos ||
+                  registry.all().count(instance.name) == 0 ||
+                  instance.name == instance.load,
+                "Boundary conditions/Active loads: the instance name `" +
+                  instance.name + "' is the name of another load.");
+        for (const auto &earlier : instances)
+          require(earlier.name != instance.name,
+                  "Boundary conditions/Active loads: `" + instance.name +
+                    "' is named twice; give each load its own name "
+                    "(`top: velocity, bottom: velocity').");
+        instances.push_back(instance);
+      }
+    return instances;
+  }
+
   void
-  BoundaryConditions::declare_parameters(dealii::ParameterHandler &prm)
+  BoundaryConditions::declare_parameters(
+    dealii::ParameterHandler        &prm,
+    const std::vector<LoadInstance> &instances)
   {
     const auto &registry = BoundaryLoads::Registry::instance();
     prm.enter_subsection("Boundary conditions");
-    prm.declare_entry("Active loads",
-                      "",
-                      dealii::Patterns::MultipleSelection(
-                        registry.pattern_string()),
-                      "The boundary loads that act, separated by commas; each "
-                      "reads its boundary ids and values from the subsection "
-                      "of its name. Boundaries without a load are free "
-                      "(traction-free). Available:" +
-                        registry.documentation());
+    prm.declare_entry(
+      "Active loads",
+      "",
+      dealii::Patterns::Anything(),
+      "The boundary loads that act, separated by commas. Each is a load "
+      "below, which reads its boundary ids and values from the subsection "
+      "of its name, or `NAME: LOAD', an instance of LOAD with a name of its "
+      "own that reads the subsection NAME (`top: velocity, bottom: "
+      "velocity' for two velocity loads); NAME also names its history "
+      "columns. Boundaries without a load are free (traction-free). "
+      "Available:" +
+        registry.documentation());
     registry.declare_all_parameters(prm);
+    for (const auto &instance : instances)
+      if (registry.all().count(instance.name) == 0 &&
+          registry.all().count(instance.load) > 0 &&
+          registry.all().at(instance.load).declare_parameters)
+        {
+          prm.enter_subsection(instance.name);
+          registry.all().at(instance.load).declare_parameters(prm);
+          prm.leave_subsection();
+        }
     prm.leave_subsection();
   }
 
@@ -35,11 +85,13 @@ namespace GrainFrac
     const auto &registry = BoundaryLoads::Registry::instance();
     loads.clear();
     prm.enter_subsection("Boundary conditions");
-    for (const auto &name :
-         dealii::Utilities::split_string_list(prm.get("Active loads")))
+    for (const auto &instance : active_loads(prm.get("Active loads")))
       {
         ActiveLoad load;
-        load.plugin = registry.create_and_parse(name, "boundary load", prm);
+        load.plugin = registry.create_and_parse(instance.load,
+                                                "boundary load",
+                                                prm,
+                                                instance.name);
         loads.push_back(std::move(load));
       }
     prm.leave_subsection();

@@ -123,10 +123,23 @@ namespace GrainFrac
                      const std::string        &what,
                      dealii::ParameterHandler &prm) const
     {
+      return create_and_parse(name, what, prm, name);
+    }
+
+    /**
+     * The same for an instance of the plugin @p name with a name of its
+     * own, @p instance, whose subsection it reads.
+     */
+    std::unique_ptr<InterfaceType>
+    create_and_parse(const std::string        &name,
+                     const std::string        &what,
+                     dealii::ParameterHandler &prm,
+                     const std::string        &instance) const
+    {
       auto plugin = create(name, what);
       if constexpr (has_name_member<InterfaceType>::value)
-        plugin->name = name;
-      prm.enter_subsection(name);
+        plugin->name = instance;
+      prm.enter_subsection(instance);
       plugin->parse_parameters(prm);
       prm.leave_subsection();
       return plugin;

@@ -53,9 +53,15 @@ namespace GrainFrac
   class Simulator
   {
   public:
-    /** Declares every parameter, those of all registered plugins included. */
+    /**
+     * Declares every parameter, those of all registered plugins included,
+     * and the subsections of the named load instances of the file to be
+     * read (BoundaryConditions::active_loads()).
+     */
     static void
-    declare_parameters(dealii::ParameterHandler &prm);
+    declare_parameters(
+      dealii::ParameterHandler                            &prm,
+      const std::vector<BoundaryConditions::LoadInstance> &load_instances = {});
 
     /** Reads and checks the parameters; throws InputError naming an entry. */
     Simulator(dealii::ParameterHandler &prm, MPI_Comm communicator);

@@ -34,12 +34,33 @@ namespace GrainFrac
    *
    * A component that several loads constrain belongs to the first of them in
    * "Active loads".
+   *
+   * A load of "Active loads" is a registered load, named after it and read
+   * from the subsection of its name (`velocity'), or a named instance of
+   * one (`top: velocity'), read from the subsection of the instance's name,
+   * so that a file can hold two loads of one kind.
    */
   class BoundaryConditions
   {
   public:
+    /** An entry of "Active loads": its own name, and the load it is. */
+    struct LoadInstance
+    {
+      std::string name;
+      std::string load;
+    };
+
+    /** The entries of an "Active loads" text; checks their names. */
+    static std::vector<LoadInstance>
+    active_loads(const std::string &text);
+
+    /**
+     * Declares "Active loads", a subsection per registered load, and one
+     * per named instance of @p instances (those of the file to be read).
+     */
     static void
-    declare_parameters(dealii::ParameterHandler &prm);
+    declare_parameters(dealii::ParameterHandler        &prm,
+                       const std::vector<LoadInstance> &instances = {});
 
     void
     parse_parameters(dealii::ParameterHandler &prm);
