@@ -200,11 +200,8 @@ namespace GrainFrac
           area += 0.25 * jacobian;
           // Tributary area of each node, for the spring estimate of the step.
           for (unsigned int v = 0; v < 4; ++v)
-            {
-              const double ps = (v & 1) ? s : 1 - s;
-              const double pt = (v >> 1) ? t : 1 - t;
-              nodal_area[v] += ps * pt * 0.25 * jacobian;
-            }
+            nodal_area[v] +=
+              TrilinearGeometry::face_shape_value(v, s, t) * 0.25 * jacobian;
         }
 
       const auto &minus_material =

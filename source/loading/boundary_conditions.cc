@@ -204,10 +204,10 @@ namespace GrainFrac
                         point.outward_normal = oriented(area);
                         for (unsigned int v = 0; v < 4; ++v)
                           {
-                            const double ps = (v & 1) ? s_q : 1 - s_q;
-                            const double pt = (v >> 1) ? t_q : 1 - t_q;
-                            point.node[v]   = node_index[{s, vertex[v]}];
-                            point.weight[v] = ps * pt * 0.25 * area.norm();
+                            point.node[v] = node_index[{s, vertex[v]}];
+                            point.weight[v] =
+                              TrilinearGeometry::face_shape_value(v, s_q, t_q) *
+                              0.25 * area.norm();
                           }
                         point.spatial_traction =
                           plugin.traction(point.position,

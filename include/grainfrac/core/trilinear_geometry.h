@@ -44,6 +44,16 @@ namespace GrainFrac
       return J;
     }
 
+    /**
+     * The bilinear shape function of face vertex @p v (lexicographic: bit 0
+     * is s, bit 1 is t) at face coordinates (s, t).
+     */
+    inline double
+    face_shape_value(const unsigned int v, const double s, const double t)
+    {
+      return ((v & 1) ? s : 1 - s) * ((v >> 1) ? t : 1 - t);
+    }
+
     /** Point of the bilinear face at face coordinates (s, t). */
     inline dealii::Point<3>
     face_point(const FaceVertices &x, const double s, const double t)
