@@ -413,12 +413,13 @@ namespace GrainFrac
       // it too, or an unloaded point would miss damage at a new mode mix.
       if (all_lanes(load(state + damage * W) == 0.))
         {
-          const V normal_jump = point.jump[0] * point.normal[0] +
-                                point.jump[1] * point.normal[1] +
-                                point.jump[2] * point.normal[2];
+          const V normal_jump =
+            InterfaceKernel::normal_opening(point.jump, point.normal);
           V shear[3];
-          for (unsigned int c = 0; c < 3; ++c)
-            shear[c] = point.jump[c] - normal_jump * point.normal[c];
+          InterfaceKernel::shear_jump(point.jump,
+                                      point.normal,
+                                      normal_jump,
+                                      shear);
           const V shear2 =
             shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2];
           const V opening = max(normal_jump, V{}),
@@ -562,12 +563,10 @@ namespace GrainFrac
                                    Number                   dissipated[3]) const
     {
       const Number zero = Number{}, one = zero + 1.;
-      const Number normal_jump = p.jump[0] * p.normal[0] +
-                                 p.jump[1] * p.normal[1] +
-                                 p.jump[2] * p.normal[2];
+      const Number normal_jump =
+        InterfaceKernel::normal_opening(p.jump, p.normal);
       Number shear[3];
-      for (unsigned int c = 0; c < 3; ++c)
-        shear[c] = p.jump[c] - normal_jump * p.normal[c];
+      InterfaceKernel::shear_jump(p.jump, p.normal, normal_jump, shear);
       const Number shear2 =
         shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2];
       const Number shear_jump = sqrt(shear2);
@@ -991,19 +990,23 @@ namespace GrainFrac
             const unsigned int                      q,
             const InterfaceKernel::PointKinematics &point) {
           const double *state = state_values.data() + state_index(batch, q, 0);
+          const V       normal_jumps =
+            InterfaceKernel::normal_opening(point.jump, point.normal);
+          V shear_jumps[3];
+          InterfaceKernel::shear_jump(point.jump,
+                                      point.normal,
+                                      normal_jumps,
+                                      shear_jumps);
           for (unsigned int l = 0; l < simd_width; ++l)
             {
-              double normal_jump = 0, shear2 = 0, relative2 = 0,
-                     slip_normal = 0;
-              for (unsigned int c = 0; c < 3; ++c)
-                normal_jump += point.jump[c][l] * point.normal[c][l];
+              const double normal_jump = normal_jumps[l];
+              double       shear2 = 0, relative2 = 0, slip_normal = 0;
               for (unsigned int c = 0; c < 3; ++c)
                 slip_normal +=
                   state[(slip_x + c) * simd_width + l] * point.normal[c][l];
               for (unsigned int c = 0; c < 3; ++c)
                 {
-                  const double s =
-                    point.jump[c][l] - normal_jump * point.normal[c][l];
+                  const double s = shear_jumps[c][l];
                   const double r = s - (state[(slip_x + c) * simd_width + l] -
                                         slip_normal * point.normal[c][l]);
                   shear2 += s * s;

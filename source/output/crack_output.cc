@@ -101,19 +101,17 @@ namespace GrainFrac
       [&](const unsigned int                      batch,
           const unsigned int                      q,
           const InterfaceKernel::PointKinematics &point) {
+        const VectorizedDouble normal =
+          InterfaceKernel::normal_opening(point.jump, point.normal);
+        VectorizedDouble shear[3];
+        InterfaceKernel::shear_jump(point.jump, point.normal, normal, shear);
+        const VectorizedDouble shear2 =
+          shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2];
         for (unsigned int l = 0; l < W; ++l)
           {
-            double normal = 0, shear2 = 0;
-            for (unsigned int c = 0; c < 3; ++c)
-              normal += point.jump[c][l] * point.normal[c][l];
-            for (unsigned int c = 0; c < 3; ++c)
-              {
-                const double s = point.jump[c][l] - normal * point.normal[c][l];
-                shear2 += s * s;
-              }
             const std::size_t i = (std::size_t(batch) * P + q) * W + l;
-            normal_opening[i]   = normal;
-            shear_opening[i]    = std::sqrt(shear2);
+            normal_opening[i]   = normal[l];
+            shear_opening[i]    = std::sqrt(shear2[l]);
           }
       });
 

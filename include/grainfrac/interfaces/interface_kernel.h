@@ -27,6 +27,29 @@ namespace GrainFrac
       V k_t, k_s, k_penalty; // initial stiffnesses (Pa/m)
     };
 
+    /**
+     * The normal opening [[u]].n of a jump, for one point (double) or a
+     * batch of them (VectorizedDouble); positive when the faces separate.
+     */
+    template <typename Number>
+    inline Number
+    normal_opening(const Number jump[3], const Number normal[3])
+    {
+      return jump[0] * normal[0] + jump[1] * normal[1] + jump[2] * normal[2];
+    }
+
+    /** The tangential part [[u]] - ([[u]].n) n of a jump. */
+    template <typename Number>
+    inline void
+    shear_jump(const Number jump[3],
+               const Number normal[3],
+               const Number normal_jump,
+               Number       shear[3])
+    {
+      for (unsigned int c = 0; c < 3; ++c)
+        shear[c] = jump[c] - normal_jump * normal[c];
+    }
+
     /** psi[q][v]: weight of face node v at integration point q. */
     template <bool nodal>
     struct FaceShape

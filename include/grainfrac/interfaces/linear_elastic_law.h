@@ -25,9 +25,8 @@ namespace GrainFrac
                const InterfaceKernel::PointKinematics &point,
                VectorizedDouble                        traction[3]) const
       {
-        const VectorizedDouble normal_jump = point.jump[0] * point.normal[0] +
-                                             point.jump[1] * point.normal[1] +
-                                             point.jump[2] * point.normal[2];
+        const VectorizedDouble normal_jump =
+          InterfaceKernel::normal_opening(point.jump, point.normal);
         const VectorizedDouble k_n =
           select_non_negative(normal_jump, point.k_t, point.k_penalty);
         const VectorizedDouble normal_part = (k_n - point.k_s) * normal_jump;
