@@ -284,10 +284,10 @@ namespace GrainFrac
                                  const unsigned int,
                                  const InterfaceKernel::PointKinematics &p,
                                  V traction[3]) {
-                                const V k_n         = max(p.k_t, p.k_penalty);
-                                const V normal_jump = p.jump[0] * p.normal[0] +
-                                                      p.jump[1] * p.normal[1] +
-                                                      p.jump[2] * p.normal[2];
+                                const V k_n = max(p.k_t, p.k_penalty);
+                                const V normal_jump =
+                                  InterfaceKernel::normal_opening(p.jump,
+                                                                  p.normal);
                                 for (unsigned int c = 0; c < 3; ++c)
                                   traction[c] =
                                     p.k_s * p.jump[c] +

@@ -591,9 +591,8 @@ namespace GrainFrac
       // have come through the elastic path, which keeps only the jump: both
       // follow from it.
       const auto   was_intact = damage_old == 0.;
-      const Number old_normal = last_jump[0] * p.normal[0] +
-                                last_jump[1] * p.normal[1] +
-                                last_jump[2] * p.normal[2];
+      const Number old_normal =
+        InterfaceKernel::normal_opening(last_jump, p.normal);
       const Number old_opening = max(old_normal, zero),
                    old_closing = max(-old_normal, zero);
       Number old_traction[3], old_shear2 = zero;
