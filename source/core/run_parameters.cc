@@ -119,7 +119,8 @@ namespace GrainFrac
                       "0",
                       dealii::Patterns::Double(0),
                       "Write a checkpoint when this much wall-clock time has "
-                      "passed since the last one (s); 0 writes none by time. "
+                      "passed since the last one (s), checked at the "
+                      "stability-check steps; 0 writes none by time. "
                       "With either interval set, the run also writes one at "
                       "its end, which a longer End time can continue.");
     prm.declare_entry("Checkpoints to keep",

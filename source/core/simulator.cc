@@ -443,13 +443,13 @@ namespace GrainFrac
       for (auto &postprocessor : postprocessors)
         postprocessor->initialize(*this);
     });
-    parameters_text               = used_parameters;
-    std::size_t history_rows_kept = 0;
+    parameters_text = used_parameters;
+    ContinuedOutput continued;
     if (start == Start::from_checkpoint)
       run_collectively(mpi_communicator, [&]() {
-        history_rows_kept = restore_checkpoint(used_parameters);
+        continued = restore_checkpoint(used_parameters);
       });
-    open_output(used_parameters, history_rows_kept);
+    open_output(used_parameters, continued);
     install_stop_signal_handlers();
 
     loop_start = std::chrono::steady_clock::now();
@@ -501,44 +501,39 @@ namespace GrainFrac
   }
 
   void
-  Simulator::open_output(const std::string &used_parameters,
-                         const std::size_t  history_rows_kept)
+  Simulator::open_output(const std::string     &used_parameters,
+                         const ContinuedOutput &continued)
   {
-    const bool resumed = history_rows_kept > 0;
+    const std::string &directory = parameters.output_directory;
     run_collectively(mpi_communicator, [&]() {
       if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
         {
           std::error_code error;
-          std::filesystem::create_directories(parameters.output_directory,
-                                              error);
-          std::ofstream file(parameters.output_directory + "/parameters.prm");
+          std::filesystem::create_directories(directory, error);
+          std::ofstream file(directory + "/parameters.prm");
           file << used_parameters;
           require(!error && static_cast<bool>(file),
-                  "Output directory: cannot write to `" +
-                    parameters.output_directory + "/parameters.prm'.");
+                  "Output directory: cannot write to `" + directory +
+                    "/parameters.prm'.");
         }
-      history = resumed
-                  ? std::make_unique<HistoryFile>(parameters.output_directory +
-                                                    "/history.csv",
-                                                  mpi_communicator,
-                                                  history_rows_kept)
-                  : std::make_unique<HistoryFile>(parameters.output_directory +
-                                                    "/history.csv",
-                                                  mpi_communicator);
-      if (!resumed)
-        law->write_initial_output(parameters.output_directory,
-                                  mpi_communicator);
+      history = std::make_unique<HistoryFile>(directory + "/history.csv",
+                                              mpi_communicator,
+                                              continued.history_rows);
+      if (continued.history_rows == 0)
+        law->write_initial_output(directory, mpi_communicator);
     });
-    if (!solution_output)
-      solution_output =
-        std::make_unique<SolutionOutput>(parameters.output_directory,
-                                         mpi_communicator,
-                                         parameters.output.format);
-    const bool law_has_damage = law->has_damage();
-    if (parameters.output.write_cracks && law_has_damage && !crack_output)
-      crack_output = std::make_unique<CrackOutput>(parameters.output_directory,
-                                                   mpi_communicator,
-                                                   parameters.output.format);
+    solution_output =
+      std::make_unique<SolutionOutput>(directory,
+                                       mpi_communicator,
+                                       parameters.output.format);
+    solution_output->series().continue_records(continued.solution_records);
+    if (parameters.output.write_cracks && law->has_damage())
+      {
+        crack_output = std::make_unique<CrackOutput>(directory,
+                                                     mpi_communicator,
+                                                     parameters.output.format);
+        crack_output->series().continue_records(continued.crack_records);
+      }
   }
 
   bool

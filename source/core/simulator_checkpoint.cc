@@ -76,17 +76,25 @@ namespace GrainFrac
   void
   Simulator::checkpoint_if_due()
   {
-    int wanted = received_stop_signal() != 0 ? 2 : 0;
-    // The last step too, so that a longer End time can continue the run.
-    if (parameters.checkpointing.periodic() && is_last_step())
-      wanted = std::max(wanted, 1);
-    if (parameters.checkpointing.step_interval > 0 && step_number > 0 &&
-        step_number % parameters.checkpointing.step_interval == 0)
-      wanted = std::max(wanted, 1);
-    if (checkpoint_clock.due())
-      wanted = std::max(wanted, 1);
-    // One rank's clock or signal decides for all of them.
-    wanted = dealii::Utilities::MPI::max(wanted, mpi_communicator);
+    // By step count, and at the last step, so that a longer End time can
+    // continue the run: the same on every rank.
+    int wanted =
+      (parameters.checkpointing.periodic() && is_last_step()) ||
+          (parameters.checkpointing.step_interval > 0 && step_number > 0 &&
+           step_number % parameters.checkpointing.step_interval == 0)
+        ? 1
+        : 0;
+    // Signals and clocks differ between the ranks: one rank's decides for
+    // all, compared at the stability-check steps only, so that the other
+    // steps cost no collective call.
+    if (step_number % parameters.time_stepping.stability_check_interval == 0)
+      {
+        const int local = received_stop_signal() != 0 ? 2
+                          : checkpoint_clock.due()    ? 1
+                                                      : 0;
+        wanted          = std::max(wanted,
+                          dealii::Utilities::MPI::max(local, mpi_communicator));
+      }
     if (wanted == 0)
       return;
     const std::string file = write_checkpoint();
@@ -161,20 +169,12 @@ namespace GrainFrac
       state["next_output"]      = exact_text(output_schedule.next_time());
       state["next_history"]     = exact_text(history_schedule.next_time());
       state["history_rows"]     = std::to_string(history->n_rows());
-      std::string         summary_names;
-      std::vector<double> summaries;
-      for (const auto &[name, value] : summary_values.values())
-        {
-          summary_names += name + '\n';
-          summaries.push_back(value);
-        }
-      state["summary_names"]  = summary_names;
-      state["summary_values"] = exact_text(summaries);
-      const std::vector<std::pair<double, std::string>> no_records;
-      state["solution_records"] = encode_records(
-        solution_output ? solution_output->written_records() : no_records);
-      state["crack_records"] = encode_records(
-        crack_output ? crack_output->written_records() : no_records);
+      summary_values.save_state(state);
+      state["solution_records"] =
+        encode_records(solution_output->series().written_records());
+      state["crack_records"] =
+        encode_records(crack_output ? crack_output->series().written_records()
+                                    : OutputSeries::Records());
       SavedState law_state;
       law->save_state(law_state);
       state["law"] = encode_state(law_state);
@@ -210,11 +210,10 @@ namespace GrainFrac
               << " s" << std::endl;
         std::cout.unsetf(std::ios_base::floatfield);
       }
-    last_checkpoint_file = file_name;
     return file_name;
   }
 
-  std::size_t
+  Simulator::ContinuedOutput
   Simulator::restore_checkpoint(const std::string &used_parameters)
   {
     const auto names =
@@ -295,42 +294,20 @@ namespace GrainFrac
       postprocessor->load_state(decode_state(
         saved_entry(state, "postprocessor:" + postprocessor->name)));
 
-    const auto peaks =
-      exact_values(saved_entry(state, "summary_values"), "summary_values");
-    std::istringstream peak_names(saved_entry(state, "summary_names"));
-    std::vector<std::pair<std::string, double>> summary;
-    for (const double peak : peaks)
-      {
-        std::string name;
-        std::getline(peak_names, name);
-        summary.emplace_back(name, peak);
-      }
-    summary_values.restore(summary);
-
-    solution_output =
-      std::make_unique<SolutionOutput>(parameters.output_directory,
-                                       mpi_communicator,
-                                       parameters.output.format);
-    solution_output->continue_records(
-      decode_records(saved_entry(state, "solution_records")));
-    const auto crack_records =
-      decode_records(saved_entry(state, "crack_records"));
-    if (!crack_records.empty())
-      {
-        crack_output =
-          std::make_unique<CrackOutput>(parameters.output_directory,
-                                        mpi_communicator,
-                                        parameters.output.format);
-        crack_output->continue_records(crack_records);
-      }
+    summary_values.load_state(state);
 
     last_checkpoint_step = step_number;
-    last_checkpoint_file = names.front();
     pcout << "  resumed from " << names.front() << " (written on "
           << checkpoint.writer_ranks() << " rank(s)) at step " << step_number
           << ", t = " << std::scientific << std::setprecision(4) << current_time
           << " s" << std::endl;
     std::cout.unsetf(std::ios_base::floatfield);
-    return std::stoul(saved_entry(state, "history_rows"));
+    ContinuedOutput continued;
+    continued.history_rows = std::stoul(saved_entry(state, "history_rows"));
+    continued.solution_records =
+      decode_records(saved_entry(state, "solution_records"));
+    continued.crack_records =
+      decode_records(saved_entry(state, "crack_records"));
+    return continued;
   }
 } // namespace GrainFrac

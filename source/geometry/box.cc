@@ -65,16 +65,11 @@ namespace GrainFrac
           extent[d] = origin_values[d] + length_values[d];
         }
       cells_per_direction.assign(cell_values.begin(), cell_values.end());
-      // Every rank holds the whole coarse mesh: it must stay small enough
-      // to build before the memory check of the refined mesh can run.
       double coarse_cells = 1;
       for (const int cells : cell_values)
         coarse_cells *= cells;
-      require(coarse_cells <= 1e8,
-              "Geometry/box/Cells per direction: " + to_text(coarse_cells) +
-                " grains in the coarse mesh, more than the 1e8 that every "
-                "rank can hold; use fewer cells and Geometry/Global "
-                "refinements instead.");
+      require_coarse_mesh_fits(coarse_cells,
+                               "Geometry/box/Cells per direction");
       vertex_perturbation = prm.get_double("Vertex perturbation");
       perturbation_seed   = prm.get_integer("Perturbation seed");
     }

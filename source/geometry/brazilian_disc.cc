@@ -55,14 +55,9 @@ namespace GrainFrac
       require(diameter > 0 && thickness > 0,
               "Geometry/brazilian disc: Diameter and Thickness must be "
               "positive (m).");
-      // Every rank holds the whole coarse mesh (as for the box).
-      const double coarse_cells =
-        12. * std::pow(4., disc_refinements) * double(cells_through_thickness);
-      require(coarse_cells <= 1e8,
-              "Geometry/brazilian disc/Cells through thickness: " +
-                to_text(coarse_cells) +
-                " grains in the coarse mesh, more than the 1e8 that every "
-                "rank can hold; use fewer, and Geometry/Global refinements.");
+      require_coarse_mesh_fits(
+        12. * std::pow(4., disc_refinements) * double(cells_through_thickness),
+        "Geometry/brazilian disc/Disc refinements and Cells through thickness");
     }
 
     void

@@ -61,14 +61,9 @@ namespace GrainFrac
       cells_x     = prm.get_integer("Cells along width");
       cells_y     = prm.get_integer("Cells along height");
       cells_z     = prm.get_integer("Cells through thickness");
-      // Every rank holds the whole coarse mesh (as for the box).
-      const double coarse_cells = double(cells_x) * cells_y * cells_z;
-      require(coarse_cells <= 1e8,
-              "Geometry/notched plate: Cells along width, along height and "
-              "through thickness make " +
-                to_text(coarse_cells) +
-                " grains in the coarse mesh, more than the 1e8 that every "
-                "rank can hold; use fewer, and Geometry/Global refinements.");
+      require_coarse_mesh_fits(double(cells_x) * cells_y * cells_z,
+                               "Geometry/notched plate: Cells along width, "
+                               "along height and through thickness");
       require(width > 0 && height > 0 && thickness > 0,
               "Geometry/notched plate: Width, Height and Thickness must be "
               "positive (m).");

@@ -29,53 +29,13 @@ namespace GrainFrac
       displacement_x = opening_x + 3,
       n_crack_fields = displacement_x + 3
     };
-
-    /** The crack surfaces as deal.II's intermediate format, for its writers. */
-    class CrackPatches : public dealii::DataOutInterface<2, 3>
-    {
-    public:
-      CrackPatches(std::vector<dealii::DataOutBase::Patch<2, 3>> &&patches,
-                   const std::vector<std::string>                 &names,
-                   const XdmfSeries::VectorRanges                 &vectors)
-          : patches(std::move(patches))
-          , names(names)
-          , vectors(vectors)
-      {
-      }
-
-    protected:
-      const std::vector<dealii::DataOutBase::Patch<2, 3>> &
-      get_patches() const override
-      {
-        return patches;
-      }
-
-      std::vector<std::string>
-      get_dataset_names() const override
-      {
-        return names;
-      }
-
-      XdmfSeries::VectorRanges
-      get_nonscalar_data_ranges() const override
-      {
-        return vectors;
-      }
-
-    private:
-      std::vector<dealii::DataOutBase::Patch<2, 3>> patches;
-      std::vector<std::string>                      names;
-      XdmfSeries::VectorRanges                      vectors;
-    };
   } // namespace
 
   CrackOutput::CrackOutput(const std::string &directory,
                            MPI_Comm           communicator,
                            const OutputFormat format)
-      : directory(directory)
-      , communicator(communicator)
-      , format(format)
-      , xdmf(directory, "cracks", communicator)
+      : communicator(communicator)
+      , output(directory, "cracks", communicator, format)
   {
   }
 
@@ -187,26 +147,9 @@ namespace GrainFrac
     // Times without a damaged interface anywhere have no record.
     if (dealii::Utilities::MPI::sum(patches.size(), communicator) == 0)
       return;
-    if (format == OutputFormat::hdf5)
-      {
-        xdmf.write(patches, names, vectors, simulator.time());
-        return;
-      }
-
-    // One .vtu for all ranks (deal.II's MPI-IO writer, which leaves out the
-    // pieces of ranks without cracks) and its .pvtu record.
-    CrackPatches                  surfaces(std::move(patches), names, vectors);
-    dealii::DataOutBase::VtkFlags flags;
-    flags.time  = simulator.time();
-    flags.cycle = simulator.step();
-    surfaces.set_flags(flags);
-    const std::string record = surfaces.write_vtu_with_pvtu_record(
-      directory + "/", "cracks", records.size(), communicator, 5, 1);
-    records.emplace_back(simulator.time(), record);
-    if (dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
-      {
-        std::ofstream pvd(directory + "/cracks.pvd");
-        dealii::DataOutBase::write_pvd_record(pvd, records);
-      }
+    // One .vtu that all ranks write together (deal.II's MPI-IO writer,
+    // which leaves out the pieces of ranks without cracks).
+    output.write(
+      patches, names, vectors, simulator.time(), simulator.step(), 1);
   }
 } // namespace GrainFrac

@@ -9,17 +9,6 @@
 
 namespace GrainFrac
 {
-  HistoryFile::HistoryFile(const std::string &file_name, MPI_Comm communicator)
-      : is_writer(dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
-  {
-    if (is_writer)
-      {
-        file.open(file_name);
-        require(static_cast<bool>(file), "Cannot write `" + file_name + "'.");
-        file << std::setprecision(12) << std::scientific;
-      }
-  }
-
   HistoryFile::HistoryFile(const std::string &file_name,
                            MPI_Comm           communicator,
                            const std::size_t  rows_kept)

@@ -29,10 +29,8 @@ namespace GrainFrac
   SolutionOutput::SolutionOutput(const std::string &directory,
                                  MPI_Comm           communicator,
                                  const OutputFormat format)
-      : directory(directory)
-      , communicator(communicator)
-      , format(format)
-      , xdmf(directory, "solution", communicator)
+      : communicator(communicator)
+      , output(directory, "solution", communicator, format)
   {
   }
 
@@ -132,27 +130,12 @@ namespace GrainFrac
                              "mpi_rank",
                              dealii::DataOut<3>::type_cell_data);
     data_out.build_patches();
-    if (format == OutputFormat::hdf5)
-      {
-        xdmf.write(data_out.get_patches(),
-                   data_out.get_dataset_names(),
-                   data_out.get_nonscalar_data_ranges(),
-                   simulator.time());
-        return;
-      }
-
-    dealii::DataOutBase::VtkFlags flags;
-    flags.time  = simulator.time();
-    flags.cycle = simulator.step();
-    data_out.set_flags(flags);
-
-    const std::string record = data_out.write_vtu_with_pvtu_record(
-      directory + "/", "solution", records.size(), communicator, 5, 0);
-    records.emplace_back(simulator.time(), record);
-    if (dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
-      {
-        std::ofstream pvd(directory + "/solution.pvd");
-        dealii::DataOutBase::write_pvd_record(pvd, records);
-      }
+    // A .vtu piece per rank.
+    output.write(data_out.get_patches(),
+                 data_out.get_dataset_names(),
+                 data_out.get_nonscalar_data_ranges(),
+                 simulator.time(),
+                 simulator.step(),
+                 0);
   }
 } // namespace GrainFrac

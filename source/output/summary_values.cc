@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 namespace GrainFrac
 {
@@ -32,6 +33,35 @@ namespace GrainFrac
               summary = value;
               break;
           }
+      }
+  }
+
+  void
+  SummaryValues::save_state(SavedState &state) const
+  {
+    std::string         names;
+    std::vector<double> values;
+    for (const auto &[name, value] : entries)
+      {
+        names += name + '\n';
+        values.push_back(value);
+      }
+    state["summary_names"]  = names;
+    state["summary_values"] = exact_text(values);
+  }
+
+  void
+  SummaryValues::load_state(const SavedState &state)
+  {
+    const auto values =
+      exact_values(saved_entry(state, "summary_values"), "summary_values");
+    std::istringstream names(saved_entry(state, "summary_names"));
+    entries.clear();
+    for (const double value : values)
+      {
+        std::string name;
+        std::getline(names, name);
+        entries.emplace_back(name, value);
       }
   }
 } // namespace GrainFrac

@@ -7,7 +7,7 @@ namespace GrainFrac
 {
   /**
    * SIGTERM and SIGINT (a batch system's "time is up", Ctrl-C) ask the run
-   * to stop at the end of the current step after writing a checkpoint,
+   * to stop after writing a checkpoint, at the next stability-check step,
    * instead of killing it. The handlers only record the signal.
    */
   void

@@ -195,10 +195,17 @@ namespace GrainFrac
     /** The folder of the checkpoints, below the output directory. */
     std::string
     checkpoint_directory() const;
+    /** What a restarted run continues of the output it had written. */
+    struct ContinuedOutput
+    {
+      std::size_t           history_rows = 0; // 0: a fresh run
+      OutputSeries::Records solution_records;
+      OutputSeries::Records crack_records;
+    };
     /** Creates the output folder and files; continues them on restart. */
     void
-    open_output(const std::string &used_parameters,
-                std::size_t        history_rows_kept);
+    open_output(const std::string     &used_parameters,
+                const ContinuedOutput &continued);
     /** The forces and loads of the current step. */
     void
     compute_step_forces();
@@ -225,18 +232,20 @@ namespace GrainFrac
     is_last_step() const;
     /**
      * Writes a checkpoint if one is due (step count, wall time, or a stop
-     * signal on any rank); after a signal, stops the run. Collective.
+     * signal on any rank); after a signal, stops the run. Collective; the
+     * ranks compare their signals and clocks only at stability-check steps,
+     * which reduce over the ranks anyway.
      */
     void
     checkpoint_if_due();
-    /** Writes the state after the current step; returns the file name. */
+    /** Writes the state of the current step; returns the file name. */
     std::string
     write_checkpoint();
     /**
      * Restores the state of the newest complete checkpoint after setup();
-     * returns the number of history rows it was taken after.
+     * returns what of the output it continues.
      */
-    std::size_t
+    ContinuedOutput
     restore_checkpoint(const std::string &used_parameters);
     /** Kinetic energy (J) and largest nodal speed (m/s) of @p velocity. */
     std::pair<double, double>
@@ -270,7 +279,6 @@ namespace GrainFrac
     RunParameters parameters;
     std::string   parameters_text; // the used parameters, as in parameters.prm
     unsigned int  last_checkpoint_step = 0;
-    std::string   last_checkpoint_file;
 
     DofLayout            layout;
     ElasticGrainOperator grain_operator;

@@ -43,6 +43,15 @@ namespace GrainFrac
     };
 
     using Registry = PluginRegistry<GeometryModel>;
+
+    /**
+     * Refuses a coarse mesh of more than 1e8 grains, naming the entries
+     * @p entries that set its size: every rank holds the whole coarse mesh,
+     * which is built before the memory check of the refined mesh can run.
+     * For the parse_parameters() of geometry models.
+     */
+    void
+    require_coarse_mesh_fits(double coarse_cells, const std::string &entries);
   } // namespace Geometry
 } // namespace GrainFrac
 

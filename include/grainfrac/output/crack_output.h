@@ -1,8 +1,7 @@
 #ifndef grainfrac_output_crack_output_h
 #define grainfrac_output_crack_output_h
 
-#include <grainfrac/output/output_format.h>
-#include <grainfrac/output/xdmf_series.h>
+#include <grainfrac/output/output_series.h>
 
 #include <mpi.h>
 
@@ -40,30 +39,22 @@ namespace GrainFrac
     void
     write(const Simulator &simulator);
 
-    /** The records written so far, for a checkpoint. */
-    const std::vector<std::pair<double, std::string>> &
-    written_records() const
+    /** The series of the output, whose records a checkpoint keeps. */
+    OutputSeries &
+    series()
     {
-      return format == OutputFormat::vtu ? records : xdmf.written_records();
+      return output;
     }
 
-    /** Continues the series of a run restarted from a checkpoint. */
-    void
-    continue_records(
-      const std::vector<std::pair<double, std::string>> &earlier_records)
+    const OutputSeries &
+    series() const
     {
-      if (format == OutputFormat::vtu)
-        records = earlier_records;
-      else
-        xdmf.continue_records(earlier_records);
+      return output;
     }
 
   private:
-    std::string                                 directory;
-    MPI_Comm                                    communicator;
-    OutputFormat                                format;
-    std::vector<std::pair<double, std::string>> records; // .pvd, for vtu
-    XdmfSeries                                  xdmf;    // for hdf5
+    MPI_Comm     communicator;
+    OutputSeries output;
   };
 } // namespace GrainFrac
 

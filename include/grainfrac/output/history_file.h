@@ -22,18 +22,16 @@ namespace GrainFrac
   class HistoryFile
   {
   public:
-    /** Starts a new history.csv. */
-    HistoryFile(const std::string &file_name, MPI_Comm communicator);
-
     /**
-     * Continues the history.csv of a run that restarts from a checkpoint
-     * taken after @p rows_kept rows: later rows (written after the
-     * checkpoint, before the run stopped) are dropped, so that none is
-     * duplicated. An error if the file has fewer rows.
+     * Starts a new history.csv (@p rows_kept = 0), or continues that of a
+     * run restarted from a checkpoint taken after @p rows_kept rows: later
+     * rows (written after the checkpoint, before the run stopped) are
+     * dropped, so that none is duplicated. An error if the file has fewer
+     * rows. Collective.
      */
     HistoryFile(const std::string &file_name,
                 MPI_Comm           communicator,
-                std::size_t        rows_kept);
+                std::size_t        rows_kept = 0);
 
     void
     write_row(const HistoryColumns &columns);

@@ -1,6 +1,7 @@
 #ifndef grainfrac_output_summary_values_h
 #define grainfrac_output_summary_values_h
 
+#include <grainfrac/checkpoint/saved_state.h>
 #include <grainfrac/output/history_file.h>
 
 #include <string>
@@ -36,12 +37,13 @@ namespace GrainFrac
       return entries;
     }
 
+    /** The values, exactly, for a checkpoint. */
+    void
+    save_state(SavedState &state) const;
+
     /** Continues the summary of a run restarted from a checkpoint. */
     void
-    restore(const std::vector<std::pair<std::string, double>> &saved)
-    {
-      entries = saved;
-    }
+    load_state(const SavedState &state);
 
   private:
     std::vector<std::pair<std::string, double>> entries;

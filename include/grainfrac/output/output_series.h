@@ -1,0 +1,75 @@
+#ifndef grainfrac_output_output_series_h
+#define grainfrac_output_output_series_h
+
+#include <deal.II/base/data_out_base.h>
+
+#include <grainfrac/output/output_format.h>
+#include <grainfrac/output/xdmf_series.h>
+
+#include <mpi.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace GrainFrac
+{
+  /**
+   * A time series of deal.II patches in the format of `Output/Format':
+   * `<stem>.pvd' with a .pvtu record (and .vtu files) per time, or
+   * `<stem>.xdmf' with one .h5 per time (XdmfSeries). The solution and the
+   * crack output each write one; the record list is what a checkpoint keeps.
+   */
+  class OutputSeries
+  {
+  public:
+    using Records = std::vector<std::pair<double, std::string>>;
+
+    OutputSeries(const std::string &directory,
+                 const std::string &stem,
+                 MPI_Comm           communicator,
+                 OutputFormat       format);
+
+    /**
+     * Writes one time: @p names name each data row of the patches, @p vectors
+     * the ranges that form vectors. VTU output goes to one piece per rank
+     * (@p vtu_files = 0) or to that many files that the ranks write together
+     * (MPI-IO). Collective.
+     */
+    template <int dim>
+    void
+    write(const std::vector<dealii::DataOutBase::Patch<dim, 3>> &patches,
+          const std::vector<std::string>                        &names,
+          const XdmfSeries::VectorRanges                        &vectors,
+          double                                                 time,
+          unsigned int                                           step,
+          unsigned int                                           vtu_files);
+
+    /** The records written so far, for a checkpoint. */
+    const Records &
+    written_records() const
+    {
+      return format == OutputFormat::vtu ? pvd_records : xdmf.written_records();
+    }
+
+    /** Continues the series of a run restarted from a checkpoint. */
+    void
+    continue_records(const Records &earlier_records)
+    {
+      if (format == OutputFormat::vtu)
+        pvd_records = earlier_records;
+      else
+        xdmf.continue_records(earlier_records);
+    }
+
+  private:
+    std::string  directory;
+    std::string  stem;
+    MPI_Comm     communicator;
+    OutputFormat format;
+    Records      pvd_records; // for vtu
+    XdmfSeries   xdmf;        // for hdf5
+  };
+} // namespace GrainFrac
+
+#endif
