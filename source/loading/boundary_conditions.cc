@@ -386,6 +386,22 @@ namespace GrainFrac
     }
   } // namespace
 
+  std::vector<std::uint64_t>
+  BoundaryConditions::loaded_cells(
+    const ActiveLoad                    &load,
+    const DofLayout                     &layout,
+    std::map<unsigned int, std::size_t> &record_of_slot)
+  {
+    std::vector<std::uint64_t> keys;
+    for (const auto &dof : load.dofs)
+      {
+        const unsigned int slot = slot_and_dof(dof.offset).first;
+        if (record_of_slot.emplace(slot, record_of_slot.size()).second)
+          keys.push_back(layout.cell_key(slot));
+      }
+    return keys;
+  }
+
   void
   BoundaryConditions::save(CheckpointWriter &checkpoint,
                            const DofLayout  &layout) const
@@ -400,19 +416,12 @@ namespace GrainFrac
         // One record per loaded cell; entries of dofs the load does not
         // touch stay zero and are not read back.
         std::map<unsigned int, std::size_t> record_of_slot;
-        std::vector<std::uint64_t>          keys;
-        std::vector<double>                 values;
+        const auto          keys = loaded_cells(load, layout, record_of_slot);
+        std::vector<double> values(keys.size() * width, 0.);
         for (const auto &dof : load.dofs)
           {
             const auto [slot, index] = slot_and_dof(dof.offset);
-            const auto inserted =
-              record_of_slot.emplace(slot, record_of_slot.size());
-            if (inserted.second)
-              {
-                keys.push_back(layout.cell_key(slot));
-                values.resize(values.size() + width, 0.);
-              }
-            double *saved = values.data() + inserted.first->second * width +
+            double *saved = values.data() + record_of_slot.at(slot) * width +
                             index * saved_values_per_dof;
             saved[0] = dof.previous_velocity;
             saved[1] = dof.velocity_before;
@@ -449,13 +458,7 @@ namespace GrainFrac
       {
         auto                               &load = loads[i];
         std::map<unsigned int, std::size_t> record_of_slot;
-        std::vector<std::uint64_t>          keys;
-        for (const auto &dof : load.dofs)
-          {
-            const unsigned int slot = slot_and_dof(dof.offset).first;
-            if (record_of_slot.emplace(slot, record_of_slot.size()).second)
-              keys.push_back(layout.cell_key(slot));
-          }
+        const auto keys = loaded_cells(load, layout, record_of_slot);
         const auto values =
           checkpoint.read_records("load_" + std::to_string(i), keys, width);
         for (auto &dof : load.dofs)

@@ -13,6 +13,8 @@
 #include <grainfrac/loading/boundary_load.h>
 
 #include <array>
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -178,6 +180,15 @@ namespace GrainFrac
 
     /** Doubles per loaded dof in a checkpoint; see save(). */
     static constexpr unsigned int saved_values_per_dof = 5;
+
+    /**
+     * The cell keys of the cells that @p load touches, in the order of its
+     * records in a checkpoint, and the record of each cell's slot.
+     */
+    static std::vector<std::uint64_t>
+    loaded_cells(const ActiveLoad                    &load,
+                 const DofLayout                     &layout,
+                 std::map<unsigned int, std::size_t> &record_of_slot);
 
     std::vector<ActiveLoad> loads;
   };
