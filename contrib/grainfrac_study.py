@@ -30,10 +30,10 @@ the variations; every combination of the variations is one run:
       "settings": {"Output/Write solution": "false"},
       "variations": [
         {"label": "homogeneity_index",
-         "parameter": "Interfaces/cohesive mixed mode/Weibull/Homogeneity index",
+         "parameter": "Interfaces/Weibull/Homogeneity index",
          "values": [0, 1.5, 3]},
         {"label": "seed",
-         "parameter": "Interfaces/cohesive mixed mode/Weibull/Seed",
+         "parameter": "Interfaces/Weibull/Seed",
          "range": [1, 5]},
         {"label": "pulse_amplitude",
          "parameter": "Boundary conditions/traction/Traction",

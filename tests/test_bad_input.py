@@ -10,9 +10,16 @@ folder = tempfile.mkdtemp(prefix="grainfrac_bad_input_", dir=os.getcwd())
 typo = os.path.join(folder, "typo.prm")
 with open(typo, "w") as stream:
     stream.write("subsection Grains\n  set Youngs modulus = 60e9\nend\n")
+# A file of an earlier version, with the Weibull field inside the law.
+moved = os.path.join(folder, "moved.prm")
+with open(moved, "w") as stream:
+    stream.write("subsection Interfaces\n  set Law = cohesive mixed mode\n"
+                 "  subsection cohesive mixed mode\n    subsection Weibull\n"
+                 "      set Homogeneity index = 3\n    end\n  end\nend\n")
 
 cases = [
     ("mistyped entry", typo, [], ["Youngs modulus"]),
+    ("entry of an earlier version", moved, [], ["Homogeneity index", "Interfaces/Weibull"]),
     ("negative modulus", None, ["Grains/Young's modulus=-5e9"], ["Young's modulus", "positive"]),
     ("missing mesh file", None, ["Geometry/Model=gmsh", "Geometry/gmsh/Mesh file=no_such_mesh.msh"],
      ["Mesh file", "no_such_mesh.msh"]),

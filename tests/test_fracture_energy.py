@@ -16,7 +16,7 @@ G_I, width = 50.0, 0.01
 def pulled_bar(homogeneity_index):
     _, output = run(settings=[
         "Interfaces/Law=cohesive mixed mode",
-        "Interfaces/cohesive mixed mode/Weibull/Homogeneity index=%g" % homogeneity_index,
+        "Interfaces/Weibull/Homogeneity index=%g" % homogeneity_index,
         "Interfaces/cohesive mixed mode/Mode I fracture energy=%g" % G_I,
         "Geometry/Model=box",
         "Geometry/box/Lengths=0.04, %g, %g" % (width, width),

@@ -38,16 +38,15 @@ study = {
     "base": parameter_file("spalling_bar.prm"),
     "output directory": os.path.join(folder, "study"),
     "settings": {
-        "Interfaces/cohesive mixed mode/Weibull/Convention": "mean",
+        "Interfaces/Weibull/Convention": "mean",
         "Output/Write solution": "false",
     },
     "variations": [
         {"label": "homogeneity_index",
-         "parameter": "Interfaces/cohesive mixed mode/Weibull/"
-                      "Homogeneity index",
+         "parameter": "Interfaces/Weibull/Homogeneity index",
          "values": [0, 1.5]},
         {"label": "seed",
-         "parameter": "Interfaces/cohesive mixed mode/Weibull/Seed",
+         "parameter": "Interfaces/Weibull/Seed",
          "range": [1, 4]},
     ],
     "exclude": [{"homogeneity_index": 0, "seed": [2, 3, 4]}],
@@ -190,8 +189,8 @@ def refused(changes, words):
     return False
 
 
-seeds = {"label": "seed", "parameter": "Interfaces/cohesive mixed mode/"
-         "Weibull/Seed", "range": [1, 2]}
+seeds = {"label": "seed", "parameter": "Interfaces/Weibull/Seed",
+         "range": [1, 2]}
 toy = expand({"variations": [dict(seeds, label="x", range=[-0.3, 0.3, 0.1])],
               "exclude": [{"x": 0}]})
 check([r["labels"]["x"] for r in toy.runs] == [-0.3, -0.2, -0.1, 0.1, 0.2,

@@ -14,7 +14,7 @@ far = "far"  # gauge at x = 0.15125 m, behind the crack plane x = 0.1 m
 def run_pulse(sign):
     _, output = run(parameter_file("default.prm"), [
         "Interfaces/Law=cohesive mixed mode",
-        "Interfaces/cohesive mixed mode/Initial cracks=0.099, -1, -1, 0.101, 1, 1",
+        "Interfaces/Initial cracks=0.099, -1, -1, 0.101, 1, 1",
         "Boundary conditions/velocity/Velocity=%g; 0; 0" % (sign * amplitude),
         "Output/Write solution=false",
         "End time=4.5e-5",

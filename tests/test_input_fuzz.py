@@ -122,15 +122,17 @@ subsection Interfaces
     set Mode II fracture energy = 25
     set Propagation criterion   = power law
     set Propagation exponent    = 2
-    set Initial cracks          = 0.019, 0, 0, 0.021, 0.01, 0.01
     subsection Weibull
-      set Homogeneity index = 3
-      set Seed              = 7
-      set Convention        = mean
       set Scaled strengths  = tensile strength
       set Fracture energies = scale with strength
-      set Draw per          = point
     end
+  end
+  set Initial cracks = 0.019, 0, 0, 0.021, 0.01, 0.01
+  subsection Weibull
+    set Homogeneity index = 3
+    set Seed              = 7
+    set Convention        = mean
+    set Draw per          = point
   end
 end
 subsection Boundary conditions
@@ -176,10 +178,10 @@ subsection Interfaces
     set Tensile strength       = 10e6, 8e6, 6e6
     set Cohesion               = 30e6, 25e6, 20e6
     set Mode I fracture energy = 50, 40, 30
-    set Interface types        = 1-1: 0, 1-2: 2, 2-2: 1
     set Propagation criterion  = benzeggagh-kenane
     set Propagation exponent   = 1.5
   end
+  set Interface types = 1-1: 0, 1-2: 2, 2-2: 1
 end
 subsection Boundary conditions
   set Active loads = fixed, velocity

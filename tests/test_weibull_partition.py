@@ -11,8 +11,8 @@ from grainfrac_testing import check, run
 
 settings = [
     "Interfaces/Law=cohesive mixed mode",
-    "Interfaces/cohesive mixed mode/Weibull/Homogeneity index=2",
-    "Interfaces/cohesive mixed mode/Weibull/Seed=11",
+    "Interfaces/Weibull/Homogeneity index=2",
+    "Interfaces/Weibull/Seed=11",
     "Geometry/box/Lengths=0.1, 0.02, 0.02",
     "Geometry/box/Cells per direction=40, 8, 8",
     "Postprocess/List of postprocessors=energy",

@@ -401,8 +401,29 @@ namespace
   }
 
   /**
-   * Declares the interface and cohesive-law entries in @p prm (defaults) and
-   * sets up the interfaces of @p assembly with them.
+   * Sets up the interfaces of @p assembly with the stiffness and interface
+   * property entries of @p prm.
+   */
+  void
+  reinit_interfaces(const Assembly           &assembly,
+                    dealii::ParameterHandler &prm,
+                    InterfaceSet             &interfaces)
+  {
+    InterfaceSet::StiffnessParameters stiffness;
+    stiffness.parse_parameters(prm);
+    InterfaceProperties::Parameters properties;
+    properties.parse_parameters(prm);
+    interfaces.reinit(assembly.layout,
+                      assembly.grains,
+                      assembly.materials,
+                      GrainMap(),
+                      stiffness,
+                      properties);
+  }
+
+  /**
+   * Declares the interface, interface property and cohesive-law entries in
+   * @p prm (defaults) and sets up the interfaces of @p assembly with them.
    */
   void
   cohesive_interfaces(const Assembly           &assembly,
@@ -410,14 +431,9 @@ namespace
                       InterfaceSet             &interfaces)
   {
     InterfaceSet::StiffnessParameters::declare_parameters(prm);
+    InterfaceProperties::Parameters::declare_parameters(prm);
     InterfaceLaws::MixedModeCohesiveLaw::declare_parameters(prm);
-    InterfaceSet::StiffnessParameters stiffness;
-    stiffness.parse_parameters(prm);
-    interfaces.reinit(assembly.layout,
-                      assembly.grains,
-                      assembly.materials,
-                      GrainMap(),
-                      stiffness);
+    reinit_interfaces(assembly, prm, interfaces);
   }
 
   /**
@@ -603,6 +619,7 @@ namespace
     cohesive_interfaces(assembly, prm, interfaces);
     prm.set("Tensile strength", "10e6, 4e6");
     prm.set("Interface types", "1-0: 1");
+    reinit_interfaces(assembly, prm, interfaces);
     check(interfaces.n_faces() == 2, "three grains in a row share two faces");
 
     const auto  &layout      = assembly.layout;
@@ -636,7 +653,7 @@ namespace
         law.parse_parameters(prm);
         law.initialize(interfaces);
         const bool weak = x > 1.5 * h;
-        check(law.interface_type(0, weak ? weak_lane : strong_lane) ==
+        check(interfaces.properties().type(0, weak ? weak_lane : strong_lane) ==
                 (weak ? 1u : 0u),
               std::string("the ") + (weak ? "0-1" : "0-0") +
                 " interface has type " + (weak ? "1" : "0"));
@@ -666,8 +683,10 @@ namespace
     bool refused = false;
     try
       {
+        reinit_interfaces(assembly, prm, interfaces);
         InterfaceLaws::MixedModeCohesiveLaw law;
         law.parse_parameters(prm);
+        law.initialize(interfaces);
       }
     catch (const InputError &error)
       {
@@ -700,6 +719,7 @@ namespace
     prm.set("Homogeneity index", "2");
     prm.set("Draw per", "point");
     prm.leave_subsection();
+    reinit_interfaces(assembly, prm, interfaces);
     Law law;
     law.parse_parameters(prm);
     law.initialize(interfaces);
@@ -838,20 +858,19 @@ namespace
         prm.set("Seed", "7");
         prm.set("Convention", convention);
         prm.leave_subsection();
-        InterfaceLaws::MixedModeCohesiveLaw law;
-        law.parse_parameters(prm);
-        law.initialize(interfaces);
+        reinit_interfaces(assembly, prm, interfaces);
+        const auto         &properties = interfaces.properties();
         std::vector<double> factors;
         bool                same_on_all_points = true;
         for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
           for (unsigned int l = 0; l < simd_width; ++l)
             if (interfaces.face(b, l).area > 0)
               {
-                factors.push_back(law.strength_factor(b, 0, l));
+                factors.push_back(properties.strength_factor(b, 0, l));
                 for (unsigned int q = 1; q < 4; ++q)
                   same_on_all_points =
                     same_on_all_points &&
-                    law.strength_factor(b, q, l) == factors.back();
+                    properties.strength_factor(b, q, l) == factors.back();
               }
         std::sort(factors.begin(), factors.end());
         const double n = factors.size();

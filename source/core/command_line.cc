@@ -47,6 +47,30 @@ namespace GrainFrac
       "\n"
       "Run in parallel with: mpirun -np N grainfrac FILE\n";
 
+    /**
+     * @p message, with where an entry went if it names one that an earlier
+     * version of GrainFrac had elsewhere, so that an old parameter file
+     * fails with the fix in its message.
+     */
+    std::string
+    with_moved_entry_hint(const std::string &message)
+    {
+      static const std::vector<std::pair<std::string, std::string>> moved = {
+        {"Homogeneity index", "Interfaces/Weibull"},
+        {"Seed", "Interfaces/Weibull"},
+        {"Convention", "Interfaces/Weibull"},
+        {"Draw per", "Interfaces/Weibull"},
+        {"Initial cracks", "Interfaces"},
+        {"Interface types", "Interfaces"}};
+      for (const auto &[entry, place] : moved)
+        if (message.find("<" + entry + ">") != std::string::npos)
+          return message + " (`" + entry +
+                 "' of the interfaces is in subsection " + place +
+                 ", not in the law's subsection: it is a property of the "
+                 "interfaces, which every law receives.)";
+      return message;
+    }
+
     struct Override
     {
       std::vector<std::string> path; // subsections, then the entry
@@ -90,7 +114,7 @@ namespace GrainFrac
           for (const auto &p : o.path)
             joined += (joined.empty() ? "" : "/") + p;
           throw InputError("--set " + joined + "=" + o.value + ": " +
-                           exception_message(error));
+                           with_moved_entry_hint(exception_message(error)));
         }
       for (; entered > 0; --entered)
         prm.leave_subsection();
@@ -116,7 +140,7 @@ namespace GrainFrac
         {
           throw InputError(
             (file_name.empty() ? std::string("default case") : file_name) +
-            ": " + exception_message(error));
+            ": " + with_moved_entry_hint(exception_message(error)));
         }
     }
 

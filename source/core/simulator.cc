@@ -67,6 +67,7 @@ namespace GrainFrac
                       "on every face between two grains." +
                         InterfaceLaws::Registry::instance().documentation());
     InterfaceSet::StiffnessParameters::declare_parameters(prm);
+    InterfaceProperties::Parameters::declare_parameters(prm);
     InterfaceLaws::Registry::instance().declare_all_parameters(prm);
     prm.leave_subsection();
 
@@ -121,6 +122,7 @@ namespace GrainFrac
     prm.enter_subsection("Interfaces");
     const std::string law_name = prm.get("Law");
     stiffness_parameters.parse_parameters(prm);
+    interface_properties.parse_parameters(prm);
     law = InterfaceLaws::Registry::instance().create_and_parse(law_name,
                                                                "interface law",
                                                                prm);
@@ -230,7 +232,8 @@ namespace GrainFrac
                          grain_operator,
                          grain_materials,
                          grain_assignment,
-                         stiffness_parameters);
+                         stiffness_parameters,
+                         interface_properties);
     law->initialize(interface_set);
 
     d                = layout.make_vector();
@@ -520,7 +523,9 @@ namespace GrainFrac
                                               mpi_communicator,
                                               continued.history_rows);
       if (continued.history_rows == 0)
-        law->write_initial_output(directory, mpi_communicator);
+        interface_set.properties().write_strength_histogram(interface_set,
+                                                            directory,
+                                                            mpi_communicator);
     });
     solution_output =
       std::make_unique<SolutionOutput>(directory,

@@ -44,12 +44,7 @@ namespace GrainFrac
                               const unsigned int,
                               const unsigned int) const
     {
-      return {0., 0., 1.};
-    }
-
-    void
-    InterfaceLaw::write_initial_output(const std::string &, MPI_Comm) const
-    {
+      return {0., 0.};
     }
 
     unsigned int

@@ -75,11 +75,12 @@ namespace GrainFrac
   }
 
   void
-  InterfaceSet::reinit(const DofLayout            &layout,
-                       const ElasticGrainOperator &grains,
-                       const GrainMaterials       &materials,
-                       const GrainMap             &grain_map,
-                       const StiffnessParameters  &parameters)
+  InterfaceSet::reinit(const DofLayout                       &layout,
+                       const ElasticGrainOperator            &grains,
+                       const GrainMaterials                  &materials,
+                       const GrainMap                        &grain_map,
+                       const StiffnessParameters             &parameters,
+                       const InterfaceProperties::Parameters &properties)
   {
     constexpr unsigned int W = simd_width;
     nodal                    = parameters.nodal_integration;
@@ -268,6 +269,7 @@ namespace GrainFrac
 
     // Padding lanes keep zero weight: they read and add zeros at offset 0,
     // which every rank has.
+    face_properties.reinit(*this, properties);
   }
 
   void

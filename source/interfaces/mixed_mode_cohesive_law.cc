@@ -67,15 +67,6 @@ namespace GrainFrac
                         "G_II, the energy per area that pure shear dissipates "
                         "(J/m^2)." +
                           per_type);
-      prm.declare_entry(
-        "Interface types",
-        "",
-        dealii::Patterns::Anything(),
-        "The interface type of each pair of grain materials, as `m1-m2: type' "
-        "separated by commas, e.g. `0-0: 0, 0-1: 1, 1-1: 2' (material ids and "
-        "type indices into the lists above; the order of m1 and m2 does not "
-        "matter). Pairs not named are type 0. Empty: every interface is type "
-        "0.");
       prm.declare_entry("Propagation criterion",
                         "power law",
                         dealii::Patterns::Selection(
@@ -83,43 +74,13 @@ namespace GrainFrac
                         "How the final separation of a mixed mode interpolates "
                         "between G_I and G_II: the power law (G_I/G_Ic)^a + "
                         "(G_II/G_IIc)^a = 1, or Benzeggagh-Kenane.");
-      prm.declare_entry(
-        "Initial cracks",
-        "",
-        dealii::Patterns::Anything(),
-        "Regions whose interfaces start as cracks (D = 1: contact and "
-        "friction only), for notched and pre-cracked specimens: boxes `x0, y0, "
-        "z0, x1, y1, z1' (m, two opposite corners) separated by `;'. An "
-        "interface belongs to a box when its centre does; a thin box around a "
-        "plane makes a crack segment.");
       prm.enter_subsection("Weibull");
-      prm.declare_entry(
-        "Homogeneity index",
-        "0",
-        dealii::Patterns::Double(0),
-        "lambda, the Weibull shape parameter of the micro-strength "
-        "eta of each interface (dimensionless); 0 means "
-        "homogeneous. eta scales t_c (and c_c) of the interface by "
-        "eta / eta_0.");
-      prm.declare_entry(
-        "Seed",
-        "1",
-        dealii::Patterns::Integer(0),
-        "Seed of the strength field; with the interface keys it "
-        "gives the same field for any number of ranks.");
-      prm.declare_entry(
-        "Convention",
-        "scale",
-        dealii::Patterns::Selection("scale|mean"),
-        "`scale': eta_0 is the Weibull scale, so the mean factor "
-        "is Gamma(1 + 1/lambda) (0.89 at lambda = 2). `mean': the "
-        "factors are normalised to mean 1 (the paper calls eta_0 "
-        "the average).");
       prm.declare_entry("Scaled strengths",
                         "tensile strength and cohesion",
                         dealii::Patterns::Selection(
                           "tensile strength and cohesion|tensile strength"),
-                        "Which strengths the factor scales.");
+                        "Which strengths the Weibull factor of the point "
+                        "(Interfaces/Weibull) scales.");
       prm.declare_entry(
         "Fracture energies",
         "scale with strength",
@@ -127,12 +88,6 @@ namespace GrainFrac
         "`scale with strength': G_I and G_II scale with the factor, "
         "so the final separations stay fixed. `fixed': the energies "
         "do not change.");
-      prm.declare_entry(
-        "Draw per",
-        "interface",
-        dealii::Patterns::Selection("interface|point"),
-        "One strength per interface (cohesive element), or one per "
-        "integration point.");
       prm.leave_subsection();
       prm.declare_entry("Propagation exponent",
                         "1",
@@ -194,79 +149,15 @@ namespace GrainFrac
                     type_name + ".");
         }
 
-      type_of_material_pair.clear();
-      for (const auto &entry :
-           dealii::Utilities::split_string_list(prm.get("Interface types")))
-        {
-          const auto pair_and_type =
-            dealii::Utilities::split_string_list(entry, ':');
-          const auto materials =
-            pair_and_type.size() == 2
-              ? dealii::Utilities::split_string_list(pair_and_type[0], '-')
-              : std::vector<std::string>();
-          int first = -1, second = -1, type = -1;
-          try
-            {
-              if (materials.size() == 2)
-                {
-                  first  = dealii::Utilities::string_to_int(materials[0]);
-                  second = dealii::Utilities::string_to_int(materials[1]);
-                  type   = dealii::Utilities::string_to_int(pair_and_type[1]);
-                }
-            }
-          catch (...)
-            {
-              type = -1;
-            }
-          require(first >= 0 && second >= 0 && type >= 0,
-                  where + "Interface types: `" + entry +
-                    "' is not `material-material: type'.");
-          require(static_cast<std::size_t>(type) < n_types,
-                  where + "Interface types: `" + entry + "' names type " +
-                    std::to_string(type) + ", but the parameter lists define " +
-                    std::to_string(n_types) + " type(s).");
-          type_of_material_pair[{std::min(first, second),
-                                 std::max(first, second)}] = type;
-        }
-
       benzeggagh_kenane =
         prm.get("Propagation criterion") == "benzeggagh-kenane";
       propagation_exponent = prm.get_double("Propagation exponent");
       linear_propagation   = propagation_exponent == 1;
       prm.enter_subsection("Weibull");
-      homogeneity_index = prm.get_double("Homogeneity index");
-      seed              = prm.get_integer("Seed");
-      normalise_to_mean = prm.get("Convention") == "mean";
       scale_cohesion =
         prm.get("Scaled strengths") == "tensile strength and cohesion";
       scale_energies = prm.get("Fracture energies") == "scale with strength";
-      draw_per_point = prm.get("Draw per") == "point";
       prm.leave_subsection();
-      initial_crack_boxes.clear();
-      for (const auto &box :
-           dealii::Utilities::split_string_list(prm.get("Initial cracks"), ';'))
-        {
-          std::vector<double> corners;
-          try
-            {
-              corners = dealii::Utilities::string_to_double(
-                dealii::Utilities::split_string_list(box));
-            }
-          catch (...)
-            {
-              corners.clear();
-            }
-          require(corners.size() == 6,
-                  where + "Initial cracks: `" + box +
-                    "' is not a box `x0, y0, z0, x1, y1, z1'.");
-          dealii::Point<3> low, high;
-          for (unsigned int d = 0; d < 3; ++d)
-            {
-              low[d]  = std::min(corners[d], corners[d + 3]);
-              high[d] = std::max(corners[d], corners[d + 3]);
-            }
-          initial_crack_boxes.emplace_back(low, high);
-        }
       require(propagation_exponent > 0,
               where + "Propagation exponent must be positive.");
     }
@@ -279,65 +170,21 @@ namespace GrainFrac
                             InterfaceSet::points_per_face * n_state_variables *
                             simd_width,
                           0.);
-      constexpr unsigned int W = simd_width;
-      face_types.assign(std::size_t(interfaces.n_batches()) * W, 0);
+      const auto &properties = interfaces.properties();
+      require(properties.parameters().n_types_named() <= types.size(),
+              "Interfaces/Interface types names type " +
+                std::to_string(properties.parameters().n_types_named() - 1) +
+                ", but the lists of Interfaces/cohesive mixed mode define " +
+                std::to_string(types.size()) + " type(s).");
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
-        for (unsigned int l = 0; l < W; ++l)
-          {
-            const auto &face = interfaces.face(b, l);
-            if (face.area == 0)
-              continue;
-            const auto type = type_of_material_pair.find(
-              {std::min(face.minus_material, face.plus_material),
-               std::max(face.minus_material, face.plus_material)});
-            if (type != type_of_material_pair.end())
-              face_types[std::size_t(b) * W + l] = type->second;
-            bool cracked = false;
-            for (const auto &[low, high] : initial_crack_boxes)
+        for (unsigned int l = 0; l < simd_width; ++l)
+          if (properties.initially_cracked(b, l))
+            for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
               {
-                bool inside = true;
-                for (unsigned int d = 0; d < 3; ++d)
-                  inside = inside && face.centre[d] >= low[d] &&
-                           face.centre[d] <= high[d];
-                cracked = cracked || inside;
+                state_values[state_index(b, q, damage) + l] = 1.;
+                state_values[state_index(b, q, failure_mode) + l] =
+                  initial_crack;
               }
-            if (cracked)
-              for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
-                {
-                  state_values[state_index(b, q, damage) + l] = 1.;
-                  state_values[state_index(b, q, failure_mode) + l] =
-                    initial_crack;
-                }
-          }
-      // Weibull factors: the inverse CDF of a uniform number derived from the
-      // seed and the interface key (and the point), never from a stream
-      // consumed in loop order, so the field does not depend on the partition.
-      strength_factors.assign(std::size_t(interfaces.n_batches()) *
-                                InterfaceSet::points_per_face * W,
-                              1.);
-      if (homogeneity_index > 0)
-        {
-          const double mean_scale =
-            normalise_to_mean ? 1. / std::tgamma(1 + 1 / homogeneity_index)
-                              : 1.;
-          for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
-            for (unsigned int l = 0; l < W; ++l)
-              {
-                const auto &face = interfaces.face(b, l);
-                if (face.area == 0)
-                  continue;
-                for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
-                  {
-                    const double uniform = uniform_from_key(
-                      seed, draw_per_point ? 4 * face.key + q : face.key);
-                    strength_factors
-                      [(std::size_t(b) * InterfaceSet::points_per_face + q) *
-                         W +
-                       l] = mean_scale * std::pow(-std::log1p(-uniform),
-                                                  1 / homogeneity_index);
-                  }
-              }
-        }
       fracture_dissipation_tension = V{};
       fracture_dissipation_shear   = V{};
       friction_dissipation         = V{};
@@ -435,14 +282,13 @@ namespace GrainFrac
             for (unsigned int l = 0; l < W; ++l)
               {
                 const auto &type =
-                  types[face_types[std::size_t(batch) * W + l]];
+                  types[interface_set->properties().type(batch, l)];
                 tensile_strength_here[l] = type.tensile_strength;
                 cohesion_here[l]         = type.cohesion;
                 tan_friction_here[l]     = type.tan_friction;
               }
           const V factor =
-            load(strength_factors.data() +
-                 (std::size_t(batch) * InterfaceSet::points_per_face + q) * W);
+            load(interface_set->properties().strength_factors(batch, q));
           tensile_strength_here *= factor;
           if (scale_cohesion)
             cohesion_here *= factor;
@@ -782,18 +628,16 @@ namespace GrainFrac
       p.k_penalty = point.k_penalty;
       for (unsigned int l = 0; l < W; ++l)
         {
-          const auto &type      = types[face_types[std::size_t(batch) * W + l]];
-          p.tensile_strength[l] = type.tensile_strength;
-          p.cohesion[l]         = type.cohesion;
-          p.tan_friction[l]     = type.tan_friction;
+          const auto &type = types[interface_set->properties().type(batch, l)];
+          p.tensile_strength[l]      = type.tensile_strength;
+          p.cohesion[l]              = type.cohesion;
+          p.tan_friction[l]          = type.tan_friction;
           p.tan_residual_friction[l] = type.tan_residual_friction;
           p.mode_I_energy[l]         = type.mode_I_energy;
           p.mode_II_energy[l]        = type.mode_II_energy;
         }
       scale_strengths(
-        p,
-        load(strength_factors.data() +
-             (std::size_t(batch) * InterfaceSet::points_per_face + q) * W));
+        p, load(interface_set->properties().strength_factors(batch, q)));
       V dissipated[3];
       evaluate(p,
                state_values.data() + state_index(batch, q, 0),
@@ -881,11 +725,12 @@ namespace GrainFrac
           input.jump[c]   = point.jump[c][lane];
           input.normal[c] = point.normal[c][lane];
         }
-      input.k_t             = point.k_t[lane];
-      input.k_s             = point.k_s[lane];
-      input.k_penalty       = point.k_penalty[lane];
-      input.strength_factor = strength_factor(batch, q, lane);
-      input.type            = interface_type(batch, lane);
+      input.k_t              = point.k_t[lane];
+      input.k_s              = point.k_s[lane];
+      input.k_penalty        = point.k_penalty[lane];
+      const auto &properties = interface_set->properties();
+      input.strength_factor  = properties.strength_factor(batch, q, lane);
+      input.type             = properties.type(batch, lane);
       return input;
     }
 
@@ -930,50 +775,6 @@ namespace GrainFrac
               std::max(result[std::size_t(b) * simd_width + l],
                        state(b, q, damage, l));
       return result;
-    }
-
-    void
-    MixedModeCohesiveLaw::write_initial_output(const std::string &directory,
-                                               MPI_Comm communicator) const
-    {
-      // Counts of the realised factors in bins of width 0.05 up to 5 (the
-      // last bin takes the rest), next to the counts the Weibull law expects.
-      constexpr unsigned int n_bins = 100;
-      constexpr double       width  = 0.05;
-      std::vector<double>    local(n_bins, 0.), counts(n_bins, 0.);
-      const unsigned int     points =
-        draw_per_point ? InterfaceSet::points_per_face : 1;
-      for (unsigned int b = 0; b < interface_set->n_batches(); ++b)
-        for (unsigned int l = 0; l < simd_width; ++l)
-          if (interface_set->count_weight(b)[l] > 0)
-            for (unsigned int q = 0; q < points; ++q)
-              local[std::min<unsigned int>(strength_factor(b, q, l) / width,
-                                           n_bins - 1)] += 1;
-      dealii::Utilities::MPI::sum(local, communicator, counts);
-      if (dealii::Utilities::MPI::this_mpi_process(communicator) != 0)
-        return;
-      double total = 0;
-      for (const double c : counts)
-        total += c;
-      const double scale = normalise_to_mean && homogeneity_index > 0
-                             ? std::tgamma(1 + 1 / homogeneity_index)
-                             : 1.;
-      const auto   cdf   = [&](const double factor) {
-        if (homogeneity_index == 0)
-          return factor >= 1 ? 1. : 0.;
-        return 1 - std::exp(-std::pow(factor * scale, homogeneity_index));
-      };
-      std::ofstream csv(directory + "/interface_strengths.csv");
-      csv << "factor_low,factor_high,count,expected\n";
-      for (unsigned int i = 0; i < n_bins; ++i)
-        {
-          const double low  = i * width,
-                       high = (i + 1 == n_bins) ? 1e300 : (i + 1) * width;
-          csv << low << ','
-              << (i + 1 == n_bins ? std::string("inf") : std::to_string(high))
-              << ',' << counts[i] << ',' << total * (cdf(high) - cdf(low))
-              << '\n';
-        }
     }
 
     std::map<std::string, double>

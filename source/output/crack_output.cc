@@ -25,6 +25,7 @@ namespace GrainFrac
       normal_opening_field,
       shear_opening_field,
       strength_field,
+      type_field,
       opening_x,
       displacement_x = opening_x + 3,
       n_crack_fields = displacement_x + 3
@@ -101,7 +102,9 @@ namespace GrainFrac
               patch.data(mode_field, v)     = point_state.failure_mode;
               patch.data(normal_opening_field, v) = normal_opening[i];
               patch.data(shear_opening_field, v)  = shear_opening[i];
-              patch.data(strength_field, v)       = point_state.strength_factor;
+              patch.data(strength_field, v) =
+                interfaces.properties().strength_factor(b, v, l);
+              patch.data(type_field, v) = interfaces.properties().type(b, l);
               const std::uint32_t minus =
                                     interfaces.minus_offsets(b)[v * W + l],
                                   plus = interfaces.plus_offsets(b)[v * W + l];
@@ -123,6 +126,7 @@ namespace GrainFrac
                                             "normal_opening",
                                             "shear_opening",
                                             "strength_factor",
+                                            "interface_type",
                                             "opening",
                                             "opening",
                                             "opening",

@@ -270,6 +270,7 @@ namespace GrainFrac
     GrainMaterials                               grain_materials;
     GrainMap                                     grain_assignment;
     InterfaceSet::StiffnessParameters            stiffness_parameters;
+    InterfaceProperties::Parameters              interface_properties;
     std::unique_ptr<InterfaceLaws::InterfaceLaw> law;
     BoundaryConditions                           loads;
     std::vector<std::unique_ptr<Postprocessors::Postprocessor>> postprocessors;

@@ -97,9 +97,8 @@ namespace GrainFrac
       /** What cracks.pvd shows of an integration point. */
       struct PointState
       {
-        double damage;          // 0 intact ... 1 broken
-        double failure_mode;    // 0 intact, 1 tensile, 2 shear, 3 initial
-        double strength_factor; // Weibull eta / eta_0 (1 if homogeneous)
+        double damage;       // 0 intact ... 1 broken
+        double failure_mode; // 0 intact, 1 tensile, 2 shear, 3 initial
       };
 
       /**
@@ -108,14 +107,6 @@ namespace GrainFrac
        */
       virtual PointState
       point_state(unsigned int batch, unsigned int q, unsigned int lane) const;
-
-      /**
-       * Writes what the law wants to record once at the start of a run into
-       * @p directory (all ranks call it); nothing by default.
-       */
-      virtual void
-      write_initial_output(const std::string &directory,
-                           MPI_Comm           communicator) const;
 
       /**
        * The energies of the law at @p u: named values (J), summed over

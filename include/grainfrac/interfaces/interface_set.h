@@ -8,6 +8,7 @@
 #include <grainfrac/core/dof_layout.h>
 #include <grainfrac/grains/elastic_grain_operator.h>
 #include <grainfrac/grains/grain_map.h>
+#include <grainfrac/interfaces/interface_properties.h>
 
 #include <cstdint>
 #include <vector>
@@ -26,8 +27,10 @@ namespace GrainFrac
    * tractions.
    *
    * The set holds what every interface law needs: geometry per point, the
-   * nodes of both sides, and the initial elastic stiffnesses k_t, k_s and
-   * k_penalty per face; laws add their own parameters and state.
+   * nodes of both sides, the initial elastic stiffnesses k_t, k_s and
+   * k_penalty per face, and the interface properties (type, Weibull factor,
+   * initial crack; InterfaceProperties); laws add their own parameters and
+   * state.
    */
   class InterfaceSet
   {
@@ -66,12 +69,25 @@ namespace GrainFrac
       unsigned int plus_material;
     };
 
+    /**
+     * Finds the faces between grains on this rank and assigns them their
+     * stiffnesses and @p properties (by default: one type, homogeneous, no
+     * initial cracks).
+     */
     void
-    reinit(const DofLayout            &layout,
-           const ElasticGrainOperator &grains,
-           const GrainMaterials       &materials,
-           const GrainMap             &grain_map,
-           const StiffnessParameters  &parameters);
+    reinit(const DofLayout                       &layout,
+           const ElasticGrainOperator            &grains,
+           const GrainMaterials                  &materials,
+           const GrainMap                        &grain_map,
+           const StiffnessParameters             &parameters,
+           const InterfaceProperties::Parameters &properties = {});
+
+    /** Type, Weibull factor and initial-crack flag of every face and point. */
+    const InterfaceProperties &
+    properties() const
+    {
+      return face_properties;
+    }
 
     unsigned int
     n_batches() const
@@ -177,6 +193,7 @@ namespace GrainFrac
     AlignedDoubles             stiffnesses;
     AlignedDoubles             counted;
     std::vector<FaceInfo>      faces;
+    InterfaceProperties        face_properties;
     double                     time_step_limit = 0;
   };
 } // namespace GrainFrac

@@ -26,8 +26,9 @@ namespace GrainFrac
      * failed.
      *
      * Parameters belong to interface types: each entry takes one value, or
-     * one per type, and `Interface types' chooses the type of each pair of
-     * grain materials (type 0 for pairs it does not name).
+     * one per type; the interface set gives each face its type (by the pair
+     * of grain materials), each point its Weibull factor, which scales its
+     * strengths, and the faces that start cracked (InterfaceProperties).
      *
      * State per integration point: the largest effective separation kappa,
      * the damage D, the frictional slip (a vector in the tangent plane), the
@@ -120,14 +121,8 @@ namespace GrainFrac
                   const unsigned int lane) const override
       {
         return {state(batch, q, damage, lane),
-                state(batch, q, failure_mode, lane),
-                strength_factor(batch, q, lane)};
+                state(batch, q, failure_mode, lane)};
       }
-
-      /** interface_strengths.csv: the histogram of the strength factors. */
-      void
-      write_initial_output(const std::string &directory,
-                           MPI_Comm           communicator) const override;
 
       /** Every state variable of the four points of a face. */
       unsigned int
@@ -145,21 +140,6 @@ namespace GrainFrac
       rank_totals() const override;
       void
       set_rank_totals(const std::vector<double> &totals) override;
-
-      /**
-       * The Weibull factor eta / eta_0 (or eta / mean) of a point, which
-       * scales its strengths (1 for a homogeneous material).
-       */
-      double
-      strength_factor(const unsigned int batch,
-                      const unsigned int q,
-                      const unsigned int lane) const
-      {
-        return strength_factors
-          [(std::size_t(batch) * InterfaceSet::points_per_face + q) *
-             simd_width +
-           lane];
-      }
 
       /** The traction at a batch of points; advances their state. */
       void
@@ -190,7 +170,7 @@ namespace GrainFrac
 
       /**
        * The input of point @p q of face @p lane of @p batch, from the
-       * batch's kinematics and the law's own per-point data.
+       * batch's kinematics and the interface properties.
        */
       PointInput
       point_input(unsigned int                            batch,
@@ -216,13 +196,6 @@ namespace GrainFrac
                      double           *state,
                      std::size_t       stride,
                      double            traction[3]) const;
-
-      /** The interface type of a face (an index into the parameter lists). */
-      unsigned int
-      interface_type(const unsigned int batch, const unsigned int lane) const
-      {
-        return face_types[std::size_t(batch) * simd_width + lane];
-      }
 
     private:
       /** Strengths and energies of one interface type. */
@@ -283,26 +256,13 @@ namespace GrainFrac
       }
 
       std::vector<InterfaceType> types;
-      /** (smaller material id, larger material id) -> interface type. */
-      std::map<std::pair<unsigned int, unsigned int>, unsigned int>
-                                type_of_material_pair;
-      std::vector<std::uint8_t> face_types; // [batch * W + lane]
-      bool                      benzeggagh_kenane;
-      double                    propagation_exponent;
-      bool                      linear_propagation; // exponent 1
+      bool                       benzeggagh_kenane;
+      double                     propagation_exponent;
+      bool                       linear_propagation; // exponent 1
 
-      // Weibull heterogeneity (METHOD 4).
-      double         homogeneity_index = 0; // 0: homogeneous
-      std::uint64_t  seed              = 0;
-      bool           normalise_to_mean = false;
-      bool           scale_cohesion    = true;
-      bool           scale_energies    = true;
-      bool           draw_per_point    = false;
-      AlignedDoubles strength_factors;
-
-      /** Boxes (min and max corner, m) whose faces start broken. */
-      std::vector<std::pair<dealii::Point<3>, dealii::Point<3>>>
-        initial_crack_boxes;
+      // What the Weibull factor of a point (METHOD 4) scales.
+      bool scale_cohesion = true;
+      bool scale_energies = true;
 
       AlignedDoubles      state_values;
       const InterfaceSet *interface_set                = nullptr;

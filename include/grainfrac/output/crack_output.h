@@ -23,7 +23,8 @@ namespace GrainFrac
    * Point fields at the face vertices: from the integration point next to
    * the vertex, damage D, failure mode (0 intact, 1 tensile, 2 shear,
    * 3 initial crack), the signed normal opening [[u]].n and the shear
-   * opening |[[u]]_s| (m), and the Weibull strength factor eta / eta_0;
+   * opening |[[u]]_s| (m), the Weibull strength factor eta / eta_0 and the
+   * interface type (by the pair of grain materials);
    * from the two nodes at the vertex, the opening vector [[u]] (m) and the
    * mean displacement of the two sides (m), so that `Warp By Vector' moves
    * the cracks with solution.pvd.
