@@ -1,6 +1,6 @@
 // An example of a user plugin, built as a shared library and loaded with
 //
-//   set Additional shared libraries = libgrainfrac-momentum.so
+//   set Additional shared libraries = libgrainfrac-example-plugins.so
 //   subsection Postprocess
 //     set List of postprocessors = energy, momentum
 //   end

@@ -167,27 +167,46 @@ namespace GrainFrac
     }
 
     /**
-     * The loads of "Boundary conditions/Active loads" in the file and the
-     * overrides, read ahead (as the plugin libraries are), so that the
-     * subsections of named instances can be declared before the file is.
+     * The text of the list entry @p section/@p entry in the file and the
+     * overrides (@p fallback if neither sets it), read ahead as the plugin
+     * libraries are.
      */
-    std::vector<BoundaryConditions::LoadInstance>
-    read_load_instances(const std::string           &file_name,
-                        const std::vector<Override> &overrides)
+    std::string
+    read_ahead(const std::string           &file_name,
+               const std::vector<Override> &overrides,
+               const std::string           &section,
+               const std::string           &entry,
+               const std::string           &fallback)
     {
       dealii::ParameterHandler prm;
-      prm.enter_subsection("Boundary conditions");
-      prm.declare_entry("Active loads", "", dealii::Patterns::Anything());
+      prm.enter_subsection(section);
+      prm.declare_entry(entry, fallback, dealii::Patterns::Anything());
       prm.leave_subsection();
       parse(prm, file_name, true);
       for (const auto &o : overrides)
-        if (o.path.size() == 2 && o.path[0] == "Boundary conditions" &&
-            o.path[1] == "Active loads")
+        if (o.path.size() == 2 && o.path[0] == section && o.path[1] == entry)
           apply_override(prm, o, true);
-      prm.enter_subsection("Boundary conditions");
-      const std::string text = prm.get("Active loads");
+      prm.enter_subsection(section);
+      const std::string text = prm.get(entry);
       prm.leave_subsection();
-      return BoundaryConditions::active_loads(text);
+      return text;
+    }
+
+    /**
+     * The named instances of the loads and postprocessors of the file and
+     * the overrides, so that their subsections can be declared before the
+     * file is read.
+     */
+    Simulator::NamedInstances
+    read_named_instances(const std::string           &file_name,
+                         const std::vector<Override> &overrides)
+    {
+      Simulator::NamedInstances instances;
+      instances.loads          = BoundaryConditions::active_loads(read_ahead(
+        file_name, overrides, "Boundary conditions", "Active loads", ""));
+      instances.postprocessors = Postprocessors::Manager::listed(read_ahead(
+        file_name, overrides, "Postprocess", "List of postprocessors", ""));
+      return instances;
     }
   } // namespace
 
@@ -249,12 +268,11 @@ namespace GrainFrac
         if (!print_parameters || !file_name.empty())
           load_plugin_libraries(file_name, overrides);
 
-        const auto load_instances =
-          print_parameters && file_name.empty()
-            ? std::vector<BoundaryConditions::LoadInstance>()
-            : read_load_instances(file_name, overrides);
+        const auto instances = print_parameters && file_name.empty()
+                                 ? Simulator::NamedInstances()
+                                 : read_named_instances(file_name, overrides);
         dealii::ParameterHandler prm;
-        Simulator::declare_parameters(prm, load_instances);
+        Simulator::declare_parameters(prm, instances);
         if (print_parameters)
           {
             if (is_root)

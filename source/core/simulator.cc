@@ -21,9 +21,8 @@
 namespace GrainFrac
 {
   void
-  Simulator::declare_parameters(
-    dealii::ParameterHandler                            &prm,
-    const std::vector<BoundaryConditions::LoadInstance> &load_instances)
+  Simulator::declare_parameters(dealii::ParameterHandler &prm,
+                                const NamedInstances     &instances)
   {
     Geometry::Registry::instance().check_unique_names("geometry");
     BoundaryLoads::Registry::instance().check_unique_names("boundary load");
@@ -71,17 +70,8 @@ namespace GrainFrac
     InterfaceLaws::Registry::instance().declare_all_parameters(prm);
     prm.leave_subsection();
 
-    BoundaryConditions::declare_parameters(prm, load_instances);
-
-    prm.enter_subsection("Postprocess");
-    prm.declare_entry("List of postprocessors",
-                      "energy, boundary forces",
-                      dealii::Patterns::MultipleSelection(
-                        Postprocessors::Registry::instance().pattern_string()),
-                      "Postprocessors that add columns to history.csv." +
-                        Postprocessors::Registry::instance().documentation());
-    Postprocessors::Registry::instance().declare_all_parameters(prm);
-    prm.leave_subsection();
+    BoundaryConditions::declare_parameters(prm, instances.loads);
+    Postprocessors::Manager::declare_parameters(prm, instances.postprocessors);
   }
 
   Simulator::Simulator(dealii::ParameterHandler &prm, MPI_Comm communicator)
@@ -130,16 +120,7 @@ namespace GrainFrac
 
     loads.parse_parameters(prm);
 
-    prm.enter_subsection("Postprocess");
-    for (const auto &name : dealii::Utilities::split_string_list(
-           prm.get("List of postprocessors")))
-      {
-        postprocessors.push_back(
-          Postprocessors::Registry::instance().create_and_parse(name,
-                                                                "postprocessor",
-                                                                prm));
-      }
-    prm.leave_subsection();
+    postprocessors.parse_parameters(prm, parameters.output);
   }
 
   double
@@ -443,8 +424,7 @@ namespace GrainFrac
     // message.
     run_collectively(mpi_communicator, [&]() {
       setup();
-      for (auto &postprocessor : postprocessors)
-        postprocessor->initialize(*this);
+      postprocessors.initialize(*this);
     });
     parameters_text = used_parameters;
     ContinuedOutput continued;
@@ -527,18 +507,6 @@ namespace GrainFrac
                                                             directory,
                                                             mpi_communicator);
     });
-    solution_output =
-      std::make_unique<SolutionOutput>(directory,
-                                       mpi_communicator,
-                                       parameters.output.format);
-    solution_output->series().continue_records(continued.solution_records);
-    if (parameters.output.write_cracks && law->has_damage())
-      {
-        crack_output = std::make_unique<CrackOutput>(directory,
-                                                     mpi_communicator,
-                                                     parameters.output.format);
-        crack_output->series().continue_records(continued.crack_records);
-      }
   }
 
   bool
@@ -585,8 +553,7 @@ namespace GrainFrac
   bool
   Simulator::output_due() const
   {
-    return parameters.output.write_solution &&
-           (is_last_step() || output_schedule.due(current_time));
+    return is_last_step() || output_schedule.due(current_time);
   }
 
   void
@@ -622,12 +589,7 @@ namespace GrainFrac
                                             {"step", double(step_number)}};
         std::vector<SummaryKind> kinds   = {SummaryKind::final,
                                             SummaryKind::final};
-        for (auto &postprocessor : postprocessors)
-          {
-            postprocessor->evaluate(*this, columns);
-            for (std::size_t i = kinds.size(); i < columns.size(); ++i)
-              kinds.push_back(postprocessor->summary_kind(columns[i].first));
-          }
+        postprocessors.evaluate(*this, columns, kinds);
         for (const auto &[name, value] : columns)
           require(std::isfinite(value),
                   "The run became unstable at step " +
@@ -644,9 +606,7 @@ namespace GrainFrac
   {
     if (output_due())
       {
-        solution_output->write(*this);
-        if (crack_output)
-          crack_output->write(*this);
+        postprocessors.write_output(*this);
         output_schedule.done(current_time);
       }
   }

@@ -170,20 +170,10 @@ namespace GrainFrac
       state["next_history"]     = exact_text(history_schedule.next_time());
       state["history_rows"]     = std::to_string(history->n_rows());
       summary_values.save_state(state);
-      state["solution_records"] =
-        encode_records(solution_output->series().written_records());
-      state["crack_records"] =
-        encode_records(crack_output ? crack_output->series().written_records()
-                                    : OutputSeries::Records());
       SavedState law_state;
       law->save_state(law_state);
       state["law"] = encode_state(law_state);
-      for (const auto &postprocessor : postprocessors)
-        {
-          SavedState saved;
-          postprocessor->save_state(saved);
-          state["postprocessor:" + postprocessor->name] = encode_state(saved);
-        }
+      postprocessors.save_state(state);
       checkpoint.write_text("run", encode_state(state));
       checkpoint.commit();
     }
@@ -290,9 +280,7 @@ namespace GrainFrac
     loads.load(checkpoint, layout);
 
     law->load_state(decode_state(saved_entry(state, "law")));
-    for (auto &postprocessor : postprocessors)
-      postprocessor->load_state(decode_state(
-        saved_entry(state, "postprocessor:" + postprocessor->name)));
+    postprocessors.load_state(state);
 
     summary_values.load_state(state);
 
@@ -304,10 +292,6 @@ namespace GrainFrac
     std::cout.unsetf(std::ios_base::floatfield);
     ContinuedOutput continued;
     continued.history_rows = std::stoul(saved_entry(state, "history_rows"));
-    continued.solution_records =
-      decode_records(saved_entry(state, "solution_records"));
-    continued.crack_records =
-      decode_records(saved_entry(state, "crack_records"));
     return continued;
   }
 } // namespace GrainFrac

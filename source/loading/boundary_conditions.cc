@@ -11,46 +11,17 @@
 
 namespace GrainFrac
 {
-  std::vector<BoundaryConditions::LoadInstance>
+  std::vector<PluginInstance>
   BoundaryConditions::active_loads(const std::string &text)
   {
-    const auto               &registry = BoundaryLoads::Registry::instance();
-    std::vector<LoadInstance> instances;
-    for (const auto &entry : dealii::Utilities::split_string_list(text))
-      {
-        const auto   colon = entry.find(':');
-        LoadInstance instance;
-        instance.name = dealii::Utilities::trim(entry.substr(0, colon));
-        instance.load = colon == std::string::npos
-                          ? instance.name
-                          : dealii::Utilities::trim(entry.substr(colon + 1));
-        require(registry.all().count(instance.load) > 0,
-                "Boundary conditions/Active loads: `" + instance.load +
-                  "' is not a boundary load (known: " +
-                  registry.pattern_string() + ").");
-        require(!instance.name.empty() &&
-                  instance.name.find_first_of("/=#") == std::string::npos,
-                "Boundary conditions/Active loads: `" + entry +
-                  "' needs a name without `/', `=' or `#'.");
-        require(colon == std::string::npos ||
-                  registry.all().count(instance.name) == 0 ||
-                  instance.name == instance.load,
-                "Boundary conditions/Active loads: the instance name `" +
-                  instance.name + "' is the name of another load.");
-        for (const auto &earlier : instances)
-          require(earlier.name != instance.name,
-                  "Boundary conditions/Active loads: `" + instance.name +
-                    "' is named twice; give each load its own name "
-                    "(`top: velocity, bottom: velocity').");
-        instances.push_back(instance);
-      }
-    return instances;
+    return BoundaryLoads::Registry::instance().instances(
+      text, "Boundary conditions/Active loads", "boundary load");
   }
 
   void
   BoundaryConditions::declare_parameters(
-    dealii::ParameterHandler        &prm,
-    const std::vector<LoadInstance> &instances)
+    dealii::ParameterHandler          &prm,
+    const std::vector<PluginInstance> &instances)
   {
     const auto &registry = BoundaryLoads::Registry::instance();
     prm.enter_subsection("Boundary conditions");
@@ -67,15 +38,7 @@ namespace GrainFrac
       "Available:" +
         registry.documentation());
     registry.declare_all_parameters(prm);
-    for (const auto &instance : instances)
-      if (registry.all().count(instance.name) == 0 &&
-          registry.all().count(instance.load) > 0 &&
-          registry.all().at(instance.load).declare_parameters)
-        {
-          prm.enter_subsection(instance.name);
-          registry.all().at(instance.load).declare_parameters(prm);
-          prm.leave_subsection();
-        }
+    registry.declare_instance_parameters(prm, instances);
     prm.leave_subsection();
   }
 
@@ -88,10 +51,7 @@ namespace GrainFrac
     for (const auto &instance : active_loads(prm.get("Active loads")))
       {
         ActiveLoad load;
-        load.plugin = registry.create_and_parse(instance.load,
-                                                "boundary load",
-                                                prm,
-                                                instance.name);
+        load.plugin = registry.create_and_parse(instance, "boundary load", prm);
         loads.push_back(std::move(load));
       }
     prm.leave_subsection();

@@ -50,7 +50,7 @@ namespace GrainFrac
     {
       load_index = active_load_index(simulator,
                                      load_name,
-                                     "Postprocess/brazilian test/Load");
+                                     "Postprocess/" + name + "/Load");
       // Diameter and thickness: the extent of the mesh across the loaded
       // diameter and along the disc's axis.
       const auto extent = mesh_extent(simulator);

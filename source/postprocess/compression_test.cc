@@ -38,7 +38,7 @@ namespace GrainFrac
     {
       load_index        = active_load_index(simulator,
                                      load_name,
-                                     "Postprocess/compression test/Load");
+                                     "Postprocess/" + name + "/Load");
       const auto extent = mesh_extent(simulator);
       length            = extent[axis];
       cross_section     = extent[(axis + 1) % 3] * extent[(axis + 2) % 3];

@@ -40,8 +40,9 @@ namespace GrainFrac
       segment_length = prm.get_double("Segment length");
       n_segments     = prm.get_integer("Number of segments");
       require(segment_length > 0,
-              "Postprocess/crack tip stress/Segment length must be positive "
-              "(m).");
+              "Postprocess/" + name +
+                "/Segment length must be positive "
+                "(m).");
     }
 
     void
@@ -59,8 +60,9 @@ namespace GrainFrac
           tractions.empty() && interfaces.n_batches() > 0 ? 1 : 0,
           simulator.communicator()) > 0;
       require(!unsupported,
-              "Postprocess/crack tip stress: the interface law does not "
-              "report tractions.");
+              "Postprocess/" + name +
+                ": the interface law does not "
+                "report tractions.");
       // Force and area per segment, then both summed over the ranks.
       std::vector<double> local(2 * n_segments, 0.), global(2 * n_segments);
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)

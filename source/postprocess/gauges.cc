@@ -38,12 +38,12 @@ namespace GrainFrac
         {
           const auto parts = dealii::Utilities::split_string_list(item, ':');
           require(parts.size() == 2,
-                  "Postprocess/gauges/Points: `" + item +
+                  "Postprocess/" + name + "/Points: `" + item +
                     "' is not of the form `name: x, y, z'.");
           const auto coordinates =
             dealii::Utilities::split_string_list(parts[1]);
           require(coordinates.size() == 3,
-                  "Postprocess/gauges/Points: gauge `" + parts[0] +
+                  "Postprocess/" + name + "/Points: gauge `" + parts[0] +
                     "' needs three coordinates.");
           Gauge gauge;
           // Column names have no spaces, as those of the boundary forces.
@@ -60,8 +60,9 @@ namespace GrainFrac
                 }
               catch (...)
                 {
-                  throw InputError("Postprocess/gauges/Points: coordinate `" +
-                                   coordinates[d] + "' of gauge `" + parts[0] +
+                  throw InputError("Postprocess/" + name +
+                                   "/Points: coordinate `" + coordinates[d] +
+                                   "' of gauge `" + parts[0] +
                                    "' is not a number.");
                 }
             }
@@ -121,7 +122,7 @@ namespace GrainFrac
                         MPI_MIN,
                         simulator.communicator());
           require(global_best != std::numeric_limits<unsigned long long>::max(),
-                  "Postprocess/gauges/Points: gauge `" + gauge.name +
+                  "Postprocess/" + name + "/Points: gauge `" + gauge.name +
                     "' lies outside the mesh.");
           gauge.owned_here = (best == global_best);
         }

@@ -21,6 +21,16 @@ namespace GrainFrac
     {
     }
 
+    void
+    Postprocessor::evaluate(const Simulator &, HistoryColumns &)
+    {
+    }
+
+    void
+    Postprocessor::write_output(const Simulator &)
+    {
+    }
+
     std::array<double, 3>
     mesh_extent(const Simulator &simulator)
     {

@@ -53,12 +53,14 @@ namespace GrainFrac
       axis        = axis_index(prm.get("Axis"));
       wave_speed  = prm.get_double("Wave speed");
       require(wave_speed > 0,
-              "Postprocess/spalling test/Wave speed must be set to the "
-              "speed of the bar wave (m/s).");
+              "Postprocess/" + name +
+                "/Wave speed must be set to the "
+                "speed of the bar wave (m/s).");
       spall_threshold = prm.get_double("Spall plane broken fraction");
       require(spall_threshold > 0,
-              "Postprocess/spalling test/Spall plane broken fraction must be "
-              "positive.");
+              "Postprocess/" + name +
+                "/Spall plane broken fraction must be "
+                "positive.");
       n_reported_planes = prm.get_integer("Number of reported spall planes");
     }
 
@@ -98,8 +100,9 @@ namespace GrainFrac
       find_sections(simulator);
       require(dealii::Utilities::MPI::sum(free_end_offsets.size(),
                                           simulator.communicator()) > 0,
-              "Postprocess/spalling test/Free end boundary id: no boundary "
-              "face has id " +
+              "Postprocess/" + name +
+                "/Free end boundary id: no boundary "
+                "face has id " +
                 std::to_string(free_end_id) + ".");
     }
 

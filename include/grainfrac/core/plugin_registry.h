@@ -2,6 +2,7 @@
 #define grainfrac_core_plugin_registry_h
 
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/utilities.h>
 
 #include <grainfrac/core/error.h>
 
@@ -15,6 +16,19 @@
 
 namespace GrainFrac
 {
+  /**
+   * An entry of a list of plugins (`Boundary conditions/Active loads',
+   * `Postprocess/List of postprocessors'): the plugin, under its own name
+   * (`velocity') or as an instance with a name of its own (`top:
+   * velocity'), which reads the subsection of that name, so that a file can
+   * hold two plugins of one kind.
+   */
+  struct PluginInstance
+  {
+    std::string name;   // the subsection it reads; names its history columns
+    std::string plugin; // the registered plugin it is
+  };
+
   /**
    * A table of the implementations of one plugin system (geometries, boundary
    * loads, interface laws, postprocessors), filled by static registration
@@ -87,6 +101,77 @@ namespace GrainFrac
       for (const auto &entry : entries)
         text += "\n`" + entry.first + "': " + entry.second.description;
       return text;
+    }
+
+    /**
+     * The entries of the list @p text of the entry @p entry, `PLUGIN' or
+     * `NAME: PLUGIN' separated by commas; checks that each is a registered
+     * plugin (a @p what, for the message) and that the names are unique and
+     * not another plugin's.
+     */
+    std::vector<PluginInstance>
+    instances(const std::string &text,
+              const std::string &entry,
+              const std::string &what) const
+    {
+      std::vector<PluginInstance> result;
+      for (const auto &item : dealii::Utilities::split_string_list(text))
+        {
+          const auto     colon = item.find(':');
+          PluginInstance instance;
+          instance.name   = dealii::Utilities::trim(item.substr(0, colon));
+          instance.plugin = colon == std::string::npos
+                              ? instance.name
+                              : dealii::Utilities::trim(item.substr(colon + 1));
+          require(entries.count(instance.plugin) > 0,
+                  entry + ": `" + instance.plugin + "' is not a " + what +
+                    " (known: " + pattern_string() + ").");
+          require(!instance.name.empty() &&
+                    instance.name.find_first_of("/=#:") == std::string::npos,
+                  entry + ": `" + item +
+                    "' needs a name without `/', `=', `#' or `:'.");
+          require(instance.name == instance.plugin ||
+                    entries.count(instance.name) == 0,
+                  entry + ": the instance name `" + instance.name +
+                    "' is the name of another plugin.");
+          for (const auto &earlier : result)
+            require(earlier.name != instance.name,
+                    entry + ": `" + instance.name +
+                      "' is named twice; give each its own name (`first: " +
+                      instance.plugin + ", second: " + instance.plugin + "').");
+          result.push_back(instance);
+        }
+      return result;
+    }
+
+    /**
+     * Declares the entries of each named instance of @p instances in the
+     * subsection of its name (the plugins' own subsections are declared by
+     * declare_all_parameters()).
+     */
+    void
+    declare_instance_parameters(
+      dealii::ParameterHandler          &prm,
+      const std::vector<PluginInstance> &instances) const
+    {
+      for (const auto &instance : instances)
+        if (entries.count(instance.name) == 0 &&
+            entries.count(instance.plugin) > 0 &&
+            entries.at(instance.plugin).declare_parameters)
+          {
+            prm.enter_subsection(instance.name);
+            entries.at(instance.plugin).declare_parameters(prm);
+            prm.leave_subsection();
+          }
+    }
+
+    /** The plugin of @p instance, created, named and parsed. */
+    std::unique_ptr<InterfaceType>
+    create_and_parse(const PluginInstance     &instance,
+                     const std::string        &what,
+                     dealii::ParameterHandler &prm) const
+    {
+      return create_and_parse(instance.plugin, what, prm, instance.name);
     }
 
     /** Lets each plugin declare its entries in a subsection of its own name. */

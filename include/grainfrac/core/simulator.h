@@ -21,11 +21,9 @@
 #include <grainfrac/interfaces/interface_law.h>
 #include <grainfrac/interfaces/interface_set.h>
 #include <grainfrac/loading/boundary_conditions.h>
-#include <grainfrac/output/crack_output.h>
 #include <grainfrac/output/history_file.h>
-#include <grainfrac/output/solution_output.h>
 #include <grainfrac/output/summary_values.h>
-#include <grainfrac/postprocess/postprocessor.h>
+#include <grainfrac/postprocess/manager.h>
 #include <grainfrac/time_integration/central_difference.h>
 #include <grainfrac/time_integration/stable_time_step.h>
 
@@ -53,15 +51,20 @@ namespace GrainFrac
   class Simulator
   {
   public:
+    /** The named plugin instances of a parameter file, read ahead. */
+    struct NamedInstances
+    {
+      std::vector<PluginInstance> loads;          // Active loads
+      std::vector<PluginInstance> postprocessors; // List of postprocessors
+    };
+
     /**
      * Declares every parameter, those of all registered plugins included,
-     * and the subsections of the named load instances of the file to be
-     * read (BoundaryConditions::active_loads()).
+     * and the subsections of the named instances of the file to be read.
      */
     static void
-    declare_parameters(
-      dealii::ParameterHandler                            &prm,
-      const std::vector<BoundaryConditions::LoadInstance> &load_instances = {});
+    declare_parameters(dealii::ParameterHandler &prm,
+                       const NamedInstances     &instances = {});
 
     /** Reads and checks the parameters; throws InputError naming an entry. */
     Simulator(dealii::ParameterHandler &prm, MPI_Comm communicator);
@@ -188,6 +191,11 @@ namespace GrainFrac
     {
       return parameters.output_directory;
     }
+    OutputFormat
+    output_format() const
+    {
+      return parameters.output.format;
+    }
 
   private:
     void
@@ -198,9 +206,7 @@ namespace GrainFrac
     /** What a restarted run continues of the output it had written. */
     struct ContinuedOutput
     {
-      std::size_t           history_rows = 0; // 0: a fresh run
-      OutputSeries::Records solution_records;
-      OutputSeries::Records crack_records;
+      std::size_t history_rows = 0; // 0: a fresh run
     };
     /** Creates the output folder and files; continues them on restart. */
     void
@@ -212,10 +218,10 @@ namespace GrainFrac
     /** Stability check and history row of the step (as scheduled). */
     void
     postprocess_step();
-    /** Whether the step writes solution (and crack) output. */
+    /** Whether the step writes output (Output/Solution interval). */
     bool
     output_due() const;
-    /** Solution and crack output of the step (as scheduled). */
+    /** The postprocessors' output of the step (as scheduled). */
     void
     write_output();
     /** The progress line (as scheduled, and at the last step). */
@@ -273,8 +279,8 @@ namespace GrainFrac
     InterfaceProperties::Parameters              interface_properties;
     std::unique_ptr<InterfaceLaws::InterfaceLaw> law;
     BoundaryConditions                           loads;
-    std::vector<std::unique_ptr<Postprocessors::Postprocessor>> postprocessors;
-    std::string initial_velocity_expression;
+    Postprocessors::Manager                      postprocessors;
+    std::string                                  initial_velocity_expression;
 
     // Run control, time stepping, output and checkpoint settings.
     RunParameters parameters;
@@ -303,10 +309,8 @@ namespace GrainFrac
     WallClockSchedule                     checkpoint_clock;
     std::chrono::steady_clock::time_point loop_start;
 
-    std::unique_ptr<SolutionOutput> solution_output;
-    std::unique_ptr<CrackOutput>    crack_output;
-    std::unique_ptr<HistoryFile>    history;
-    SummaryValues                   summary_values;
+    std::unique_ptr<HistoryFile> history;
+    SummaryValues                summary_values;
   };
 } // namespace GrainFrac
 

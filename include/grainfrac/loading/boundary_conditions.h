@@ -45,15 +45,8 @@ namespace GrainFrac
   class BoundaryConditions
   {
   public:
-    /** An entry of "Active loads": its own name, and the load it is. */
-    struct LoadInstance
-    {
-      std::string name;
-      std::string load;
-    };
-
     /** The entries of an "Active loads" text; checks their names. */
-    static std::vector<LoadInstance>
+    static std::vector<PluginInstance>
     active_loads(const std::string &text);
 
     /**
@@ -61,8 +54,8 @@ namespace GrainFrac
      * per named instance of @p instances (those of the file to be read).
      */
     static void
-    declare_parameters(dealii::ParameterHandler        &prm,
-                       const std::vector<LoadInstance> &instances = {});
+    declare_parameters(dealii::ParameterHandler          &prm,
+                       const std::vector<PluginInstance> &instances = {});
 
     void
     parse_parameters(dealii::ParameterHandler &prm);

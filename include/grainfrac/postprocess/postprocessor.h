@@ -18,10 +18,13 @@ namespace GrainFrac
   namespace Postprocessors
   {
     /**
-     * Computes figures of the run at each history time and appends them as
-     * named columns of history.csv; summary.json reports one value of each
-     * column, as summary_kind() declares. Values must be reduced over all MPI
-     * ranks (every rank returns the same numbers).
+     * Looks at the run at its history and output times. evaluate() computes
+     * figures at each history time and appends them as named columns of
+     * history.csv; summary.json reports one value of each column, as
+     * summary_kind() declares. Values must be reduced over all MPI ranks
+     * (every rank returns the same numbers). write_output() writes files at
+     * the output times (Output/Solution interval): the grain fields and the
+     * crack surfaces are postprocessors of this kind.
      */
     class Postprocessor
     {
@@ -36,8 +39,16 @@ namespace GrainFrac
       virtual void
       initialize(const Simulator &simulator);
 
+      /** Appends this postprocessor's columns; none by default. */
       virtual void
-      evaluate(const Simulator &simulator, HistoryColumns &columns) = 0;
+      evaluate(const Simulator &simulator, HistoryColumns &columns);
+
+      /**
+       * Writes this postprocessor's files for the current step, at the
+       * output times and the last step (collective); nothing by default.
+       */
+      virtual void
+      write_output(const Simulator &simulator);
 
       /**
        * How summary.json condenses the column @p column that this

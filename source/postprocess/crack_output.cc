@@ -7,13 +7,13 @@
 
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/interfaces/interface_kernel.h>
-#include <grainfrac/output/crack_output.h>
+#include <grainfrac/postprocess/crack_output.h>
 
 #include <cmath>
 #include <fstream>
 #include <tuple>
 
-namespace GrainFrac
+namespace GrainFrac::Postprocessors
 {
   namespace
   {
@@ -32,17 +32,35 @@ namespace GrainFrac
     };
   } // namespace
 
-  CrackOutput::CrackOutput(const std::string &directory,
-                           MPI_Comm           communicator,
-                           const OutputFormat format)
-      : communicator(communicator)
-      , output(directory, "cracks", communicator, format)
+  void
+  CrackOutput::initialize(const Simulator &simulator)
   {
+    if (simulator.interface_law().has_damage())
+      series = std::make_unique<OutputSeries>(simulator.output_directory(),
+                                              "cracks",
+                                              simulator.communicator(),
+                                              simulator.output_format());
   }
 
   void
-  CrackOutput::write(const Simulator &simulator)
+  CrackOutput::save_state(SavedState &state) const
   {
+    state["records"] = encode_records(series ? series->written_records()
+                                             : OutputSeries::Records());
+  }
+
+  void
+  CrackOutput::load_state(const SavedState &state)
+  {
+    if (series)
+      series->continue_records(decode_records(saved_entry(state, "records")));
+  }
+
+  void
+  CrackOutput::write_output(const Simulator &simulator)
+  {
+    if (!series)
+      return;
     constexpr unsigned int W          = simd_width;
     constexpr unsigned int P          = InterfaceSet::points_per_face;
     const auto            &interfaces = simulator.interfaces();
@@ -149,11 +167,12 @@ namespace GrainFrac
          dealii::DataComponentInterpretation::component_is_part_of_vector}};
 
     // Times without a damaged interface anywhere have no record.
-    if (dealii::Utilities::MPI::sum(patches.size(), communicator) == 0)
+    if (dealii::Utilities::MPI::sum(patches.size(), simulator.communicator()) ==
+        0)
       return;
     // One .vtu that all ranks write together (deal.II's MPI-IO writer,
     // which leaves out the pieces of ranks without cracks).
-    output.write(
+    series->write(
       patches, names, vectors, simulator.time(), simulator.step(), 1);
   }
-} // namespace GrainFrac
+} // namespace GrainFrac::Postprocessors

@@ -7,13 +7,13 @@
 
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/core/voigt.h>
-#include <grainfrac/output/solution_output.h>
+#include <grainfrac/postprocess/solution_output.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 
-namespace GrainFrac
+namespace GrainFrac::Postprocessors
 {
   namespace
   {
@@ -26,20 +26,34 @@ namespace GrainFrac
     };
   } // namespace
 
-  SolutionOutput::SolutionOutput(const std::string &directory,
-                                 MPI_Comm           communicator,
-                                 const OutputFormat format)
-      : communicator(communicator)
-      , output(directory, "solution", communicator, format)
+  void
+  SolutionOutput::initialize(const Simulator &simulator)
   {
+    series = std::make_unique<OutputSeries>(simulator.output_directory(),
+                                            "solution",
+                                            simulator.communicator(),
+                                            simulator.output_format());
   }
 
   void
-  SolutionOutput::write(const Simulator &simulator)
+  SolutionOutput::save_state(SavedState &state) const
   {
-    const auto &layout = simulator.dof_layout();
-    const auto &dofs   = simulator.dof_handler();
-    const auto &mesh   = simulator.mesh();
+    state["records"] = encode_records(series->written_records());
+  }
+
+  void
+  SolutionOutput::load_state(const SavedState &state)
+  {
+    series->continue_records(decode_records(saved_entry(state, "records")));
+  }
+
+  void
+  SolutionOutput::write_output(const Simulator &simulator)
+  {
+    const MPI_Comm communicator = simulator.communicator();
+    const auto    &layout       = simulator.dof_layout();
+    const auto    &dofs         = simulator.dof_handler();
+    const auto    &mesh         = simulator.mesh();
 
     dealii::LinearAlgebra::distributed::Vector<double> displacement(
       layout.locally_owned_dofs(), communicator);
@@ -74,10 +88,11 @@ namespace GrainFrac
         }
 
     // The largest damage of each owned cell's faces (laws with damage).
-    const auto &interfaces = simulator.interfaces();
-    const auto  damage     = simulator.interface_law().face_damage(interfaces);
+    const auto           &interfaces = simulator.interfaces();
+    const auto           &law        = simulator.interface_law();
+    const auto            damage     = law.face_damage(interfaces);
     dealii::Vector<float> cell_damage(mesh.n_active_cells());
-    if (!damage.empty())
+    if (law.has_damage())
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
         for (unsigned int l = 0; l < simd_width; ++l)
           {
@@ -116,7 +131,7 @@ namespace GrainFrac
     data_out.add_data_vector(von_mises,
                              "von_mises_stress",
                              dealii::DataOut<3>::type_cell_data);
-    if (!damage.empty())
+    if (law.has_damage())
       data_out.add_data_vector(cell_damage,
                                "max_interface_damage",
                                dealii::DataOut<3>::type_cell_data);
@@ -131,11 +146,11 @@ namespace GrainFrac
                              dealii::DataOut<3>::type_cell_data);
     data_out.build_patches();
     // A .vtu piece per rank.
-    output.write(data_out.get_patches(),
-                 data_out.get_dataset_names(),
-                 data_out.get_nonscalar_data_ranges(),
-                 simulator.time(),
-                 simulator.step(),
-                 0);
+    series->write(data_out.get_patches(),
+                  data_out.get_dataset_names(),
+                  data_out.get_nonscalar_data_ranges(),
+                  simulator.time(),
+                  simulator.step(),
+                  0);
   }
-} // namespace GrainFrac
+} // namespace GrainFrac::Postprocessors

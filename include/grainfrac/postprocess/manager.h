@@ -1,0 +1,92 @@
+#ifndef grainfrac_postprocess_manager_h
+#define grainfrac_postprocess_manager_h
+
+#include <deal.II/base/parameter_handler.h>
+
+#include <grainfrac/checkpoint/saved_state.h>
+#include <grainfrac/core/plugin_registry.h>
+#include <grainfrac/core/run_parameters.h>
+#include <grainfrac/output/history_file.h>
+#include <grainfrac/output/summary_values.h>
+#include <grainfrac/postprocess/postprocessor.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace GrainFrac
+{
+  class Simulator;
+
+  namespace Postprocessors
+  {
+    /**
+     * The postprocessors of a run (ASPECT's postprocess manager): those of
+     * `Postprocess/List of postprocessors', each a plugin under its own name
+     * or a named instance (`upper: gauges, lower: gauges'), and the output
+     * postprocessors (grain fields, crack surfaces) that the Output entries
+     * switch on. It declares and parses them and runs each step of theirs
+     * over all of them, so that the Simulator has one call per step.
+     *
+     * The history columns of a named instance are prefixed with its name
+     * (`upper:sigma_yy'), so that two instances of one postprocessor do not
+     * write the same column.
+     */
+    class Manager
+    {
+    public:
+      /**
+       * Declares `Postprocess/List of postprocessors', a subsection per
+       * registered postprocessor and one per named instance of @p instances
+       * (those of the file to be read).
+       */
+      static void
+      declare_parameters(dealii::ParameterHandler          &prm,
+                         const std::vector<PluginInstance> &instances = {});
+
+      /** The entries of a `List of postprocessors' text; checks them. */
+      static std::vector<PluginInstance>
+      listed(const std::string &text);
+
+      /** Creates and parses the postprocessors; enters `Postprocess'. */
+      void
+      parse_parameters(dealii::ParameterHandler    &prm,
+                       const RunParameters::Output &output);
+
+      /** Called once the simulator is set up, before the first step. */
+      void
+      initialize(const Simulator &simulator);
+
+      /**
+       * Appends every postprocessor's columns to @p columns and, for each,
+       * how summary.json condenses it to @p kinds.
+       */
+      void
+      evaluate(const Simulator          &simulator,
+               HistoryColumns           &columns,
+               std::vector<SummaryKind> &kinds);
+
+      /** Every postprocessor's files of the current step (collective). */
+      void
+      write_output(const Simulator &simulator);
+
+      /** Each postprocessor's state, under its name. */
+      void
+      save_state(SavedState &state) const;
+
+      void
+      load_state(const SavedState &state);
+
+    private:
+      struct Member
+      {
+        std::unique_ptr<Postprocessor> postprocessor;
+        /** Prefix of its columns: `NAME:' for a named instance, else empty. */
+        std::string column_prefix;
+      };
+      std::vector<Member> members;
+    };
+  } // namespace Postprocessors
+} // namespace GrainFrac
+
+#endif

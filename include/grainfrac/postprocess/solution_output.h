@@ -1,0 +1,48 @@
+#ifndef grainfrac_postprocess_solution_output_h
+#define grainfrac_postprocess_solution_output_h
+
+#include <grainfrac/output/output_series.h>
+#include <grainfrac/postprocess/postprocessor.h>
+
+#include <memory>
+
+namespace GrainFrac
+{
+  namespace Postprocessors
+  {
+    /**
+     * The grain fields as the ParaView time series solution.pvd (a .pvtu
+     * record per output time, a .vtu piece per rank) or solution.xdmf
+     * (Output/Format). Point fields (discontinuous across the interfaces, as
+     * the FE_DGQ(1) field is): displacement and velocity. Cell fields: the
+     * volume-averaged stress (six components) and its von Mises value, the
+     * largest damage of the cell's interfaces (laws with damage), material
+     * id, grain id and MPI rank.
+     *
+     * A postprocessor that writes files rather than history columns: the
+     * run adds it when Output/Write solution is set and calls write_output()
+     * at the times of Output/Solution interval; its state across a restart
+     * is the list of records written.
+     */
+    class SolutionOutput : public Postprocessor
+    {
+    public:
+      void
+      initialize(const Simulator &simulator) override;
+
+      void
+      write_output(const Simulator &simulator) override;
+
+      void
+      save_state(SavedState &state) const override;
+
+      void
+      load_state(const SavedState &state) override;
+
+    private:
+      std::unique_ptr<OutputSeries> series;
+    };
+  } // namespace Postprocessors
+} // namespace GrainFrac
+
+#endif
