@@ -5,11 +5,6 @@ namespace GrainFrac
   namespace InterfaceLaws
   {
     void
-    InterfaceLaw::parse_parameters(dealii::ParameterHandler &)
-    {
-    }
-
-    void
     InterfaceLaw::initialize(const InterfaceSet &)
     {
     }
@@ -71,16 +66,6 @@ namespace GrainFrac
 
     void
     InterfaceLaw::set_rank_totals(const std::vector<double> &)
-    {
-    }
-
-    void
-    InterfaceLaw::save_state(SavedState &) const
-    {
-    }
-
-    void
-    InterfaceLaw::load_state(const SavedState &)
     {
     }
   } // namespace InterfaceLaws

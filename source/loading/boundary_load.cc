@@ -63,15 +63,5 @@ namespace GrainFrac
     {
       return 1.;
     }
-
-    void
-    BoundaryLoad::save_state(SavedState &) const
-    {
-    }
-
-    void
-    BoundaryLoad::load_state(const SavedState &)
-    {
-    }
   } // namespace BoundaryLoads
 } // namespace GrainFrac

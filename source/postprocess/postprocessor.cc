@@ -12,11 +12,6 @@ namespace GrainFrac
   namespace Postprocessors
   {
     void
-    Postprocessor::parse_parameters(dealii::ParameterHandler &)
-    {
-    }
-
-    void
     Postprocessor::initialize(const Simulator &)
     {
     }
@@ -77,16 +72,6 @@ namespace GrainFrac
     Postprocessor::summary_kind(const std::string &) const
     {
       return SummaryKind::final;
-    }
-
-    void
-    Postprocessor::save_state(SavedState &) const
-    {
-    }
-
-    void
-    Postprocessor::load_state(const SavedState &)
-    {
     }
   } // namespace Postprocessors
 } // namespace GrainFrac

@@ -5,6 +5,7 @@
 #include <deal.II/base/utilities.h>
 
 #include <grainfrac/core/error.h>
+#include <grainfrac/core/plugin_base.h>
 
 #include <functional>
 #include <map>
@@ -40,6 +41,9 @@ namespace GrainFrac
   template <typename InterfaceType>
   class PluginRegistry
   {
+    static_assert(std::is_base_of_v<PluginBase, InterfaceType>,
+                  "every plugin interface derives from PluginBase");
+
   public:
     using Factory  = std::function<std::unique_ptr<InterfaceType>()>;
     using Declarer = std::function<void(dealii::ParameterHandler &)>;
@@ -199,8 +203,8 @@ namespace GrainFrac
 
     /**
      * The one create-enter-parse step of every plugin system: creates the
-     * plugin @p name, gives it its name (for plugins that have one, used in
-     * their messages and history columns), and lets it read its entries
+     * plugin @p name, gives it its name (PluginBase::name, used in its
+     * messages and history columns), and lets it read its entries
      * from the subsection of that name of the current one in @p prm.
      */
     std::unique_ptr<InterfaceType>
@@ -221,9 +225,8 @@ namespace GrainFrac
                      dealii::ParameterHandler &prm,
                      const std::string        &instance) const
     {
-      auto plugin = create(name, what);
-      if constexpr (has_name_member<InterfaceType>::value)
-        plugin->name = instance;
+      auto plugin  = create(name, what);
+      plugin->name = instance;
       prm.enter_subsection(instance);
       plugin->parse_parameters(prm);
       prm.leave_subsection();
@@ -237,16 +240,6 @@ namespace GrainFrac
     }
 
   private:
-    template <typename T, typename = void>
-    struct has_name_member : std::false_type
-    {
-    };
-    template <typename T>
-    struct has_name_member<T, std::void_t<decltype(std::declval<T &>().name)>>
-        : std::true_type
-    {
-    };
-
     std::map<std::string, Entry> entries;
     std::vector<std::string>     duplicates;
   };

@@ -5,6 +5,7 @@
 
 #include <deal.II/grid/tria.h>
 
+#include <grainfrac/core/plugin_base.h>
 #include <grainfrac/core/plugin_registry.h>
 
 #include <string>
@@ -21,15 +22,9 @@ namespace GrainFrac
      * only describes the shape; the boundary ids each model sets are listed in
      * its registration text.
      */
-    class GeometryModel
+    class GeometryModel : public PluginBase
     {
     public:
-      virtual ~GeometryModel() = default;
-
-      /** Reads the model's entries; the caller has entered its subsection. */
-      virtual void
-      parse_parameters(dealii::ParameterHandler &prm) = 0;
-
       /** Fills @p coarse_mesh, a serial triangulation of level-0 cells. */
       virtual void
       create_coarse_mesh(dealii::Triangulation<3> &coarse_mesh) const = 0;

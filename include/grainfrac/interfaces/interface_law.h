@@ -3,7 +3,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
-#include <grainfrac/checkpoint/saved_state.h>
+#include <grainfrac/core/plugin_base.h>
 #include <grainfrac/core/plugin_registry.h>
 #include <grainfrac/core/simd.h>
 #include <grainfrac/interfaces/interface_kernel.h>
@@ -26,15 +26,9 @@ namespace GrainFrac
      * inline `traction()`: the shared vectorised face loop then calls it for
      * simd_width faces at a time, with no virtual call per point.
      */
-    class InterfaceLaw
+    class InterfaceLaw : public PluginBase
     {
     public:
-      virtual ~InterfaceLaw() = default;
-
-      /** Reads the law's entries; the caller has entered its subsection. */
-      virtual void
-      parse_parameters(dealii::ParameterHandler &prm);
-
       /** Allocates per-point state for @p interfaces. */
       virtual void
       initialize(const InterfaceSet &interfaces);
@@ -149,17 +143,6 @@ namespace GrainFrac
 
       virtual void
       set_rank_totals(const std::vector<double> &totals);
-
-      /**
-       * Adds what the plugin must keep across a restart (global
-       * scalars) to @p state; nothing by default. The values are the same on
-       * every rank. load_state() gets them back after initialize() on restart.
-       */
-      virtual void
-      save_state(SavedState &state) const;
-
-      virtual void
-      load_state(const SavedState &state);
     };
 
     /**

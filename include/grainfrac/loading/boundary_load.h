@@ -6,7 +6,7 @@
 #include <deal.II/base/tensor.h>
 #include <deal.II/base/types.h>
 
-#include <grainfrac/checkpoint/saved_state.h>
+#include <grainfrac/core/plugin_base.h>
 #include <grainfrac/core/plugin_registry.h>
 
 #include <array>
@@ -24,7 +24,7 @@ namespace GrainFrac
      * BoundaryConditions finds the nodes, applies it each step, and measures
      * the resultant force and the work done.
      */
-    class BoundaryLoad
+    class BoundaryLoad : public PluginBase
     {
     public:
       enum class Kind
@@ -33,11 +33,9 @@ namespace GrainFrac
         traction
       };
 
-      virtual ~BoundaryLoad() = default;
-
-      /** Reads "Boundary ids" and the plugin's entries (subsection entered). */
-      virtual void
-      parse_parameters(dealii::ParameterHandler &prm);
+      /** Reads "Boundary ids"; a load calls it from its own. */
+      void
+      parse_parameters(dealii::ParameterHandler &prm) override;
 
       virtual Kind
       kind() const = 0;
@@ -73,26 +71,11 @@ namespace GrainFrac
       virtual double
       time_factor(double time) const;
 
-      /**
-       * Adds what the plugin must keep across a restart (a load that
-       * follows the run's response) to @p state; nothing by default. The values
-       * are the same on every rank. load_state() gets them back after
-       * initialize() on restart.
-       */
-      virtual void
-      save_state(SavedState &state) const;
-
-      virtual void
-      load_state(const SavedState &state);
-
       const std::set<dealii::types::boundary_id> &
       boundary_ids() const
       {
         return ids;
       }
-
-      /** The registered name, used in history column names and messages. */
-      std::string name;
 
       /** Declares "Boundary ids" for a plugin's subsection. */
       static void

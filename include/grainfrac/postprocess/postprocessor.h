@@ -3,7 +3,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
-#include <grainfrac/checkpoint/saved_state.h>
+#include <grainfrac/core/plugin_base.h>
 #include <grainfrac/core/plugin_registry.h>
 #include <grainfrac/output/history_file.h>
 #include <grainfrac/output/summary_values.h>
@@ -26,15 +26,9 @@ namespace GrainFrac
      * the output times (Output/Solution interval): the grain fields and the
      * crack surfaces are postprocessors of this kind.
      */
-    class Postprocessor
+    class Postprocessor : public PluginBase
     {
     public:
-      virtual ~Postprocessor() = default;
-
-      /** Reads the plugin's entries; the caller has entered its subsection. */
-      virtual void
-      parse_parameters(dealii::ParameterHandler &prm);
-
       /** Called once the simulator is set up, before the first step. */
       virtual void
       initialize(const Simulator &simulator);
@@ -57,19 +51,6 @@ namespace GrainFrac
        */
       virtual SummaryKind
       summary_kind(const std::string &column) const;
-
-      /**
-       * Adds what the plugin must keep across a restart (running peaks,
-       * flags) to @p state; nothing by default. The values are the same on
-       * every rank. load_state() gets them back after initialize() on restart.
-       */
-      virtual void
-      save_state(SavedState &state) const;
-
-      virtual void
-      load_state(const SavedState &state);
-
-      std::string name;
     };
 
     using Registry = PluginRegistry<Postprocessor>;
