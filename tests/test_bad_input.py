@@ -21,6 +21,8 @@ cases = [
     ("mistyped entry", typo, [], ["Youngs modulus"]),
     ("entry of an earlier version", moved, [], ["Homogeneity index", "Interfaces/Weibull"]),
     ("negative modulus", None, ["Grains/Young's modulus=-5e9"], ["Young's modulus", "positive"]),
+    ("modulus in GPa", None, ["Grains/Young's modulus=60"], ["Young's modulus", "in Pa"]),
+    ("overflowing density", None, ["Grains/Density=1e300"], ["Density", "kg/m^3"]),
     ("missing mesh file", None, ["Geometry/Model=gmsh", "Geometry/gmsh/Mesh file=no_such_mesh.msh"],
      ["Mesh file", "no_such_mesh.msh"]),
     ("unknown --set entry", None, ["Grains/Colour=red"], ["Grains/Colour"]),

@@ -277,6 +277,13 @@ namespace GrainFrac
       }
     else
       dt = parameters.time_stepping.scale_factor * stable_step;
+    // Input within the checked ranges gives a finite step; this catches
+    // what the ranges cannot (an overflow of a stiffness or a mass).
+    require(std::isfinite(dt) && dt > 0,
+            "The stable time step is not a positive number (" + to_text(dt) +
+              " s): the grain and interface stiffnesses and masses overflow. "
+              "Check Grains/Young's modulus and Density and the Interfaces "
+              "stiffness entries (SI units: Pa, kg/m^3, Pa/m).");
     // Steps are counted in an unsigned int, and a run of more steps than it
     // holds would not end in any useful time either.
     const double steps_to_end = parameters.end_time / dt;

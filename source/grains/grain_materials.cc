@@ -23,8 +23,9 @@ namespace GrainFrac
       prm.declare_entry("Young's modulus",
                         "60e9",
                         list,
-                        "Young's modulus E of the grains (Pa): one value, or "
-                        "one per material id 0, 1, 2... separated by commas.");
+                        "Young's modulus E of the grains (Pa, 1e3 to 1e13): "
+                        "one value, or one per material id 0, 1, 2... "
+                        "separated by commas.");
       prm.declare_entry(
         "Poisson's ratio",
         "0.25",
@@ -34,8 +35,8 @@ namespace GrainFrac
       prm.declare_entry("Density",
                         "2700",
                         list,
-                        "Mass density rho of the grains (kg/m^3): one value or "
-                        "one per material id.");
+                        "Mass density rho of the grains (kg/m^3, 10 to 1e5): "
+                        "one value or one per material id.");
     }
     prm.leave_subsection();
   }
@@ -77,6 +78,14 @@ namespace GrainFrac
                 "Grains/Young's modulus must be positive (Pa), got " +
                   to_text(material.youngs_modulus) + " for material " +
                   std::to_string(m) + ".");
+        // Solids lie between gels (1e3 Pa) and diamond (1.2e12 Pa); a value
+        // outside is a unit slip (GPa given as Pa) or a typo.
+        require(material.youngs_modulus >= 1e3 &&
+                  material.youngs_modulus <= 1e13,
+                "Grains/Young's modulus = " + to_text(material.youngs_modulus) +
+                  " Pa for material " + std::to_string(m) +
+                  " is outside 1e3 to 1e13 Pa; the entry is in Pa (60e9 for "
+                  "60 GPa).");
         require(material.poissons_ratio > -1 && material.poissons_ratio < 0.5,
                 "Grains/Poisson's ratio must lie in (-1, 0.5), got " +
                   to_text(material.poissons_ratio) + " for material " +
@@ -85,6 +94,12 @@ namespace GrainFrac
                 "Grains/Density must be positive (kg/m^3), got " +
                   to_text(material.density) + " for material " +
                   std::to_string(m) + ".");
+        // Solids lie between aerogels (10 kg/m^3) and osmium (2.3e4).
+        require(material.density >= 10 && material.density <= 1e5,
+                "Grains/Density = " + to_text(material.density) +
+                  " kg/m^3 for material " + std::to_string(m) +
+                  " is outside 10 to 1e5 kg/m^3; the entry is in kg/m^3 "
+                  "(2700, not 2.7 g/cm^3).");
         materials.push_back(material);
       }
   }
