@@ -45,15 +45,15 @@ namespace GrainFrac::Postprocessors
   void
   CrackOutput::save_state(SavedState &state) const
   {
-    state["records"] = encode_records(series ? series->written_records()
-                                             : OutputSeries::Records());
+    if (series)
+      series->save_state(state);
   }
 
   void
   CrackOutput::load_state(const SavedState &state)
   {
     if (series)
-      series->continue_records(decode_records(saved_entry(state, "records")));
+      series->load_state(state);
   }
 
   void

@@ -38,13 +38,13 @@ namespace GrainFrac::Postprocessors
   void
   SolutionOutput::save_state(SavedState &state) const
   {
-    state["records"] = encode_records(series->written_records());
+    series->save_state(state);
   }
 
   void
   SolutionOutput::load_state(const SavedState &state)
   {
-    series->continue_records(decode_records(saved_entry(state, "records")));
+    series->load_state(state);
   }
 
   void

@@ -3,6 +3,7 @@
 
 #include <deal.II/base/data_out_base.h>
 
+#include <grainfrac/checkpoint/saved_state.h>
 #include <grainfrac/output/output_format.h>
 #include <grainfrac/output/xdmf_series.h>
 
@@ -18,7 +19,8 @@ namespace GrainFrac
    * A time series of deal.II patches in the format of `Output/Format':
    * `<stem>.pvd' with a .pvtu record (and .vtu files) per time, or
    * `<stem>.xdmf' with one .h5 per time (XdmfSeries). The solution and the
-   * crack output each write one; the record list is what a checkpoint keeps.
+   * crack output each write one; the record list is what a checkpoint keeps
+   * (save_state(), load_state()).
    */
   class OutputSeries
   {
@@ -45,6 +47,21 @@ namespace GrainFrac
           unsigned int                                           step,
           unsigned int                                           vtu_files);
 
+    /** The record list, as a checkpoint keeps it. */
+    void
+    save_state(SavedState &state) const
+    {
+      state["records"] = encode_records(written_records());
+    }
+
+    /** Continues the series of a run restarted from a checkpoint. */
+    void
+    load_state(const SavedState &state)
+    {
+      continue_records(decode_records(saved_entry(state, "records")));
+    }
+
+  private:
     /** The records written so far, for a checkpoint. */
     const Records &
     written_records() const
@@ -52,7 +69,7 @@ namespace GrainFrac
       return format == OutputFormat::vtu ? pvd_records : xdmf.written_records();
     }
 
-    /** Continues the series of a run restarted from a checkpoint. */
+    /** Continues the series with @p earlier_records. */
     void
     continue_records(const Records &earlier_records)
     {
@@ -62,7 +79,6 @@ namespace GrainFrac
         xdmf.continue_records(earlier_records);
     }
 
-  private:
     std::string  directory;
     std::string  stem;
     MPI_Comm     communicator;
