@@ -51,8 +51,8 @@ cases are deleted unless --keep; results.tsv in the output folder lists
 every case with its outcome and the first line of its stderr.
 
 Timeouts: a mutation may legitimately ask for a long run (remove the
-`Maximum number of steps` line and raise Young's modulus to 1e300 in the
-same file: the stable step shrinks by 1e150). Base files should therefore
+`Maximum number of steps` line and raise Young's modulus to 1e13, the
+largest it accepts, in the same file: the stable step shrinks 13 times). Base files should therefore
 be short both by `Maximum number of steps` and by `End time`, and put these
 entries first so that truncation keeps them; the default --timeout of 60 s
 is far above the fraction of a second such a base file takes, so a timeout

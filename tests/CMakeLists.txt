@@ -52,7 +52,7 @@ set_tests_properties(run/hdf5_output PROPERTIES
 set_tests_properties(run/mpi_consistency run/weibull_partition
   run/heterogeneity_study run/spalling_bar run/restart run/input_fuzz
   run/hdf5_output PROPERTIES PROCESSORS 2)
-# The example plugin is built the way a user builds one: against GrainFrac
+# The example plugins are built the way a user builds them: against GrainFrac
 # installed from this build, out of the source tree.
 set_property(TEST run/user_plugin APPEND PROPERTY ENVIRONMENT
   "GRAINFRAC_BUILD_DIR=${CMAKE_BINARY_DIR}"

@@ -14,8 +14,10 @@
 // carries only contact in compression, no shear. A point dissipates what the
 // discrete equations of motion lose with it in a step: the work of its
 // traction over the jump increment (trapezoidal rule) less the change of its
-// stored energy, so that the energy balance of the run closes to round-off
-// however large the jump increment of the breaking step. It shows
+// stored energy. That is the account the central difference scheme sees, so
+// a break costs the energy balance nothing however large the jump increment
+// of the breaking step (run/user_plugin: 1.6e-3 of the work, the error of the
+// time integration itself). It shows
 // what a law with state needs: the shared face loop (LawWithKernel), the
 // interface properties every law receives (Weibull factors, initial cracks),
 // damage for the output and statistics, energies, and the state a checkpoint
@@ -24,7 +26,10 @@
 #include <grainfrac/core/error.h>
 #include <grainfrac/interfaces/interface_law.h>
 
-#include <deal.II/base/mpi.h>
+#include <algorithm>
+#include <map>
+#include <string>
+#include <vector>
 
 namespace
 {
@@ -57,6 +62,11 @@ namespace
     void
     initialize(const InterfaceSet &interfaces) override
     {
+      // One strength for every interface: refuse a file that gives its
+      // interfaces types, rather than ignore them.
+      require(interfaces.properties().parameters().n_types_named() == 1,
+              "Interfaces/Interface types: the brittle elastic law has one "
+              "tensile strength for every interface type.");
       set = &interfaces;
       broken.assign(std::size_t(interfaces.n_batches()) * points * W, 0.);
       previous_jump.assign(3 * broken.size(), 0.);
@@ -93,8 +103,11 @@ namespace
       // What the springs lose in this step is dissipated: the work of the
       // traction over the jump increment (trapezoidal rule, the account the
       // central difference scheme sees) less the change of stored energy.
-      // Zero while the state does not change; a breaking point loses its
-      // stored energy and the work of the step.
+      // A breaking point loses its stored energy and the work of the step.
+      // Otherwise it is zero, but for the step in which the opening changes
+      // sign: the normal spring switches between k_t (or none) and
+      // k_penalty at zero opening, and the trapezoidal rule books the
+      // small kink (the cohesive law does the same).
       V       last_t[3];
       const V last_energy = springs(p, last_jump, was_intact, last_t);
       const V energy      = springs(p, p.jump, intact, t);
@@ -142,8 +155,8 @@ namespace
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
         for (unsigned int q = 0; q < points; ++q)
           for (unsigned int l = 0; l < W; ++l)
-            damage[b * W + l] =
-              std::max(damage[b * W + l], broken[index(b, q) + l]);
+            damage[std::size_t(b) * W + l] =
+              std::max(damage[std::size_t(b) * W + l], broken[index(b, q) + l]);
       return damage;
     }
 
@@ -154,7 +167,8 @@ namespace
       const auto       damage = face_damage(interfaces);
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
         for (unsigned int l = 0; l < W; ++l)
-          if (interfaces.count_weight(b)[l] > 0 && damage[b * W + l] > 0)
+          if (interfaces.count_weight(b)[l] > 0 &&
+              damage[std::size_t(b) * W + l] > 0)
             (interfaces.properties().initially_cracked(b, l)
                ? statistics.initial_cracks
                : statistics.tensile_cracks) += 1;

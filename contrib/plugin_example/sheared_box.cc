@@ -13,6 +13,7 @@
 // the box's volume. A geometry model only builds the coarse mesh and its
 // boundary and material ids; GrainFrac distributes and refines it.
 
+#include <deal.II/base/numbers.h>
 #include <deal.II/base/utilities.h>
 
 #include <deal.II/grid/grid_generator.h>
@@ -22,6 +23,7 @@
 #include <grainfrac/geometry/geometry_model.h>
 
 #include <cmath>
+#include <vector>
 
 namespace
 {
@@ -69,7 +71,8 @@ namespace
         }
       GrainFrac::Geometry::require_coarse_mesh_fits(
         coarse_cells, "Geometry/sheared box/Cells per direction");
-      shear = std::tan(prm.get_double("Shear angle") * M_PI / 180);
+      shear =
+        std::tan(prm.get_double("Shear angle") * dealii::numbers::PI / 180);
     }
 
     void

@@ -64,10 +64,10 @@ namespace GrainFrac
         {"Interface types", "Interfaces"}};
       for (const auto &[entry, place] : moved)
         if (message.find("<" + entry + ">") != std::string::npos)
-          return message + " (`" + entry +
-                 "' of the interfaces is in subsection " + place +
-                 ", not in the law's subsection: it is a property of the "
-                 "interfaces, which every law receives.)";
+          return message + " (if this is `" + entry +
+                 "' of the interfaces: it is in subsection " + place +
+                 ", not in the law's subsection, since it is a property of "
+                 "the interfaces, which every law receives.)";
       return message;
     }
 

@@ -560,7 +560,8 @@ namespace GrainFrac
   bool
   Simulator::output_due() const
   {
-    return is_last_step() || output_schedule.due(current_time);
+    return postprocessors.writes_output() &&
+           (is_last_step() || output_schedule.due(current_time));
   }
 
   void

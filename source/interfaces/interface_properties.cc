@@ -43,7 +43,9 @@ namespace GrainFrac
                       "lambda, the Weibull shape parameter of the "
                       "micro-strength eta of each interface (dimensionless); "
                       "0 means homogeneous. eta scales the strengths of the "
-                      "interface by eta / eta_0 (the law says which).");
+                      "interface by eta / eta_0; which strengths, the law "
+                      "says (for the cohesive law: its own subsection "
+                      "Weibull).");
     prm.declare_entry("Seed",
                       "1",
                       dealii::Patterns::Integer(0),

@@ -262,13 +262,13 @@ namespace GrainFrac
                               plus_cell->material_id()};
     };
 
+    // Padding lanes keep zero weight: they read and add zeros at offset 0,
+    // which every rank has.
     for (std::size_t i = 0; i < inner.size(); ++i)
       place(inner[i], i);
     for (std::size_t i = 0; i < on_partition_boundary.size(); ++i)
       place(on_partition_boundary[i], std::size_t(inner_batch_count) * W + i);
 
-    // Padding lanes keep zero weight: they read and add zeros at offset 0,
-    // which every rank has.
     face_properties.reinit(*this, properties);
   }
 

@@ -1,3 +1,4 @@
+#include <grainfrac/core/error.h>
 #include <grainfrac/interfaces/linear_elastic_law.h>
 
 namespace GrainFrac
@@ -8,6 +9,14 @@ namespace GrainFrac
     LinearElasticLaw::declare_parameters(dealii::ParameterHandler &)
     {
       // The stiffnesses are common to all laws (subsection Interfaces).
+    }
+
+    void
+    LinearElasticLaw::initialize(const InterfaceSet &interfaces)
+    {
+      require(interfaces.properties().parameters().initial_crack_boxes.empty(),
+              "Interfaces/Initial cracks needs a law that breaks (`cohesive "
+              "mixed mode'); the linear elastic law is unbreakable.");
     }
 
     std::vector<double>

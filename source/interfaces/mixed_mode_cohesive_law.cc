@@ -2,14 +2,10 @@
 #include <deal.II/base/utilities.h>
 
 #include <grainfrac/core/error.h>
-#include <grainfrac/core/key_hash.h>
 #include <grainfrac/interfaces/mixed_mode_cohesive_law.h>
-
-#include <deal.II/base/mpi.h>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <vector>
 
 namespace GrainFrac

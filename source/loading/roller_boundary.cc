@@ -24,9 +24,10 @@ namespace GrainFrac
         if (std::abs(normal[d]) > 1 - 1e-8)
           components[d] = true;
       require(components[0] || components[1] || components[2],
-              "Boundary conditions/roller: a face on boundary ids of this load "
-              "is not normal to a coordinate axis; rollers must be planes "
-              "x, y or z = const.");
+              "Boundary conditions/" + name +
+                ": a face on boundary ids of this load "
+                "is not normal to a coordinate axis; rollers must be planes "
+                "x, y or z = const.");
       return components;
     }
   } // namespace BoundaryLoads

@@ -1,3 +1,4 @@
+#include <grainfrac/core/error.h>
 #include <grainfrac/postprocess/crack_output.h>
 #include <grainfrac/postprocess/manager.h>
 #include <grainfrac/postprocess/solution_output.h>
@@ -27,12 +28,27 @@ namespace GrainFrac::Postprocessors
     prm.leave_subsection();
   }
 
+  namespace
+  {
+    // The names of the output postprocessors, which the list cannot use.
+    const std::string solution_output_name = "solution output";
+    const std::string crack_output_name    = "crack output";
+  } // namespace
+
   std::vector<PluginInstance>
   Manager::listed(const std::string &text)
   {
-    return Registry::instance().instances(text,
-                                          "Postprocess/List of postprocessors",
-                                          "postprocessor");
+    const auto instances =
+      Registry::instance().instances(text,
+                                     "Postprocess/List of postprocessors",
+                                     "postprocessor");
+    for (const auto &instance : instances)
+      require(instance.name != solution_output_name &&
+                instance.name != crack_output_name,
+              "Postprocess/List of postprocessors: `" + instance.name +
+                "' is the name of the output that Output/Write solution and "
+                "Write cracks switch on; choose another name.");
+    return instances;
   }
 
   void
@@ -56,9 +72,9 @@ namespace GrainFrac::Postprocessors
     };
     if (output.write_solution)
       {
-        add_output(std::make_unique<SolutionOutput>(), "solution output");
+        add_output(std::make_unique<SolutionOutput>(), solution_output_name);
         if (output.write_cracks)
-          add_output(std::make_unique<CrackOutput>(), "crack output");
+          add_output(std::make_unique<CrackOutput>(), crack_output_name);
       }
   }
 
@@ -92,6 +108,15 @@ namespace GrainFrac::Postprocessors
   {
     for (auto &member : members)
       member.postprocessor->write_output(simulator);
+  }
+
+  bool
+  Manager::writes_output() const
+  {
+    for (const auto &member : members)
+      if (member.postprocessor->writes_output())
+        return true;
+    return false;
   }
 
   void

@@ -26,6 +26,12 @@ namespace GrainFrac
     {
     }
 
+    bool
+    Postprocessor::writes_output() const
+    {
+      return false;
+    }
+
     std::array<double, 3>
     mesh_extent(const Simulator &simulator)
     {

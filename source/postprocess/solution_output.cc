@@ -88,11 +88,13 @@ namespace GrainFrac::Postprocessors
         }
 
     // The largest damage of each owned cell's faces (laws with damage).
-    const auto           &interfaces = simulator.interfaces();
-    const auto           &law        = simulator.interface_law();
-    const auto            damage     = law.face_damage(interfaces);
+    const auto &interfaces = simulator.interfaces();
+    const auto &law        = simulator.interface_law();
+    const auto  damage     = law.face_damage(interfaces);
+    // A law with damage provides face_damage() (interface_law.h).
+    const bool            show_damage = law.has_damage() && !damage.empty();
     dealii::Vector<float> cell_damage(mesh.n_active_cells());
-    if (law.has_damage())
+    if (show_damage)
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
         for (unsigned int l = 0; l < simd_width; ++l)
           {
@@ -131,7 +133,7 @@ namespace GrainFrac::Postprocessors
     data_out.add_data_vector(von_mises,
                              "von_mises_stress",
                              dealii::DataOut<3>::type_cell_data);
-    if (law.has_damage())
+    if (show_damage)
       data_out.add_data_vector(cell_damage,
                                "max_interface_damage",
                                dealii::DataOut<3>::type_cell_data);

@@ -49,7 +49,9 @@ namespace GrainFrac
     /**
      * The name the plugin was created under: the registered name, or that
      * of a named instance (`top: velocity'), which is also the subsection
-     * it reads; use it in messages and history columns.
+     * it reads; use it in messages (`"Postprocess/" + name + "/Points"').
+     * Loads name their force columns with it; the postprocessor manager
+     * prefixes a named instance's columns itself.
      */
     std::string name;
   };

@@ -19,6 +19,14 @@ namespace GrainFrac
       static void
       declare_parameters(dealii::ParameterHandler &prm);
 
+      /**
+       * Refuses Interfaces/Initial cracks, which an unbreakable interface
+       * cannot represent (Weibull factors scale strengths, which it has
+       * none of; they are ignored).
+       */
+      void
+      initialize(const InterfaceSet &interfaces) override;
+
       void
       traction(const unsigned int,
                const unsigned int,

@@ -3,12 +3,9 @@
 
 #include <grainfrac/interfaces/interface_law.h>
 
-#include <deal.II/base/point.h>
-
-#include <cmath>
-#include <cstdint>
+#include <cstddef>
 #include <map>
-#include <utility>
+#include <string>
 #include <vector>
 
 namespace GrainFrac

@@ -40,6 +40,12 @@ namespace GrainFrac
       void
       write_output(const Simulator &simulator) override;
 
+      bool
+      writes_output() const override
+      {
+        return true;
+      }
+
       void
       save_state(SavedState &state) const override;
 

@@ -70,6 +70,10 @@ namespace GrainFrac
       void
       write_output(const Simulator &simulator);
 
+      /** Whether any postprocessor writes files at the output times. */
+      bool
+      writes_output() const;
+
       /** Each postprocessor's state, under its name. */
       void
       save_state(SavedState &state) const;

@@ -45,6 +45,14 @@ namespace GrainFrac
       write_output(const Simulator &simulator);
 
       /**
+       * Whether write_output() writes anything (false by default): the run
+       * computes the state an output needs only at the output times of a
+       * run that writes some.
+       */
+      virtual bool
+      writes_output() const;
+
+      /**
        * How summary.json condenses the column @p column that this
        * postprocessor adds: its maximum, its largest magnitude or its final
        * value. `final' unless a postprocessor says otherwise.

@@ -33,6 +33,12 @@ namespace GrainFrac
       void
       write_output(const Simulator &simulator) override;
 
+      bool
+      writes_output() const override
+      {
+        return true;
+      }
+
       void
       save_state(SavedState &state) const override;
 
