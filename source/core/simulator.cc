@@ -464,8 +464,12 @@ namespace GrainFrac
         report_progress();
         if (is_last_step())
           break;
+        const auto step_start = std::chrono::steady_clock::now();
         advance_one_step();
         compute_step_forces();
+        step_time += std::chrono::duration<double>(
+                       std::chrono::steady_clock::now() - step_start)
+                       .count();
       }
     finish_run(wall_start, first_step);
   }
@@ -481,13 +485,18 @@ namespace GrainFrac
     const double loop_time =
       std::chrono::duration<double>(wall_end - loop_start).count();
     const unsigned int steps_run = std::max(1u, step_number - first_step);
-    write_summary(wall_time, loop_time / steps_run);
+    // The step of the slowest rank is the step of the run.
+    const double step_seconds =
+      dealii::Utilities::MPI::max(step_time, mpi_communicator) / steps_run;
+    write_summary(wall_time, loop_time / steps_run, step_seconds);
     pcout << "  " << step_number - first_step << " steps in " << std::fixed
           << std::setprecision(2) << loop_time << " s (" << std::setprecision(1)
           << 1e9 * loop_time /
                (double(steps_run) * triangulation.n_global_active_cells())
-          << " ns per cell-step including output); results in "
-          << parameters.output_directory << "/" << std::endl;
+          << " ns per cell-step including output, "
+          << 1e9 * step_seconds / triangulation.n_global_active_cells()
+          << " in the step); results in " << parameters.output_directory << "/"
+          << std::endl;
   }
 
   void
@@ -644,7 +653,8 @@ namespace GrainFrac
 
   void
   Simulator::write_summary(const double wall_time,
-                           const double seconds_per_step) const
+                           const double seconds_per_step,
+                           const double step_seconds) const
   {
     if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) != 0)
       return;
@@ -664,6 +674,8 @@ namespace GrainFrac
          << ",\n"
          << "  \"wall_time\": " << wall_time << ",\n"
          << "  \"ns_per_cell_step\": " << 1e9 * seconds_per_step / cells
+         << ",\n"
+         << "  \"step_ns_per_cell_step\": " << 1e9 * step_seconds / cells
          << ",\n"
          << "  \"summary\": {";
     const auto &summary = summary_values.values();

@@ -79,6 +79,10 @@ namespace GrainFrac
     dealii::DataOutBase::VtkFlags flags;
     flags.time  = time;
     flags.cycle = step;
+    // zlib's fastest level: deal.II's default, best compression, costs
+    // several times the time step of a run in every output (doc/benchmark.md)
+    // for files about a third smaller.
+    flags.compression_level = dealii::DataOutBase::VtkFlags::best_speed;
     view.set_flags(flags);
     pvd_records.emplace_back(
       time,

@@ -1,9 +1,7 @@
 #include <deal.II/base/data_out_base.h>
+#include <deal.II/base/mpi.h>
 
-#include <deal.II/lac/la_parallel_vector.h>
-#include <deal.II/lac/vector.h>
-
-#include <deal.II/numerics/data_out.h>
+#include <deal.II/grid/reference_cell.h>
 
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/core/voigt.h>
@@ -11,18 +9,26 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
+#include <string>
+#include <tuple>
+#include <vector>
 
 namespace GrainFrac::Postprocessors
 {
   namespace
   {
-    /** DataOut with the names and vector ranges of its fields public. */
-    class GrainDataOut : public dealii::DataOut<3>
+    // Components of the patch data, in this order.
+    enum GrainField : unsigned int
     {
-    public:
-      using dealii::DataOut<3>::get_dataset_names;
-      using dealii::DataOut<3>::get_nonscalar_data_ranges;
+      displacement_x  = 0,
+      velocity_x      = displacement_x + 3,
+      stress_xx       = velocity_x + 3,
+      von_mises_field = stress_xx + 6,
+      material_field,
+      grain_field,
+      rank_field,
+      damage_field, // laws with damage only: the last component
+      n_grain_fields
     };
   } // namespace
 
@@ -50,50 +56,28 @@ namespace GrainFrac::Postprocessors
   void
   SolutionOutput::write_output(const Simulator &simulator)
   {
-    const MPI_Comm communicator = simulator.communicator();
-    const auto    &layout       = simulator.dof_layout();
-    const auto    &dofs         = simulator.dof_handler();
-    const auto    &mesh         = simulator.mesh();
-
-    dealii::LinearAlgebra::distributed::Vector<double> displacement(
-      layout.locally_owned_dofs(), communicator);
-    dealii::LinearAlgebra::distributed::Vector<double> velocity(
-      layout.locally_owned_dofs(), communicator);
-    layout.copy_to_dealii(simulator.displacement(), displacement);
-    layout.copy_to_dealii(simulator.velocity(), velocity);
-
-    const auto stresses =
-      simulator.grains().cell_stresses(simulator.displacement());
-    std::vector<dealii::Vector<float>> stress(
-      6, dealii::Vector<float>(mesh.n_active_cells()));
-    dealii::Vector<float> von_mises(mesh.n_active_cells()),
-      material(mesh.n_active_cells()), grain(mesh.n_active_cells()),
-      rank(mesh.n_active_cells());
-    const float this_rank =
-      dealii::Utilities::MPI::this_mpi_process(communicator);
-    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
-      if (!layout.is_padding(s))
-        {
-          const auto        &cell  = layout.cell(s);
-          const unsigned int i     = cell->active_cell_index();
-          const auto        &sigma = stresses[s];
-          for (unsigned int c = 0; c < 6; ++c)
-            stress[c][i] = sigma[voigt_pairs[c][0]][voigt_pairs[c][1]];
-          von_mises[i] =
-            std::sqrt(1.5 * dealii::scalar_product(dealii::deviator(sigma),
-                                                   dealii::deviator(sigma)));
-          material[i] = cell->material_id();
-          grain[i]    = simulator.grain_map().grain_id(cell);
-          rank[i]     = this_rank;
-        }
-
-    // The largest damage of each owned cell's faces (laws with damage).
+    // The patches are built here, one hexahedron per owned grain, straight
+    // from the layout: a grain's nodes are its vertices (FE_DGQ(1) support
+    // points and cell vertices are both lexicographic), so no finite
+    // element needs evaluating, which is what makes deal.II's DataOut cost
+    // many time steps per output.
+    const auto &layout     = simulator.dof_layout();
+    const auto &u          = simulator.displacement();
+    const auto &v          = simulator.velocity();
     const auto &interfaces = simulator.interfaces();
     const auto &law        = simulator.interface_law();
+    const auto  stresses   = simulator.grains().cell_stresses(u);
     const auto  damage     = law.face_damage(interfaces);
     // A law with damage provides face_damage() (interface_law.h).
-    const bool            show_damage = law.has_damage() && !damage.empty();
-    dealii::Vector<float> cell_damage(mesh.n_active_cells());
+    const bool         show_damage = law.has_damage() && !damage.empty();
+    const unsigned int n_fields =
+      show_damage ? n_grain_fields : n_grain_fields - 1;
+    const float this_rank =
+      dealii::Utilities::MPI::this_mpi_process(simulator.communicator());
+
+    // The largest damage of each owned cell's faces, by slot.
+    std::vector<float> slot_damage(show_damage ? layout.n_owned_slots() : 0,
+                                   0.f);
     if (show_damage)
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
         for (unsigned int l = 0; l < simd_width; ++l)
@@ -103,56 +87,73 @@ namespace GrainFrac::Postprocessors
               continue;
             for (const unsigned int slot : {face.minus_slot, face.plus_slot})
               if (!layout.is_ghost(slot))
-                {
-                  float &value =
-                    cell_damage[layout.cell(slot)->active_cell_index()];
-                  value =
-                    std::max<float>(value,
-                                    damage[std::size_t(b) * simd_width + l]);
-                }
+                slot_damage[slot] =
+                  std::max<float>(slot_damage[slot],
+                                  damage[std::size_t(b) * simd_width + l]);
           }
 
-    GrainDataOut data_out;
-    data_out.attach_dof_handler(dofs);
-    const std::vector<
-      dealii::DataComponentInterpretation::DataComponentInterpretation>
-      vector_field(
-        3, dealii::DataComponentInterpretation::component_is_part_of_vector);
-    data_out.add_data_vector(displacement,
-                             std::vector<std::string>(3, "displacement"),
-                             dealii::DataOut<3>::type_dof_data,
-                             vector_field);
-    data_out.add_data_vector(velocity,
-                             std::vector<std::string>(3, "velocity"),
-                             dealii::DataOut<3>::type_dof_data,
-                             vector_field);
+    std::vector<dealii::DataOutBase::Patch<3, 3>> patches;
+    patches.reserve(layout.n_owned_slots());
+    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+      {
+        if (layout.is_padding(s))
+          continue;
+        const auto                      &cell = layout.cell(s);
+        dealii::DataOutBase::Patch<3, 3> patch;
+        patch.n_subdivisions = 1;
+        patch.reference_cell = dealii::ReferenceCells::Hexahedron;
+        patch.patch_index    = patches.size();
+        patch.data.reinit(n_fields, 8);
+        const auto  &sigma = stresses[s];
+        const double von_mises =
+          std::sqrt(1.5 * dealii::scalar_product(dealii::deviator(sigma),
+                                                 dealii::deviator(sigma)));
+        for (unsigned int n = 0; n < 8; ++n)
+          {
+            patch.vertices[n] = cell->vertex(n);
+            for (unsigned int c = 0; c < 3; ++c)
+              {
+                const std::size_t i               = layout.offset(s, c, n);
+                patch.data(displacement_x + c, n) = u[i];
+                patch.data(velocity_x + c, n)     = v[i];
+              }
+            for (unsigned int c = 0; c < 6; ++c)
+              patch.data(stress_xx + c, n) =
+                sigma[voigt_pairs[c][0]][voigt_pairs[c][1]];
+            patch.data(von_mises_field, n) = von_mises;
+            patch.data(material_field, n)  = cell->material_id();
+            patch.data(grain_field, n) = simulator.grain_map().grain_id(cell);
+            patch.data(rank_field, n)  = this_rank;
+            if (show_damage)
+              patch.data(damage_field, n) = slot_damage[s];
+          }
+        patches.push_back(std::move(patch));
+      }
+
+    std::vector<std::string> names = {"displacement",
+                                      "displacement",
+                                      "displacement",
+                                      "velocity",
+                                      "velocity",
+                                      "velocity"};
     for (unsigned int c = 0; c < 6; ++c)
-      data_out.add_data_vector(stress[c],
-                               std::string("stress_") + voigt_names[c],
-                               dealii::DataOut<3>::type_cell_data);
-    data_out.add_data_vector(von_mises,
-                             "von_mises_stress",
-                             dealii::DataOut<3>::type_cell_data);
+      names.push_back(std::string("stress_") + voigt_names[c]);
+    for (const char *name :
+         {"von_mises_stress", "material_id", "grain_id", "mpi_rank"})
+      names.emplace_back(name);
     if (show_damage)
-      data_out.add_data_vector(cell_damage,
-                               "max_interface_damage",
-                               dealii::DataOut<3>::type_cell_data);
-    data_out.add_data_vector(material,
-                             "material_id",
-                             dealii::DataOut<3>::type_cell_data);
-    data_out.add_data_vector(grain,
-                             "grain_id",
-                             dealii::DataOut<3>::type_cell_data);
-    data_out.add_data_vector(rank,
-                             "mpi_rank",
-                             dealii::DataOut<3>::type_cell_data);
-    data_out.build_patches();
+      names.emplace_back("max_interface_damage");
+    const XdmfSeries::VectorRanges vectors = {
+      {displacement_x,
+       displacement_x + 2,
+       "displacement",
+       dealii::DataComponentInterpretation::component_is_part_of_vector},
+      {velocity_x,
+       velocity_x + 2,
+       "velocity",
+       dealii::DataComponentInterpretation::component_is_part_of_vector}};
     // A .vtu piece per rank.
-    series->write(data_out.get_patches(),
-                  data_out.get_dataset_names(),
-                  data_out.get_nonscalar_data_ranges(),
-                  simulator.time(),
-                  simulator.step(),
-                  0);
+    series->write(
+      patches, names, vectors, simulator.time(), simulator.step(), 0);
   }
 } // namespace GrainFrac::Postprocessors

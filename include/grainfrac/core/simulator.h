@@ -263,7 +263,9 @@ namespace GrainFrac
     void
     check_stability(double kinetic_energy, double max_speed) const;
     void
-    write_summary(double wall_time, double seconds_per_step) const;
+    write_summary(double wall_time,
+                  double seconds_per_step,
+                  double step_seconds) const;
 
     MPI_Comm                                        mpi_communicator;
     dealii::ConditionalOStream                      pcout;
@@ -308,6 +310,8 @@ namespace GrainFrac
     WallClockSchedule                     progress_schedule;
     WallClockSchedule                     checkpoint_clock;
     std::chrono::steady_clock::time_point loop_start;
+    /** Wall time (s) this rank spent in the steps (update and forces). */
+    double step_time = 0;
 
     std::unique_ptr<HistoryFile> history;
     SummaryValues                summary_values;
