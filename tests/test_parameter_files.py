@@ -23,7 +23,8 @@ from grainfrac_testing import PARAMETER_FILES, check, fail, history, run, summar
 BASELINES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "baselines")
 UPDATE = os.environ.get("GRAINFRAC_UPDATE_BASELINES") == "1"
 TOLERANCE = 1e-8
-TIMING = ("wall_time", "ns_per_cell_step", "step_ns_per_cell_step")
+TIMING = ("wall_time", "ns_per_cell_step", "step_ns_per_cell_step",
+          "setup_time")
 
 
 def read_csv(path):

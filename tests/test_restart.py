@@ -26,7 +26,8 @@ ELASTIC_SETTINGS = ["Geometry/box/Cells per direction=40, 4, 4",
                     "Geometry/box/Lengths=0.1, 0.01, 0.01",
                     "End time=3e-5",
                     "Postprocess/List of postprocessors=energy, boundary forces"]
-TIMING = ("wall_time", "ns_per_cell_step", "step_ns_per_cell_step")
+TIMING = ("wall_time", "ns_per_cell_step", "step_ns_per_cell_step",
+          "setup_time")
 
 work = tempfile.mkdtemp(prefix="grainfrac_restart_", dir=os.getcwd())
 

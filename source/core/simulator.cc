@@ -191,6 +191,15 @@ namespace GrainFrac
   void
   Simulator::setup()
   {
+    // Wall time of each phase of the set-up, for the report below.
+    setup_phases.clear();
+    auto       phase_start = std::chrono::steady_clock::now();
+    const auto end_phase   = [&](const char *name) {
+      const auto now = std::chrono::steady_clock::now();
+      setup_phases.emplace_back(
+        name, std::chrono::duration<double>(now - phase_start).count());
+      phase_start = now;
+    };
     {
       dealii::Triangulation<3> coarse_mesh;
       geometry->create_coarse_mesh(coarse_mesh);
@@ -202,6 +211,7 @@ namespace GrainFrac
     }
     geometry->attach_manifolds(triangulation);
     triangulation.refine_global(global_refinements);
+    end_phase("mesh");
 
     dofs.reinit(triangulation);
     dofs.distribute_dofs(fe);
@@ -209,6 +219,7 @@ namespace GrainFrac
                   ElasticGrainOperator::classify_cells(dofs),
                   ElasticGrainOperator::n_categories);
     grain_operator.reinit(layout, grain_materials);
+    end_phase("layout and grains");
     interface_set.reinit(layout,
                          grain_operator,
                          grain_materials,
@@ -216,6 +227,7 @@ namespace GrainFrac
                          stiffness_parameters,
                          interface_properties);
     law->initialize(interface_set);
+    end_phase("interfaces");
 
     d                = layout.make_vector();
     v                = layout.make_vector();
@@ -251,6 +263,7 @@ namespace GrainFrac
       local_speed =
         std::max(local_speed, grain_materials.material(m).p_wave_speed());
     max_wave_speed = local_speed;
+    end_phase("fields and loads");
 
     limits =
       estimate_stable_time_step(layout,
@@ -258,6 +271,7 @@ namespace GrainFrac
                                 interface_set,
                                 mpi_communicator,
                                 parameters.time_stepping.power_iterations);
+    end_phase("stable step");
     const double stable_step = limits.eigenvalue_step;
     if (parameters.time_stepping.fixed_time_step > 0)
       {
@@ -323,6 +337,18 @@ namespace GrainFrac
                     to_text(parameters.time_stepping.scale_factor) + ")")
           << ", " << to_text(std::ceil(parameters.end_time / dt))
           << " steps to " << parameters.end_time << " s" << std::endl;
+    std::cout.unsetf(std::ios_base::floatfield);
+    // The slowest rank's time of each phase.
+    double setup_total = 0;
+    pcout << "  set-up:";
+    for (auto &[name, seconds] : setup_phases)
+      {
+        seconds = dealii::Utilities::MPI::max(seconds, mpi_communicator);
+        setup_total += seconds;
+        pcout << " " << name << " " << std::fixed << std::setprecision(2)
+              << seconds << " s,";
+      }
+    pcout << " in all " << setup_total << " s" << std::endl;
     std::cout.unsetf(std::ios_base::floatfield);
   }
 
@@ -677,6 +703,13 @@ namespace GrainFrac
          << ",\n"
          << "  \"step_ns_per_cell_step\": " << 1e9 * step_seconds / cells
          << ",\n"
+         << "  \"setup_time\": " <<
+      [this]() {
+        double total = 0;
+        for (const auto &phase : setup_phases)
+          total += phase.second;
+        return total;
+      }() << ",\n"
          << "  \"summary\": {";
     const auto &summary = summary_values.values();
     for (std::size_t i = 0; i < summary.size(); ++i)

@@ -30,6 +30,7 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace GrainFrac
@@ -312,6 +313,8 @@ namespace GrainFrac
     std::chrono::steady_clock::time_point loop_start;
     /** Wall time (s) this rank spent in the steps (update and forces). */
     double step_time = 0;
+    /** Wall time (s) of each phase of setup(), the slowest rank's. */
+    std::vector<std::pair<std::string, double>> setup_phases;
 
     std::unique_ptr<HistoryFile> history;
     SummaryValues                summary_values;
