@@ -502,8 +502,9 @@ namespace GrainFrac
 
   void
   Simulator::finish_run(const std::chrono::steady_clock::time_point wall_start,
-                        const unsigned int first_step) const
+                        const unsigned int                          first_step)
   {
+    postprocessors.finish(*this);
     pcout << std::endl;
     const auto   wall_end = std::chrono::steady_clock::now();
     const double wall_time =

@@ -1,8 +1,12 @@
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/utilities.h>
 
+#include <grainfrac/core/error.h>
 #include <grainfrac/output/output_series.h>
 
 #include <fstream>
+#include <iostream>
+#include <thread>
 
 namespace GrainFrac
 {
@@ -58,24 +62,63 @@ namespace GrainFrac
       , format(format)
       , xdmf(directory, stem, communicator)
   {
+    // A writer thread pays only where it has a core of its own: with as
+    // many ranks on a node as it has hardware threads, it would slow the
+    // ranks' steps more than the write it takes off them.
+    MPI_Comm node;
+    MPI_Comm_split_type(
+      communicator, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+    const unsigned int ranks_on_node =
+      dealii::Utilities::MPI::n_mpi_processes(node);
+    MPI_Comm_free(&node);
+    write_in_background = ranks_on_node < std::thread::hardware_concurrency();
+  }
+
+  OutputSeries::~OutputSeries()
+  {
+    // Without MPI: a run that ends by an error unwinds on some ranks only.
+    try
+      {
+        finish_piece();
+      }
+    catch (const std::exception &error)
+      {
+        std::cerr << "grainfrac: error: " << error.what() << std::endl;
+      }
+  }
+
+  void
+  OutputSeries::wait_until_written() const
+  {
+    run_collectively(communicator, [this]() { finish_piece(); });
+  }
+
+  void
+  OutputSeries::finish_piece() const
+  {
+    if (!piece_written.valid())
+      return;
+    const bool written = piece_written.get();
+    require(written,
+            "Output: cannot write `" + piece_file +
+              "' (disk full or not writable?).");
   }
 
   template <int dim>
   void
-  OutputSeries::write(
-    const std::vector<dealii::DataOutBase::Patch<dim, 3>> &patches,
-    const std::vector<std::string>                        &names,
-    const XdmfSeries::VectorRanges                        &vectors,
-    const double                                           time,
-    const unsigned int                                     step,
-    const unsigned int                                     vtu_files)
+  OutputSeries::write(std::vector<dealii::DataOutBase::Patch<dim, 3>> patches,
+                      const std::vector<std::string>                 &names,
+                      const XdmfSeries::VectorRanges                 &vectors,
+                      const double                                    time,
+                      const unsigned int                              step,
+                      const unsigned int                              vtu_files)
   {
+    wait_until_written();
     if (format == OutputFormat::hdf5)
       {
         xdmf.write(patches, names, vectors, time);
         return;
       }
-    PatchView<dim>                view(patches, names, vectors);
     dealii::DataOutBase::VtkFlags flags;
     flags.time  = time;
     flags.cycle = step;
@@ -83,11 +126,61 @@ namespace GrainFrac
     // several times the time step of a run in every output (doc/benchmark.md)
     // for files about a third smaller.
     flags.compression_level = dealii::DataOutBase::VtkFlags::best_speed;
-    view.set_flags(flags);
-    pvd_records.emplace_back(
-      time,
-      view.write_vtu_with_pvtu_record(
-        directory + "/", stem, pvd_records.size(), communicator, 5, vtu_files));
+    if (vtu_files == 0)
+      {
+        // One piece per rank, named as deal.II's
+        // write_vtu_with_pvtu_record() names them, written by a thread.
+        const unsigned int rank =
+          dealii::Utilities::MPI::this_mpi_process(communicator);
+        const unsigned int n_ranks =
+          dealii::Utilities::MPI::n_mpi_processes(communicator);
+        const unsigned int rank_digits =
+          dealii::Utilities::needed_digits(n_ranks - 1);
+        const std::string time_name =
+          stem + "_" + dealii::Utilities::int_to_string(pvd_records.size(), 5);
+        const auto piece_name = [&](const unsigned int r) {
+          return time_name + "." +
+                 dealii::Utilities::int_to_string(r, rank_digits) + ".vtu";
+        };
+        piece_file    = directory + "/" + piece_name(rank);
+        piece_written = std::async(
+          write_in_background ? std::launch::async : std::launch::deferred,
+          [patches = std::move(patches),
+           names,
+           vectors,
+           flags,
+           file = piece_file]() {
+            std::ofstream out(file);
+            dealii::DataOutBase::write_vtu(patches, names, vectors, flags, out);
+            out.close();
+            return static_cast<bool>(out);
+          });
+        if (rank == 0)
+          {
+            std::vector<std::string> pieces;
+            for (unsigned int r = 0; r < n_ranks; ++r)
+              pieces.push_back(piece_name(r));
+            std::ofstream pvtu(directory + "/" + time_name + ".pvtu");
+            dealii::DataOutBase::write_pvtu_record(
+              pvtu, pieces, names, vectors, flags);
+          }
+        pvd_records.emplace_back(time, time_name + ".pvtu");
+        if (!write_in_background)
+          wait_until_written();
+      }
+    else
+      {
+        PatchView<dim> view(patches, names, vectors);
+        view.set_flags(flags);
+        pvd_records.emplace_back(
+          time,
+          view.write_vtu_with_pvtu_record(directory + "/",
+                                          stem,
+                                          pvd_records.size(),
+                                          communicator,
+                                          5,
+                                          vtu_files));
+      }
     if (dealii::Utilities::MPI::this_mpi_process(communicator) == 0)
       {
         std::ofstream pvd(directory + "/" + stem + ".pvd");
@@ -96,14 +189,14 @@ namespace GrainFrac
   }
 
   template void
-  OutputSeries::write<2>(const std::vector<dealii::DataOutBase::Patch<2, 3>> &,
+  OutputSeries::write<2>(std::vector<dealii::DataOutBase::Patch<2, 3>>,
                          const std::vector<std::string> &,
                          const XdmfSeries::VectorRanges &,
                          double,
                          unsigned int,
                          unsigned int);
   template void
-  OutputSeries::write<3>(const std::vector<dealii::DataOutBase::Patch<3, 3>> &,
+  OutputSeries::write<3>(std::vector<dealii::DataOutBase::Patch<3, 3>>,
                          const std::vector<std::string> &,
                          const XdmfSeries::VectorRanges &,
                          double,

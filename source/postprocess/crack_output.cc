@@ -172,7 +172,11 @@ namespace GrainFrac::Postprocessors
       return;
     // One .vtu that all ranks write together (deal.II's MPI-IO writer,
     // which leaves out the pieces of ranks without cracks).
-    series->write(
-      patches, names, vectors, simulator.time(), simulator.step(), 1);
+    series->write(std::move(patches),
+                  names,
+                  vectors,
+                  simulator.time(),
+                  simulator.step(),
+                  1);
   }
 } // namespace GrainFrac::Postprocessors

@@ -110,6 +110,13 @@ namespace GrainFrac::Postprocessors
       member.postprocessor->write_output(simulator);
   }
 
+  void
+  Manager::finish(const Simulator &simulator)
+  {
+    for (auto &member : members)
+      member.postprocessor->finish(simulator);
+  }
+
   bool
   Manager::writes_output() const
   {

@@ -26,6 +26,11 @@ namespace GrainFrac
     {
     }
 
+    void
+    Postprocessor::finish(const Simulator &)
+    {
+    }
+
     bool
     Postprocessor::writes_output() const
     {

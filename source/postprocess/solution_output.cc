@@ -42,6 +42,12 @@ namespace GrainFrac::Postprocessors
   }
 
   void
+  SolutionOutput::finish(const Simulator &)
+  {
+    series->wait_until_written();
+  }
+
+  void
   SolutionOutput::save_state(SavedState &state) const
   {
     series->save_state(state);
@@ -61,6 +67,8 @@ namespace GrainFrac::Postprocessors
     // points and cell vertices are both lexicographic), so no finite
     // element needs evaluating, which is what makes deal.II's DataOut cost
     // many time steps per output.
+    // The last output's patches are freed before this one's are built.
+    series->wait_until_written();
     const auto &layout     = simulator.dof_layout();
     const auto &u          = simulator.displacement();
     const auto &v          = simulator.velocity();
@@ -153,7 +161,11 @@ namespace GrainFrac::Postprocessors
        "velocity",
        dealii::DataComponentInterpretation::component_is_part_of_vector}};
     // A .vtu piece per rank.
-    series->write(
-      patches, names, vectors, simulator.time(), simulator.step(), 0);
+    series->write(std::move(patches),
+                  names,
+                  vectors,
+                  simulator.time(),
+                  simulator.step(),
+                  0);
   }
 } // namespace GrainFrac::Postprocessors

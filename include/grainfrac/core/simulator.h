@@ -231,7 +231,7 @@ namespace GrainFrac
     /** summary.json and the closing line of the run. */
     void
     finish_run(std::chrono::steady_clock::time_point wall_start,
-               unsigned int                          first_step) const;
+               unsigned int                          first_step);
     /** The central difference update to the next step. */
     void
     advance_one_step();

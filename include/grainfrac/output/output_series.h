@@ -9,6 +9,8 @@
 
 #include <mpi.h>
 
+#include <future>
+
 #include <string>
 #include <utility>
 #include <vector>
@@ -32,25 +34,47 @@ namespace GrainFrac
                  MPI_Comm           communicator,
                  OutputFormat       format);
 
+    /** Waits for a piece still being written (wait_until_written()). */
+    ~OutputSeries();
+
     /**
      * Writes one time: @p names name each data row of the patches, @p vectors
      * the ranges that form vectors. VTU output goes to one piece per rank
      * (@p vtu_files = 0) or to that many files that the ranks write together
      * (MPI-IO). Collective.
+     *
+     * Where the node has a hardware thread to spare (more than ranks on
+     * it), a piece per rank is written by a thread of its own while the run
+     * goes on (the records, .pvtu and .pvd are written at once): the writer
+     * makes no MPI call, and zlib compression of a piece costs tens of time
+     * steps. Everything else is written before write() returns.
      */
     template <int dim>
     void
-    write(const std::vector<dealii::DataOutBase::Patch<dim, 3>> &patches,
-          const std::vector<std::string>                        &names,
-          const XdmfSeries::VectorRanges                        &vectors,
-          double                                                 time,
-          unsigned int                                           step,
-          unsigned int                                           vtu_files);
+    write(std::vector<dealii::DataOutBase::Patch<dim, 3>> patches,
+          const std::vector<std::string>                 &names,
+          const XdmfSeries::VectorRanges                 &vectors,
+          double                                          time,
+          unsigned int                                    step,
+          unsigned int                                    vtu_files);
 
-    /** The record list, as a checkpoint keeps it. */
+    /**
+     * Returns once the piece of the last write() is on disk; an InputError
+     * on every rank names the file if a rank could not write it. Called
+     * before the next write, before a checkpoint records the series, and
+     * after the last step. Collective.
+     */
+    void
+    wait_until_written() const;
+
+    /**
+     * The record list, as a checkpoint keeps it; the pieces it lists are on
+     * disk when it returns.
+     */
     void
     save_state(SavedState &state) const
     {
+      wait_until_written();
       state["records"] = encode_records(written_records());
     }
 
@@ -62,6 +86,10 @@ namespace GrainFrac
     }
 
   private:
+    /** wait_until_written() on this rank alone. */
+    void
+    finish_piece() const;
+
     /** The records written so far, for a checkpoint. */
     const Records &
     written_records() const
@@ -85,6 +113,10 @@ namespace GrainFrac
     OutputFormat format;
     Records      pvd_records; // for vtu
     XdmfSeries   xdmf;        // for hdf5
+    /** The piece being written by its thread, and its file name. */
+    mutable std::future<bool> piece_written;
+    std::string               piece_file;
+    bool                      write_in_background = false;
   };
 } // namespace GrainFrac
 

@@ -70,6 +70,10 @@ namespace GrainFrac
       void
       write_output(const Simulator &simulator);
 
+      /** Every postprocessor's finish() after the last step (collective). */
+      void
+      finish(const Simulator &simulator);
+
       /** Whether any postprocessor writes files at the output times. */
       bool
       writes_output() const;

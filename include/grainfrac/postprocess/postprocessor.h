@@ -45,6 +45,13 @@ namespace GrainFrac
       write_output(const Simulator &simulator);
 
       /**
+       * Called once after the last step (collective), for what must be
+       * complete when the run ends; nothing by default.
+       */
+      virtual void
+      finish(const Simulator &simulator);
+
+      /**
        * Whether write_output() writes anything (false by default): the run
        * computes the state an output needs only at the output times of a
        * run that writes some.

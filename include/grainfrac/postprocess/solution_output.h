@@ -39,6 +39,10 @@ namespace GrainFrac
         return true;
       }
 
+      /** Waits for the last piece, which a thread writes. */
+      void
+      finish(const Simulator &simulator) override;
+
       void
       save_state(SavedState &state) const override;
 
