@@ -144,52 +144,46 @@ namespace GrainFrac
         }
     }
 
+    /**
+     * The text of the entry @p path (subsections, then the entry) in the
+     * file and the overrides, empty if neither sets it: read ahead of the
+     * real parse, for what must be known before the parameters are declared.
+     */
+    std::string
+    read_ahead(const std::string              &file_name,
+               const std::vector<Override>    &overrides,
+               const std::vector<std::string> &path)
+    {
+      dealii::ParameterHandler prm;
+      for (std::size_t i = 0; i + 1 < path.size(); ++i)
+        prm.enter_subsection(path[i]);
+      prm.declare_entry(path.back(), "", dealii::Patterns::Anything());
+      for (std::size_t i = 0; i + 1 < path.size(); ++i)
+        prm.leave_subsection();
+      parse(prm, file_name, true);
+      for (const auto &o : overrides)
+        if (o.path == path)
+          apply_override(prm, o, true);
+      for (std::size_t i = 0; i + 1 < path.size(); ++i)
+        prm.enter_subsection(path[i]);
+      const std::string text = prm.get(path.back());
+      for (std::size_t i = 0; i + 1 < path.size(); ++i)
+        prm.leave_subsection();
+      return text;
+    }
+
     void
     load_plugin_libraries(const std::string           &file_name,
                           const std::vector<Override> &overrides)
     {
-      dealii::ParameterHandler prm;
-      prm.declare_entry("Additional shared libraries",
-                        "",
-                        dealii::Patterns::List(dealii::Patterns::FileName()));
-      parse(prm, file_name, true);
-      for (const auto &o : overrides)
-        if (o.path.size() == 1 && o.path[0] == "Additional shared libraries")
-          apply_override(prm, o, true);
       for (const auto &library : dealii::Utilities::split_string_list(
-             prm.get("Additional shared libraries")))
+             read_ahead(file_name, overrides, {"Additional shared libraries"})))
         {
           const std::string path = resolve_input_path(library);
           if (dlopen(path.c_str(), RTLD_NOW | RTLD_GLOBAL) == nullptr)
             throw InputError("Additional shared libraries: cannot load `" +
                              path + "': " + dlerror());
         }
-    }
-
-    /**
-     * The text of the list entry @p section/@p entry in the file and the
-     * overrides (@p fallback if neither sets it), read ahead as the plugin
-     * libraries are.
-     */
-    std::string
-    read_ahead(const std::string           &file_name,
-               const std::vector<Override> &overrides,
-               const std::string           &section,
-               const std::string           &entry,
-               const std::string           &fallback)
-    {
-      dealii::ParameterHandler prm;
-      prm.enter_subsection(section);
-      prm.declare_entry(entry, fallback, dealii::Patterns::Anything());
-      prm.leave_subsection();
-      parse(prm, file_name, true);
-      for (const auto &o : overrides)
-        if (o.path.size() == 2 && o.path[0] == section && o.path[1] == entry)
-          apply_override(prm, o, true);
-      prm.enter_subsection(section);
-      const std::string text = prm.get(entry);
-      prm.leave_subsection();
-      return text;
     }
 
     /**
@@ -203,9 +197,9 @@ namespace GrainFrac
     {
       Simulator::NamedInstances instances;
       instances.loads          = BoundaryConditions::active_loads(read_ahead(
-        file_name, overrides, "Boundary conditions", "Active loads", ""));
+        file_name, overrides, {"Boundary conditions", "Active loads"}));
       instances.postprocessors = Postprocessors::Manager::listed(read_ahead(
-        file_name, overrides, "Postprocess", "List of postprocessors", ""));
+        file_name, overrides, {"Postprocess", "List of postprocessors"}));
       return instances;
     }
   } // namespace

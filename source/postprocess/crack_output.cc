@@ -36,24 +36,10 @@ namespace GrainFrac::Postprocessors
   CrackOutput::initialize(const Simulator &simulator)
   {
     if (simulator.interface_law().has_damage())
-      series = std::make_unique<OutputSeries>(simulator.output_directory(),
-                                              "cracks",
-                                              simulator.communicator(),
-                                              simulator.output_format());
-  }
-
-  void
-  CrackOutput::save_state(SavedState &state) const
-  {
-    if (series)
-      series->save_state(state);
-  }
-
-  void
-  CrackOutput::load_state(const SavedState &state)
-  {
-    if (series)
-      series->load_state(state);
+      open_series(simulator.output_directory(),
+                  "cracks",
+                  simulator.communicator(),
+                  simulator.output_format());
   }
 
   void

@@ -76,6 +76,11 @@ namespace GrainFrac::Postprocessors
         if (output.write_cracks)
           add_output(std::make_unique<CrackOutput>(), crack_output_name);
       }
+    // Asked every step (output_due()), so found once here.
+    any_writes_output = false;
+    for (const auto &member : members)
+      any_writes_output =
+        any_writes_output || member.postprocessor->writes_output();
   }
 
   void
@@ -120,10 +125,7 @@ namespace GrainFrac::Postprocessors
   bool
   Manager::writes_output() const
   {
-    for (const auto &member : members)
-      if (member.postprocessor->writes_output())
-        return true;
-    return false;
+    return any_writes_output;
   }
 
   void

@@ -35,28 +35,10 @@ namespace GrainFrac::Postprocessors
   void
   SolutionOutput::initialize(const Simulator &simulator)
   {
-    series = std::make_unique<OutputSeries>(simulator.output_directory(),
-                                            "solution",
-                                            simulator.communicator(),
-                                            simulator.output_format());
-  }
-
-  void
-  SolutionOutput::finish(const Simulator &)
-  {
-    series->wait_until_written();
-  }
-
-  void
-  SolutionOutput::save_state(SavedState &state) const
-  {
-    series->save_state(state);
-  }
-
-  void
-  SolutionOutput::load_state(const SavedState &state)
-  {
-    series->load_state(state);
+    open_series(simulator.output_directory(),
+                "solution",
+                simulator.communicator(),
+                simulator.output_format());
   }
 
   void

@@ -1,10 +1,8 @@
 #ifndef grainfrac_postprocess_crack_output_h
 #define grainfrac_postprocess_crack_output_h
 
-#include <grainfrac/output/output_series.h>
-#include <grainfrac/postprocess/postprocessor.h>
+#include <grainfrac/postprocess/series_output.h>
 
-#include <memory>
 
 namespace GrainFrac
 {
@@ -30,7 +28,7 @@ namespace GrainFrac
      * calls write_output() at the output times; with a law without damage it
      * writes nothing.
      */
-    class CrackOutput : public Postprocessor
+    class CrackOutput : public SeriesOutput
     {
     public:
       void
@@ -39,21 +37,6 @@ namespace GrainFrac
       /** Writes a record of the faces whose largest point damage is > 0. */
       void
       write_output(const Simulator &simulator) override;
-
-      bool
-      writes_output() const override
-      {
-        return true;
-      }
-
-      void
-      save_state(SavedState &state) const override;
-
-      void
-      load_state(const SavedState &state) override;
-
-    private:
-      std::unique_ptr<OutputSeries> series; // null for a law without damage
     };
   } // namespace Postprocessors
 } // namespace GrainFrac

@@ -93,6 +93,7 @@ namespace GrainFrac
         std::string column_prefix;
       };
       std::vector<Member> members;
+      bool                any_writes_output = false;
     };
   } // namespace Postprocessors
 } // namespace GrainFrac

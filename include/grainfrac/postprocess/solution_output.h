@@ -1,10 +1,8 @@
 #ifndef grainfrac_postprocess_solution_output_h
 #define grainfrac_postprocess_solution_output_h
 
-#include <grainfrac/output/output_series.h>
-#include <grainfrac/postprocess/postprocessor.h>
+#include <grainfrac/postprocess/series_output.h>
 
-#include <memory>
 
 namespace GrainFrac
 {
@@ -24,7 +22,7 @@ namespace GrainFrac
      * at the times of Output/Solution interval; its state across a restart
      * is the list of records written.
      */
-    class SolutionOutput : public Postprocessor
+    class SolutionOutput : public SeriesOutput
     {
     public:
       void
@@ -32,25 +30,6 @@ namespace GrainFrac
 
       void
       write_output(const Simulator &simulator) override;
-
-      bool
-      writes_output() const override
-      {
-        return true;
-      }
-
-      /** Waits for the last piece, which a thread writes. */
-      void
-      finish(const Simulator &simulator) override;
-
-      void
-      save_state(SavedState &state) const override;
-
-      void
-      load_state(const SavedState &state) override;
-
-    private:
-      std::unique_ptr<OutputSeries> series;
     };
   } // namespace Postprocessors
 } // namespace GrainFrac
