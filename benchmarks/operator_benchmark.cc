@@ -476,7 +476,7 @@ main(int argc, char **argv)
             u_dealii[layout.dof_index(s, c, n)] = value;
           }
   grains.apply(u, force);
-  law.add_forces(interfaces, u, force, 0, interfaces.n_batches());
+  law.add_all_forces(interfaces, u, force);
   for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
     if (!layout.is_padding(s))
       for (unsigned int c = 0; c < 3; ++c)
@@ -553,19 +553,18 @@ main(int argc, char **argv)
                         velocity,
                         displacement);
     };
+    const auto interface_forces = [&]() {
+      law.add_all_forces(interfaces, displacement, force);
+    };
     Timings timings;
     timings.full = per_cell_step(steps, [&]() {
       grains.apply(displacement, force);
-      law.add_forces(
-        interfaces, displacement, force, 0, interfaces.n_batches());
+      interface_forces();
       update();
     });
     timings.bulk =
       per_cell_step(steps, [&]() { grains.apply(displacement, force); });
-    timings.interfaces = per_cell_step(steps, [&]() {
-      law.add_forces(
-        interfaces, displacement, force, 0, interfaces.n_batches());
-    });
+    timings.interfaces = per_cell_step(steps, interface_forces);
     timings.update     = per_cell_step(steps, update);
     return timings;
   };
@@ -743,8 +742,7 @@ main(int argc, char **argv)
 
     // Both from a fresh state: the first step's forces agree.
     grains.apply(u_fracture, force);
-    cohesive.add_forces(
-      interfaces, u_fracture, force, 0, interfaces.n_batches());
+    cohesive.add_all_forces(interfaces, u_fracture, force);
     const auto fresh_statistics = cohesive.damage_statistics(interfaces);
     textbook_cohesive(reference_force, u_fracture_dealii);
     double fracture_scale = 0, fracture_difference = 0;

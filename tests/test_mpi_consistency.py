@@ -1,75 +1,74 @@
-"""Results do not depend on the number of MPI ranks beyond round-off: the
-history on 2 ranks equals the one on 1 rank to 1e-9 of the scale of each
-kind of quantity (energies, forces, gauge displacements, velocities,
-stresses), so that a column that is zero up to round-off (the roller
-reaction along z) is compared against the size of the forces. Three runs: the
-elastic default case (1e-9), the fracturing bar of pulled_bar_weibull.prm
-(Weibull strengths, faces on the partition boundary damaging; 1e-6, see
-below), whose crack counts must agree exactly, and the prism of randomly
-perturbed grains of uniaxial_compression.prm in its elastic range (1e-9)."""
+"""Results do not depend on the number of MPI ranks, bit for bit: history.csv
+is identical byte for byte on 1, 2 and 3 ranks, and so is every entry of
+summary.json but the timings and the rank count. Every node sums its forces
+in an order its cell fixes, and every global sum is exact (ExactSum), so
+that nothing is left to the partition.
+
+Four runs, each reduced to seconds:
+- a Weibull bar (lambda = 3, 4,000 grains) pushed together and sheared at
+  one end: damage, tensile and shear cracks, penalty contact and Coulomb
+  friction, the case in which a point on its onset surface would tip either
+  way if the sums were not reproducible;
+- the elastic default case;
+- the prism of randomly perturbed grains of uniaxial_compression_irregular.prm
+  (general, non-affine cells, mass damping);
+- the Brazilian disc of brazilian_disc.prm (curved boundary, arc loads)."""
+
+import os
 
 from grainfrac_testing import check, history, parameter_file, run, summary
 
-
-def compare(name, settings):
-    _, serial = run(parameter_file(name), settings)
-    _, parallel = run(parameter_file(name), settings, ranks=2)
-    return serial, parallel
+TIMING = ("wall_time", "ns_per_cell_step", "step_ns_per_cell_step",
+          "setup_time", "ranks")
 
 
-def kind(name):
-    if name.startswith("force_"):
-        return "force"
-    if name.startswith("gauge_"):
-        return "gauge_" + name.rsplit("_", 1)[1][0]
-    if name.endswith("energy") or name.endswith("work") or name.endswith("dissipation"):
-        return "energy"
-    return name
+def history_text(output):
+    with open(os.path.join(output, "history.csv"), "rb") as stream:
+        return stream.read()
 
 
-def compare_histories(serial, parallel, what, tolerance):
-    check(abs(summary(serial)["time_step"] - summary(parallel)["time_step"])
-          <= 1e-10 * summary(serial)["time_step"],
-          "%s: the time step agrees (%.12e s)" % (what, summary(serial)["time_step"]))
-    one, two = history(serial), history(parallel)
-    check(len(one["time"]) == len(two["time"]), "%s: same number of history rows" % what)
-    # energy_balance_error is already a fraction of the energy scale.
-    scales = {"energy_balance_error": 1.0}
-    for name, values in one.items():
-        if kind(name) != "energy_balance_error":
-            scales[kind(name)] = max(scales.get(kind(name), 0.0),
-                                     max(abs(v) for v in values))
-    worst_name, worst = "", 0.0
-    for name in one:
-        scale = max(scales[kind(name)], 1e-30)
-        difference = max(abs(a - b) for a, b in zip(one[name], two[name])) / scale
-        if difference > worst:
-            worst_name, worst = name, difference
-    check(worst < tolerance, "%s: largest relative difference between np=1 and "
-          "np=2 is %.2e (column %s, limit %g)" % (what, worst, worst_name or "-",
-                                                  tolerance))
-    return one, two
+def identical_on_ranks(name, settings, what):
+    outputs = {ranks: run(parameter_file(name), settings, ranks=ranks)[1]
+               for ranks in (1, 2, 3)}
+    for ranks in (2, 3):
+        check(summary(outputs[ranks])["ranks"] == ranks,
+              "%s: the run used %d ranks" % (what, ranks))
+        check(history_text(outputs[ranks]) == history_text(outputs[1]),
+              "%s: history.csv on %d ranks equals the one on 1 rank byte for "
+              "byte (%d bytes)" % (what, ranks, len(history_text(outputs[1]))))
+        differing = [key for key, value in summary(outputs[1]).items()
+                     if key not in TIMING and summary(outputs[ranks])[key] != value]
+        check(not differing,
+              "%s: summary.json on %d ranks equals the one on 1 rank in every "
+              "non-timing entry%s" % (what, ranks,
+                                      " (differs: %s)" % differing if differing else ""))
+    return history(outputs[1])
 
 
-serial, parallel = compare("default.prm",
-                           ["End time=2.5e-5", "Output/Solution interval=1e-5"])
-check(summary(parallel)["ranks"] == 2, "the second run used 2 ranks")
-compare_histories(serial, parallel, "elastic default case", 1e-9)
+sheared = identical_on_ranks(
+    "pulled_bar_weibull.prm",
+    ["End time=2.5e-5",
+     "Output/Write solution=false",
+     "Boundary conditions/velocity/Components=x, y",
+     "Boundary conditions/velocity/Velocity=-1; 6; 0"],
+    "sheared Weibull bar")
+# The case must exercise what it is chosen for.
+check(sheared["shear_cracks"][-1] > 0 and sheared["tensile_cracks"][-1] > 0
+      and max(sheared["contact_energy"]) > 0
+      and sheared["friction_dissipation"][-1] > 0,
+      "sheared Weibull bar: %d shear and %d tensile cracks, contact energy up "
+      "to %.3e J, friction dissipation %.3e J" % (
+          sheared["shear_cracks"][-1], sheared["tensile_cracks"][-1],
+          max(sheared["contact_energy"]), sheared["friction_dissipation"][-1]))
 
-serial, parallel = compare("pulled_bar_weibull.prm",
-                           ["End time=2.5e-5", "Output/Write solution=false"])
-# The nodal forces of a face batch are summed in another order on 2 ranks, so
-# the jumps differ in the last bits; a point that sits on its onset surface
-# within round-off may then start to damage one step apart. That changes the
-# dissipation in the 8th digit, not the crack pattern.
-one, two = compare_histories(serial, parallel, "fracturing bar", 1e-6)
-counts = ["damaged_interfaces", "tensile_cracks", "shear_cracks"]
-check(all(one[c] == two[c] for c in counts) and one["tensile_cracks"][-1] > 0,
-      "fracturing bar: identical crack counts on 1 and 2 ranks (%d damaged, "
-      "%d tensile, %d shear at the end)" % tuple(one[c][-1] for c in counts))
-
-# Randomly perturbed grain vertices (Geometry/box/Vertex perturbation) are the
-# same mesh on any number of ranks.
-serial, parallel = compare("uniaxial_compression.prm",
-                           ["End time=3e-4", "Output/Write solution=false"])
-compare_histories(serial, parallel, "perturbed prism", 1e-9)
+identical_on_ranks("default.prm",
+                   ["End time=2.5e-5", "Output/Solution interval=1e-5"],
+                   "elastic default case")
+identical_on_ranks("uniaxial_compression_irregular.prm",
+                   ["Time stepping/Maximum number of steps=400",
+                    "Output/Write solution=false"],
+                   "perturbed prism")
+identical_on_ranks("brazilian_disc.prm",
+                   ["Time stepping/Maximum number of steps=400",
+                    "Output/Write solution=false", "Output/Write cracks=false"],
+                   "Brazilian disc")

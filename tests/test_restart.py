@@ -1,7 +1,7 @@
 """Checkpoint and restart: a run stopped and resumed gives the uninterrupted
 run's results bit for bit on the same number of ranks, however it stopped
-(step limit, SIGTERM, kill -9 during the run), and to round-off on another
-number of ranks. A changed setting and a missing checkpoint are refused by
+(step limit, SIGTERM, kill -9 during the run), also when it resumes on
+another number of ranks. A changed setting and a missing checkpoint are refused by
 name."""
 
 import glob
@@ -21,11 +21,6 @@ FRACTURE_SETTINGS = ["Geometry/box/Lengths=0.02, 0.005, 0.005",
                      "Geometry/box/Cells per direction=20, 5, 5",
                      "End time=3e-5",
                      "Output/Solution interval=5e-6"]
-# The default case's elastic wave, reduced: no damage to amplify round-off.
-ELASTIC_SETTINGS = ["Geometry/box/Cells per direction=40, 4, 4",
-                    "Geometry/box/Lengths=0.1, 0.01, 0.01",
-                    "End time=3e-5",
-                    "Postprocess/List of postprocessors=energy, boundary forces"]
 TIMING = ("wall_time", "ns_per_cell_step", "step_ns_per_cell_step",
           "setup_time")
 
@@ -169,43 +164,16 @@ run(FRACTURE_SETTINGS + ["Checkpointing/Steps between checkpoints=100"], killed,
     resume=True)
 same_as(uninterrupted, killed, "kill -9 and resume")
 
-# 4. Resume on 2 ranks from a 1-rank checkpoint (elastic: no damage onset
-# amplifies the different summation order).
-elastic = os.path.join(work, "elastic")
-run(ELASTIC_SETTINGS, elastic, prm=None)
-moved = os.path.join(work, "elastic_np2")
-run(ELASTIC_SETTINGS + ["Checkpointing/Steps between checkpoints=200",
-                        "Time stepping/Maximum number of steps=400"],
-    moved, prm=None)
-run(ELASTIC_SETTINGS, moved, resume=True, ranks=2, prm=None)
-reference, continued = history(elastic), history(moved)
-check(len(reference["time"]) == len(continued["time"]),
-      "np=2 resume: the history has the reference's %d rows" % len(reference["time"]))
-
-
-def kind(name):
-    """Columns compared on a common scale: a reaction that should be zero
-    (a roller's tangential force) is round-off of the loaded end's force."""
-    if name.startswith("force_"):
-        return "force"
-    if any(word in name for word in ("energy", "work", "dissipation")):
-        return "energy"
-    return name
-
-
-scales = {}
-for name, values in reference.items():
-    scales[kind(name)] = max([scales.get(kind(name), 0)] +
-                             [abs(value) for value in values])
-worst, worst_name = 0, ""
-for name, values in reference.items():
-    difference = max(abs(a - b) for a, b in zip(values, continued[name]))
-    if difference / (scales[kind(name)] or 1) > worst:
-        worst, worst_name = difference / (scales[kind(name)] or 1), name
-check(worst < 1e-9,
-      "np=2 resumed from an np=1 checkpoint: every column equal to round-off "
-      "(largest difference %.1e of the scale of its kind, in %s; limit 1e-9)"
-      % (worst, worst_name))
+# 4. Resume on 2 ranks from a 1-rank checkpoint of the fracturing bar: node
+# forces are summed in an order fixed by the mesh and every global sum is
+# exact, so the results are the uninterrupted run's bit for bit here too.
+moved = os.path.join(work, "np1_to_np2")
+run(FRACTURE_SETTINGS + ["Checkpointing/Steps between checkpoints=200",
+                         "Time stepping/Maximum number of steps=400"], moved)
+run(FRACTURE_SETTINGS, moved, resume=True, ranks=2)
+check(summary(moved)["ranks"] == 2, "the resumed run used 2 ranks")
+TIMING = TIMING + ("ranks",)
+same_as(uninterrupted, moved, "np=2 resumed from an np=1 checkpoint")
 
 # 5. Refused: a changed setting names the entry; no checkpoint is an error.
 refused = run(FRACTURE_SETTINGS + ["Grains/Density=2600"], stopped,

@@ -20,6 +20,8 @@
 #include <deal.II/grid/grid_tools.h>
 
 #include <grainfrac/core/dof_layout.h>
+#include <grainfrac/core/exact_sum.h>
+#include <grainfrac/core/key_hash.h>
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/grains/elastic_grain_operator.h>
 #include <grainfrac/interfaces/interface_set.h>
@@ -158,7 +160,7 @@ namespace
         for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
           if (!layout.is_padding(s))
             volume += assembly.grains.cell_volume(s);
-        const double energy   = assembly.grains.strain_energy(u);
+        const double energy   = assembly.grains.strain_energy(u).value();
         const double expected = 0.5 * (exact * strain) * volume;
         check(std::abs(energy - expected) < 1e-10 * expected,
               "strain energy equals sigma:eps V / 2");
@@ -473,7 +475,7 @@ namespace
       for (unsigned int c = 0; c < 3; ++c)
         for (unsigned int n = 0; n < 8; ++n)
           u[layout.offset(face.plus_slot, c, n)] = jump[c];
-      law.add_forces(interfaces, u, force, 0, interfaces.n_batches());
+      law.add_all_forces(interfaces, u, force);
       dealii::Tensor<1, 3> t;
       for (unsigned int c = 0; c < 3; ++c)
         for (unsigned int n = 0; n < 8; ++n)
@@ -481,7 +483,7 @@ namespace
       return t;
     };
     const auto energy = [&](const std::string &name) {
-      return law.energies(interfaces, layout.make_vector()).at(name);
+      return law.energies(interfaces, layout.make_vector()).at(name).value();
     };
     const auto close =
       [](const double a, const double b, const double tolerance) {
@@ -632,7 +634,7 @@ namespace
         if (!layout.is_padding(s) && layout.cell(s)->center()[0] > x)
           for (unsigned int n = 0; n < 8; ++n)
             u[layout.offset(s, 0, n)] = jump;
-      law.add_forces(interfaces, u, force, 0, interfaces.n_batches());
+      law.add_all_forces(interfaces, u, force);
       double pulled = 0; // force on the moved part, opposing the opening
       for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
         if (!layout.is_padding(s) && layout.cell(s)->center()[0] > x)
@@ -759,7 +761,7 @@ namespace
                     std::sin(3e3 * (c + 1) * centre[0] + 5e3 * centre[1] +
                              2e3 * (c + 2) * centre[2] + 1e2 * x[0] + step);
               }
-        law.add_forces(interfaces, u, force, 0, interfaces.n_batches());
+        law.add_all_forces(interfaces, u, force);
         InterfaceKernel::visit_points(
           interfaces,
           u,
@@ -811,7 +813,9 @@ namespace
               }
           });
       }
-    const auto   energies = law.energies(interfaces, force);
+    std::map<std::string, double> energies;
+    for (const auto &[name, sum] : law.energies(interfaces, force))
+      energies[name] = sum.value();
     const double dissipation_scale =
       std::abs(energies.at("fracture_dissipation_tension")) +
       std::abs(energies.at("fracture_dissipation_shear")) +
@@ -899,6 +903,89 @@ namespace
         check(same_on_all_points, "one strength per interface by default");
       }
   }
+  /**
+   * ExactSum: the sum is exact, rounded once, and does not depend on the
+   * order of the terms or on how they are split into partial sums.
+   */
+  void
+  exact_sum()
+  {
+    const auto sum_of = [](const std::vector<double> &terms) {
+      ExactSum sum;
+      for (const double term : terms)
+        sum += term;
+      return sum.value();
+    };
+    check(sum_of({1e300, 1., -1e300}) == 1.,
+          "1e300 + 1 - 1e300 = 1 exactly (a double sum gives 0)");
+    check(sum_of({-1.5, 0.25}) == -1.25, "-1.5 + 0.25 = -1.25");
+    check(sum_of({1., std::ldexp(1., -53), std::ldexp(1., -80)}) ==
+            1. + std::ldexp(1., -52),
+          "1 + 2^-53 + 2^-80 rounds once, up to 1 + 2^-52 (a double sum "
+          "gives 1)");
+    check(sum_of({5e-324, 5e-324}) == 1e-323 && sum_of({}) == 0.,
+          "subnormal terms and the empty sum");
+    check(std::isnan(sum_of({1., std::nan("")})) &&
+            sum_of({1., HUGE_VAL}) == HUGE_VAL &&
+            std::isnan(sum_of({HUGE_VAL, -HUGE_VAL})),
+          "NaN and infinite terms make the sum NaN or infinite");
+
+    // Terms of every magnitude and sign, in four orders and as three
+    // partial sums (three ranks), added entry-wise through their states.
+    std::vector<double> terms;
+    std::uint64_t       bits = 12345;
+    for (unsigned int i = 0; i < 100000; ++i)
+      {
+        bits                = mix_bits(bits + golden_gamma);
+        const double digits = unit_interval(bits) - 0.5;
+        terms.push_back(std::ldexp(digits, int(bits % 1200) - 600));
+      }
+    const double forward  = sum_of(terms);
+    auto         reversed = terms;
+    std::reverse(reversed.begin(), reversed.end());
+    auto sorted = terms;
+    std::sort(sorted.begin(), sorted.end());
+    auto by_magnitude = terms;
+    std::sort(by_magnitude.begin(),
+              by_magnitude.end(),
+              [](const double a, const double b) {
+                return std::abs(a) < std::abs(b);
+              });
+    ExactSum parts[3];
+    for (std::size_t i = 0; i < terms.size(); ++i)
+      parts[mix_bits(i) % 3] += terms[i];
+    std::vector<double> summed_states(ExactSum::n_state_values, 0.);
+    for (const auto &part : parts)
+      {
+        const auto state = part.state();
+        for (unsigned int k = 0; k < state.size(); ++k)
+          summed_states[k] += state[k];
+      }
+    ExactSum from_states;
+    from_states.set_state(summed_states);
+    ExactSum combined = parts[0];
+    combined += parts[1];
+    combined += parts[2];
+    check(sum_of(reversed) == forward && sum_of(sorted) == forward &&
+            sum_of(by_magnitude) == forward && combined.value() == forward &&
+            from_states.value() == forward,
+          "10^5 terms from 1e-181 to 1e180: the same bits in four orders, "
+          "as three partial sums and through the sum of their states");
+
+    // Multiples of 2^-10 below 2^20: a double sum of them is exact too.
+    double              plain = 0;
+    std::vector<double> exact_terms;
+    for (unsigned int i = 0; i < 100000; ++i)
+      {
+        bits = mix_bits(bits + golden_gamma);
+        exact_terms.push_back(std::ldexp(double(bits % (1u << 30)), -10) *
+                              (bits >> 63 ? -1 : 1));
+        plain += exact_terms.back();
+      }
+    check(sum_of(exact_terms) == plain,
+          "a sum that doubles hold exactly: ExactSum gives the same value");
+  }
+
 } // namespace
 
 int
@@ -913,14 +1000,15 @@ main(int argc, char **argv)
     {"cohesive_law", cohesive_law},
     {"interface_types", interface_types},
     {"batch_versus_point", batch_versus_point},
-    {"weibull_field", weibull_field}};
+    {"weibull_field", weibull_field},
+    {"exact_sum", exact_sum}};
   if (argc != 2 || cases.count(argv[1]) == 0)
     {
       std::cerr
         << "usage: grainfrac-unit-tests patch_test|pulse_shapes|"
            "parameter_defaults|face_orientation|cohesive_law|interface_types|"
            "batch_versus_point|"
-           "weibull_field"
+           "weibull_field|exact_sum"
         << std::endl;
       return 2;
     }

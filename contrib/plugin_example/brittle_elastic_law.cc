@@ -75,7 +75,7 @@ namespace
           if (interfaces.properties().initially_cracked(b, l))
             for (unsigned int q = 0; q < points; ++q)
               broken[index(b, q) + l] = 1;
-      dissipated = V{};
+      dissipated = ExactSum();
     }
 
     /** Called by the shared face loop for simd_width faces at once. */
@@ -114,30 +114,31 @@ namespace
       V       work        = {};
       for (unsigned int c = 0; c < 3; ++c)
         work += 0.5 * (last_t[c] + t[c]) * (p.jump[c] - last_jump[c]);
-      dissipated += (work - (energy - last_energy)) * load(set->jxw(b, q)) *
-                    load(set->count_weight(b));
+      dissipated.add_lanes((work - (energy - last_energy)) *
+                           load(set->jxw(b, q)) * load(set->count_weight(b)));
       for (unsigned int c = 0; c < 3; ++c)
         store(last + c * W, p.jump[c]);
     }
 
-    std::map<std::string, double>
+    // Sums exact over the faces (ExactSum), so that the totals do not
+    // depend on how the faces are split over the ranks.
+    std::map<std::string, ExactSum>
     energies(const InterfaceSet   &interfaces,
              const AlignedDoubles &u) const override
     {
-      V stored = {};
-      InterfaceKernel::visit_points(
+      const auto stored = InterfaceKernel::integrate_over_faces<1>(
         interfaces,
         u,
         [&](const unsigned int                      b,
             const unsigned int                      q,
-            const InterfaceKernel::PointKinematics &p) {
+            const InterfaceKernel::PointKinematics &p,
+            V                                       density[1]) {
           const V intact = 1. - load(broken.data() + index(b, q));
           V       t[3];
-          stored += springs(p, p.jump, intact, t) * load(interfaces.jxw(b, q)) *
-                    load(interfaces.count_weight(b));
+          density[0] = springs(p, p.jump, intact, t);
         });
-      return {{"interface_energy", sum_lanes(stored)},
-              {"fracture_dissipation", sum_lanes(dissipated)}};
+      return {{"interface_energy", stored[0]},
+              {"fracture_dissipation", dissipated}};
     }
 
     // --- damage, for crack statistics, solution.pvd and cracks.pvd -------
@@ -223,20 +224,15 @@ namespace
     std::vector<double>
     rank_totals() const override
     {
-      std::vector<double> totals(W);
-      for (unsigned int l = 0; l < W; ++l)
-        totals[l] = dissipated[l];
-      return totals;
+      return dissipated.state();
     }
 
     void
     set_rank_totals(const std::vector<double> &totals) override
     {
-      // The values of this rank, or on a resume on another number of ranks,
-      // the sum of all of them on rank 0 and zeros elsewhere.
-      dissipated = V{};
-      for (std::size_t i = 0; i < totals.size(); ++i)
-        dissipated[i % W] += totals[i];
+      // The state of this rank, or on a resume on another number of ranks,
+      // the entry-wise sum of all of them (exact) on rank 0, zeros elsewhere.
+      dissipated.set_state(totals);
     }
 
   private:
@@ -275,9 +271,9 @@ namespace
 
     double              tensile_strength = 0;
     const InterfaceSet *set              = nullptr;
-    AlignedDoubles      broken;     // 0 or 1: [(b * 4 + q) * W + l]
-    AlignedDoubles previous_jump;   // [[u]]_(n-1): [3 (b * 4 + q) W + c W + l]
-    V              dissipated = {}; // J, per lane
+    AlignedDoubles      broken;   // 0 or 1: [(b * 4 + q) * W + l]
+    AlignedDoubles previous_jump; // [[u]]_(n-1): [3 (b * 4 + q) W + c W + l]
+    ExactSum       dissipated;    // J, this rank
   };
 } // namespace
 

@@ -28,17 +28,19 @@ namespace
     evaluate(const GrainFrac::Simulator &simulator,
              GrainFrac::HistoryColumns  &columns) override
     {
-      const auto &layout   = simulator.dof_layout();
-      const auto &mass     = simulator.mass();
-      const auto &v        = simulator.velocity();
-      double      local[3] = {0, 0, 0};
+      const auto &layout = simulator.dof_layout();
+      const auto &mass   = simulator.mass();
+      const auto &v      = simulator.velocity();
+      // Exact sums (ExactSum): the columns are the same bit for bit on any
+      // number of ranks, which a plain sum of each rank's total is not.
+      std::vector<GrainFrac::ExactSum> local(3);
       for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
         for (unsigned int c = 0; c < 3; ++c)
           for (unsigned int n = 0; n < 8; ++n)
             local[c] +=
               mass[layout.offset(s, c, n)] * v[layout.offset(s, c, n)];
-      double global[3];
-      dealii::Utilities::MPI::sum(local, simulator.communicator(), global);
+      const auto global =
+        GrainFrac::sums_over_ranks(local, simulator.communicator());
       columns.emplace_back("momentum_x", global[0]);
       columns.emplace_back("momentum_y", global[1]);
       columns.emplace_back("momentum_z", global[2]);

@@ -126,7 +126,7 @@ namespace GrainFrac
   double
   Simulator::damping_dissipation() const
   {
-    return dealii::Utilities::MPI::sum(local_damping, mpi_communicator);
+    return sum_over_ranks(local_damping, mpi_communicator);
   }
 
   namespace
@@ -361,11 +361,18 @@ namespace GrainFrac
     grain_operator.apply(d, f);
     law->add_forces(interface_set, d, f, 0, interface_set.n_inner_batches());
     layout.exchange_ghosts_finish(d);
-    law->add_forces(interface_set,
-                    d,
-                    f,
-                    interface_set.n_inner_batches(),
-                    interface_set.n_batches());
+    // The passes in order, so that every node adds its face forces in the
+    // order its cell fixes (InterfaceSet).
+    for (unsigned int direction = 0; direction < 3; ++direction)
+      {
+        const auto [first, end] = interface_set.pass_batches(direction);
+        law->add_forces(interface_set,
+                        d,
+                        f,
+                        std::max(first, interface_set.n_inner_batches()),
+                        end);
+        interface_set.add_deferred_forces(direction, f);
+      }
     const std::size_t n_owned =
       std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
     std::fill(f.begin() + n_owned, f.end(), 0.);
@@ -392,11 +399,10 @@ namespace GrainFrac
   Simulator::check_stability(const double kinetic_energy,
                              const double max_speed) const
   {
-    const double work = dealii::Utilities::MPI::sum(loads.local_external_work(),
-                                                    mpi_communicator);
+    const double work = loads.external_work(mpi_communicator);
     const double bound =
       10. * (reference_energy + std::abs(work) +
-             dealii::Utilities::MPI::sum(local_damping, mpi_communicator)) +
+             sum_over_ranks(local_damping, mpi_communicator)) +
       1e-30;
     std::ostringstream message;
     message << std::scientific << std::setprecision(3);
@@ -428,24 +434,34 @@ namespace GrainFrac
   std::pair<double, double>
   Simulator::kinetic_energy_and_speed(const AlignedDoubles &velocity) const
   {
-    const auto &mass         = grain_operator.lumped_mass();
-    double      local_energy = 0, local_speed_squared = 0;
-    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+    using V                    = VectorizedDouble;
+    const double *const mass   = grain_operator.lumped_mass().data();
+    const double *const values = velocity.data();
+    const ExactSum      energy =
+      layout.sum_over_owned_cells([&](const std::size_t i) {
+        const V velocity_i = load(values + i);
+        return 0.5 * load(mass + i) * velocity_i * velocity_i;
+      });
+    double local_speed_squared = 0;
+    for (unsigned int b = 0; b < layout.n_owned_batches(); ++b)
       for (unsigned int node = 0; node < 8; ++node)
         {
-          double speed_squared = 0;
+          const double *first = values +
+                                std::size_t(b) * DofLayout::dofs_per_batch +
+                                node * simd_width;
+          V speed_squared = {};
           for (unsigned int c = 0; c < 3; ++c)
             {
-              const std::size_t i = layout.offset(s, c, node);
-              speed_squared += velocity[i] * velocity[i];
-              local_energy += 0.5 * mass[i] * velocity[i] * velocity[i];
+              const V component = load(first + c * DofLayout::component_stride);
+              speed_squared += component * component;
             }
-          local_speed_squared = std::max(local_speed_squared, speed_squared);
+          for (unsigned int l = 0; l < simd_width; ++l)
+            local_speed_squared =
+              std::max(local_speed_squared, speed_squared[l]);
         }
-    return std::make_pair(
-      dealii::Utilities::MPI::sum(local_energy, mpi_communicator),
-      std::sqrt(
-        dealii::Utilities::MPI::max(local_speed_squared, mpi_communicator)));
+    return std::make_pair(sum_over_ranks(energy, mpi_communicator),
+                          std::sqrt(dealii::Utilities::MPI::max(
+                            local_speed_squared, mpi_communicator)));
   }
 
   void

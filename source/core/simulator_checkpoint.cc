@@ -157,7 +157,7 @@ namespace GrainFrac
           checkpoint.write_records("interfaces", keys, values, face_width);
         }
       checkpoint.write_rank_sums("interface_law_totals", law->rank_totals());
-      checkpoint.write_rank_sums("mass_damping", {local_damping});
+      checkpoint.write_rank_sums("mass_damping", local_damping.state());
       loads.save(checkpoint, layout);
 
       SavedState state;
@@ -276,7 +276,7 @@ namespace GrainFrac
     const auto law_totals = checkpoint.read_rank_sums("interface_law_totals");
     if (!law_totals.empty())
       law->set_rank_totals(law_totals);
-    local_damping = checkpoint.read_rank_sums("mass_damping").at(0);
+    local_damping.set_state(checkpoint.read_rank_sums("mass_damping"));
     loads.load(checkpoint, layout);
 
     law->load_state(decode_state(saved_entry(state, "law")));

@@ -169,14 +169,14 @@ namespace GrainFrac
   ElasticGrainOperator::loop(const AlignedDoubles &u,
                              AlignedDoubles       *force,
                              VectorizedDouble     *stresses,
-                             double               *energy) const
+                             ExactSum             *energy) const
   {
     using V = VectorizedDouble;
     const auto [begin, end] =
       layout->batch_range(affine ? affine_cells : general_cells);
-    V energy_sum = {};
     for (unsigned int b = begin; b < end; ++b)
       {
+        V             energy_sum = {}; // per cell (lane), summed exactly below
         const double *ub =
           u.data() + std::size_t(b) * DofLayout::dofs_per_batch;
         V u_batch[24], f_batch[24];
@@ -199,10 +199,9 @@ namespace GrainFrac
             for (unsigned int i = 0; i < 24; ++i)
               store(fb + i * simd_width, f_batch[i]);
           }
+        if (with_energy)
+          energy->add_lanes(energy_sum);
       }
-    if (with_energy)
-      for (unsigned int l = 0; l < simd_width; ++l)
-        *energy += energy_sum[l];
   }
 
   void
@@ -213,10 +212,10 @@ namespace GrainFrac
     loop<false, false, false>(u, &force, nullptr, nullptr);
   }
 
-  double
+  ExactSum
   ElasticGrainOperator::strain_energy(const AlignedDoubles &u) const
   {
-    double energy = 0;
+    ExactSum energy;
     loop<true, false, true>(u, nullptr, nullptr, &energy);
     loop<false, false, true>(u, nullptr, nullptr, &energy);
     return energy;

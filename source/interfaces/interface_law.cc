@@ -9,6 +9,19 @@ namespace GrainFrac
     {
     }
 
+    void
+    InterfaceLaw::add_all_forces(const InterfaceSet   &interfaces,
+                                 const AlignedDoubles &u,
+                                 AlignedDoubles       &force)
+    {
+      for (unsigned int direction = 0; direction < 3; ++direction)
+        {
+          const auto [first, end] = interfaces.pass_batches(direction);
+          add_forces(interfaces, u, force, first, end);
+          interfaces.add_deferred_forces(direction, force);
+        }
+    }
+
     bool
     InterfaceLaw::has_damage() const
     {

@@ -85,13 +85,19 @@ namespace GrainFrac
     constexpr unsigned int W = simd_width;
     nodal                    = parameters.nodal_integration;
 
-    // Collect the faces, those between two owned cells first, so that they
-    // can be computed while the ghost values are in flight.
+    // Collect the faces with the reference direction of each side.
     struct Candidate
     {
-      unsigned int minus_slot, plus_slot, minus_face;
+      unsigned int minus_slot, plus_slot, minus_face, plus_face;
+      bool         inner; // both sides owned by this rank
+
+      unsigned int
+      pass() const
+      {
+        return std::min(minus_face, plus_face) / 2;
+      }
     };
-    std::vector<Candidate> inner, on_partition_boundary;
+    std::vector<Candidate> candidates;
     for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
       {
         if (layout.is_padding(s))
@@ -107,25 +113,77 @@ namespace GrainFrac
             const unsigned int neighbor_slot = layout.slot(neighbor);
             const bool         this_is_minus =
               layout.cell_key(s) < layout.cell_key(neighbor_slot);
-            if (neighbor->is_locally_owned())
-              {
-                if (this_is_minus)
-                  inner.push_back({s, neighbor_slot, f});
-              }
-            else if (this_is_minus)
-              on_partition_boundary.push_back({s, neighbor_slot, f});
+            const bool inner = neighbor->is_locally_owned();
+            // An inner face is found from both sides; take it once.
+            if (inner && !this_is_minus)
+              continue;
+            const unsigned int neighbor_face = cell->neighbor_of_neighbor(f);
+            if (this_is_minus)
+              candidates.push_back({s, neighbor_slot, f, neighbor_face, inner});
             else
-              on_partition_boundary.push_back(
-                {neighbor_slot, s, cell->neighbor_of_neighbor(f)});
+              candidates.push_back({neighbor_slot, s, neighbor_face, f, inner});
           }
       }
 
-    face_count             = inner.size() + on_partition_boundary.size();
-    const auto batches_for = [](const std::size_t n) {
-      return static_cast<unsigned int>((n + W - 1) / W);
+    // Group them: by pass, in pass 0 the inner faces first (they run while
+    // the ghost values are in flight), and by the two directions, so that
+    // every face of a batch is added in the same passes. Each group fills
+    // whole batches.
+    const auto group_of = [](const Candidate &c) {
+      return ((c.pass() * 2 + (c.inner ? 0 : 1)) * 3 + c.minus_face / 2) * 3 +
+             c.plus_face / 2;
     };
-    inner_batch_count = batches_for(inner.size());
-    batch_count = inner_batch_count + batches_for(on_partition_boundary.size());
+    std::stable_sort(candidates.begin(),
+                     candidates.end(),
+                     [&](const Candidate &a, const Candidate &b) {
+                       return group_of(a) < group_of(b);
+                     });
+    std::vector<std::size_t> index_of_candidate(candidates.size());
+    face_count        = candidates.size();
+    inner_batch_count = 0;
+    batch_count       = 0;
+    pass_first        = {{0, 0, 0, 0}};
+    batch_deferred_side.clear();
+    batch_deferred_index.clear();
+    for (auto &list : deferred_batches)
+      list.clear();
+    unsigned int n_deferred = 0;
+    for (std::size_t i = 0; i < candidates.size();)
+      {
+        const Candidate   &first = candidates[i];
+        const unsigned int group = group_of(first);
+        std::size_t        end   = i;
+        while (end < candidates.size() && group_of(candidates[end]) == group)
+          ++end;
+        const unsigned int minus_direction = first.minus_face / 2,
+                           plus_direction  = first.plus_face / 2;
+        const auto side = minus_direction == plus_direction ? DeferredSide::none
+                          : minus_direction > plus_direction
+                            ? DeferredSide::minus
+                            : DeferredSide::plus;
+        const unsigned int n_batches = (end - i + W - 1) / W;
+        for (unsigned int k = 0; k < n_batches; ++k)
+          {
+            batch_deferred_side.push_back(side);
+            batch_deferred_index.push_back(
+              side == DeferredSide::none ? 0 : n_deferred);
+            if (side != DeferredSide::none)
+              {
+                deferred_batches[std::max(minus_direction, plus_direction)]
+                  .push_back(batch_count + k);
+                ++n_deferred;
+              }
+          }
+        for (std::size_t j = i; j < end; ++j)
+          index_of_candidate[j] = std::size_t(batch_count) * W + (j - i);
+        batch_count += n_batches;
+        if (first.pass() == 0 && first.inner)
+          inner_batch_count = batch_count;
+        for (unsigned int p = first.pass() + 1; p < 4; ++p)
+          pass_first[p] = batch_count;
+        i = end;
+      }
+    deferred_stash.assign(std::size_t(n_deferred) * 4 * 3 * W, 0.);
 
     minus_nodes.assign(std::size_t(batch_count) * 4 * W, 0);
     plus_nodes.assign(std::size_t(batch_count) * 4 * W, 0);
@@ -264,36 +322,52 @@ namespace GrainFrac
 
     // Padding lanes keep zero weight: they read and add zeros at offset 0,
     // which every rank has.
-    for (std::size_t i = 0; i < inner.size(); ++i)
-      place(inner[i], i);
-    for (std::size_t i = 0; i < on_partition_boundary.size(); ++i)
-      place(on_partition_boundary[i], std::size_t(inner_batch_count) * W + i);
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+      place(candidates[i], index_of_candidate[i]);
 
     face_properties.reinit(*this, properties);
+  }
+
+  void
+  InterfaceSet::add_deferred_forces(const unsigned int direction,
+                                    AlignedDoubles    &force) const
+  {
+    constexpr unsigned int W      = simd_width;
+    constexpr auto         stride = DofLayout::component_stride;
+    double *const          fd     = force.data();
+    for (const unsigned int b : deferred_batches[direction])
+      {
+        const std::uint32_t *nodes = deferred_side(b) == DeferredSide::minus
+                                       ? minus_offsets(b)
+                                       : plus_offsets(b);
+        const double        *stash = deferred_forces(b);
+        for (unsigned int v = 0; v < 4; ++v)
+          for (unsigned int c = 0; c < 3; ++c)
+            for (unsigned int l = 0; l < W; ++l)
+              fd[nodes[v * W + l] + c * stride] += stash[(v * 3 + c) * W + l];
+      }
   }
 
   void
   InterfaceSet::add_initial_stiffness_forces(const AlignedDoubles &u,
                                              AlignedDoubles       &force) const
   {
-    using V = VectorizedDouble;
-    InterfaceKernel::dispatch(*this,
-                              u,
-                              &force,
-                              0,
-                              batch_count,
-                              [](const unsigned int,
-                                 const unsigned int,
-                                 const InterfaceKernel::PointKinematics &p,
-                                 V traction[3]) {
-                                const V k_n = max(p.k_t, p.k_penalty);
-                                const V normal_jump =
-                                  InterfaceKernel::normal_opening(p.jump,
-                                                                  p.normal);
-                                for (unsigned int c = 0; c < 3; ++c)
-                                  traction[c] =
-                                    p.k_s * p.jump[c] +
-                                    (k_n - p.k_s) * normal_jump * p.normal[c];
-                              });
+    using V               = VectorizedDouble;
+    const auto spring_law = [](const unsigned int,
+                               const unsigned int,
+                               const InterfaceKernel::PointKinematics &p,
+                               V traction[3]) {
+      const V k_n         = max(p.k_t, p.k_penalty);
+      const V normal_jump = InterfaceKernel::normal_opening(p.jump, p.normal);
+      for (unsigned int c = 0; c < 3; ++c)
+        traction[c] =
+          p.k_s * p.jump[c] + (k_n - p.k_s) * normal_jump * p.normal[c];
+    };
+    for (unsigned int direction = 0; direction < 3; ++direction)
+      {
+        const auto [first, end] = pass_batches(direction);
+        InterfaceKernel::dispatch(*this, u, &force, first, end, spring_law);
+        add_deferred_forces(direction, force);
+      }
   }
 } // namespace GrainFrac

@@ -41,26 +41,24 @@ namespace GrainFrac
       return result;
     }
 
-    std::map<std::string, double>
+    std::map<std::string, ExactSum>
     LinearElasticLaw::energies(const InterfaceSet   &interfaces,
                                const AlignedDoubles &u) const
     {
-      using V  = VectorizedDouble;
-      V energy = {};
-      InterfaceKernel::visit_points(
+      using V           = VectorizedDouble;
+      const auto energy = InterfaceKernel::integrate_over_faces<1>(
         interfaces,
         u,
         [&](const unsigned int                      batch,
             const unsigned int                      q,
-            const InterfaceKernel::PointKinematics &point) {
+            const InterfaceKernel::PointKinematics &point,
+            V                                       density[1]) {
           V t[3];
           traction(batch, q, point, t);
-          const V work =
-            t[0] * point.jump[0] + t[1] * point.jump[1] + t[2] * point.jump[2];
-          energy += 0.5 * work * load(interfaces.jxw(batch, q)) *
-                    load(interfaces.count_weight(batch));
+          density[0] = 0.5 * (t[0] * point.jump[0] + t[1] * point.jump[1] +
+                              t[2] * point.jump[2]);
         });
-      return {{"interface_energy", sum_lanes(energy)}};
+      return {{"interface_energy", energy[0]}};
     }
   } // namespace InterfaceLaws
 } // namespace GrainFrac

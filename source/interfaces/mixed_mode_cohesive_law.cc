@@ -181,9 +181,9 @@ namespace GrainFrac
                 state_values[state_index(b, q, failure_mode) + l] =
                   initial_crack;
               }
-      fracture_dissipation_tension = V{};
-      fracture_dissipation_shear   = V{};
-      friction_dissipation         = V{};
+      fracture_dissipation_tension = ExactSum();
+      fracture_dissipation_shear   = ExactSum();
+      friction_dissipation         = ExactSum();
     }
 
     unsigned int
@@ -217,26 +217,32 @@ namespace GrainFrac
     MixedModeCohesiveLaw::rank_totals() const
     {
       std::vector<double> totals;
-      for (const V *total : {&fracture_dissipation_tension,
-                             &fracture_dissipation_shear,
-                             &friction_dissipation})
-        for (unsigned int l = 0; l < simd_width; ++l)
-          totals.push_back((*total)[l]);
+      for (const ExactSum *total : {&fracture_dissipation_tension,
+                                    &fracture_dissipation_shear,
+                                    &friction_dissipation})
+        {
+          const auto digits = total->state();
+          totals.insert(totals.end(), digits.begin(), digits.end());
+        }
       return totals;
     }
 
     void
     MixedModeCohesiveLaw::set_rank_totals(const std::vector<double> &totals)
     {
-      require(totals.size() == 3 * simd_width,
-              "checkpoint: the cohesive law's totals were written with "
-              "another SIMD width.");
+      constexpr unsigned int n = ExactSum::n_state_values;
+      require(totals.size() == 3 * n,
+              "checkpoint: the cohesive law's totals were written by another "
+              "version of GrainFrac.");
       unsigned int i = 0;
-      for (V *total : {&fracture_dissipation_tension,
-                       &fracture_dissipation_shear,
-                       &friction_dissipation})
-        for (unsigned int l = 0; l < simd_width; ++l)
-          (*total)[l] = totals[i++];
+      for (ExactSum *total : {&fracture_dissipation_tension,
+                              &fracture_dissipation_shear,
+                              &friction_dissipation})
+        {
+          total->set_state(
+            std::vector<double>(totals.begin() + i, totals.begin() + i + n));
+          i += n;
+        }
     }
 
     void
@@ -249,12 +255,15 @@ namespace GrainFrac
       constexpr unsigned int W = simd_width;
       double *const state      = state_values.data() + state_index(batch, q, 0);
 
-      // The elastic path: every lane intact and inside the onset surface
+      // The elastic path: a lane intact and inside the onset surface
       // (<delta_n> / delta_n0)^2 + (delta_s / delta_s0)^2 <= 1, which is
       // kappa <= onset for the current mode mix, since onset^2 =
       // delta_eff^2 / that sum. The largest separation so far must be inside
       // it too, or an unloaded point would miss damage at a new mode mix.
-      if (all_lanes(load(state + damage * W) == 0.))
+      const V damage_now        = load(state + damage * W);
+      Mask    elastic           = damage_now == 0.;
+      V       elastic_result[3] = {}, elastic_kappa = {};
+      if (!all_lanes(elastic == 0))
         {
           const V normal_jump =
             InterfaceKernel::normal_opening(point.jump, point.normal);
@@ -296,22 +305,46 @@ namespace GrainFrac
           const V effective2    = opening * opening + shear2;
           const V kappa_old     = load(state + kappa * W);
           const V kappa2        = max(kappa_old * kappa_old, effective2);
-          if (all_lanes((kappa2 * onset_measure <= effective2) &
-                        ((effective2 > 0.) | (kappa_old == 0.))))
+          elastic = elastic & (kappa2 * onset_measure <= effective2) &
+                    ((effective2 > 0.) | (kappa_old == 0.));
+          elastic_kappa =
+            effective2 > kappa_old * kappa_old ? sqrt(effective2) : kappa_old;
+          for (unsigned int c = 0; c < 3; ++c)
+            elastic_result[c] =
+              point.k_s * shear[c] +
+              (point.k_t * opening - contact) * point.normal[c];
+          if (all_lanes(elastic))
             {
-              store(state + kappa * W,
-                    effective2 > kappa_old * kappa_old ? sqrt(effective2)
-                                                       : kappa_old);
+              store(state + kappa * W, elastic_kappa);
               for (unsigned int c = 0; c < 3; ++c)
                 {
                   store(state + (previous_jump_x + c) * W, point.jump[c]);
-                  result[c] = point.k_s * shear[c] +
-                              (point.k_t * opening - contact) * point.normal[c];
+                  result[c] = elastic_result[c];
                 }
               return;
             }
         }
-      inelastic_traction(batch, q, point, result);
+      if (all_lanes(elastic == 0))
+        {
+          inelastic_traction(batch, q, point, elastic, result);
+          return;
+        }
+      // A batch with both: the general law for all lanes, after which the
+      // elastic lanes get what the elastic path gives them, state included,
+      // so that no point's result depends on the points that share its
+      // batch (which depends on the partition).
+      V saved[n_state_variables];
+      for (unsigned int v = 0; v < n_state_variables; ++v)
+        saved[v] = load(state + v * W);
+      inelastic_traction(batch, q, point, elastic, result);
+      saved[kappa] = elastic_kappa;
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          saved[previous_jump_x + c] = point.jump[c];
+          result[c]                  = elastic ? elastic_result[c] : result[c];
+        }
+      for (unsigned int v = 0; v < n_state_variables; ++v)
+        store(state + v * W, elastic ? saved[v] : load(state + v * W));
     }
 
     namespace
@@ -610,6 +643,7 @@ namespace GrainFrac
       const unsigned int                      batch,
       const unsigned int                      q,
       const InterfaceKernel::PointKinematics &point,
+      const Mask                              elastic,
       V                                       result[3])
     {
       constexpr unsigned int W = simd_width;
@@ -640,11 +674,14 @@ namespace GrainFrac
                W,
                result,
                dissipated);
-      const V area = load(interface_set->jxw(batch, q)) *
-                     load(interface_set->count_weight(batch));
-      fracture_dissipation_tension += dissipated[0] * area;
-      fracture_dissipation_shear += dissipated[1] * area;
-      friction_dissipation += dissipated[2] * area;
+      // Elastic lanes dissipate nothing (the general law may leave a
+      // rounding error there); the others are summed exactly, point by point.
+      const V area = elastic ? V{}
+                             : load(interface_set->jxw(batch, q)) *
+                                 load(interface_set->count_weight(batch));
+      fracture_dissipation_tension.add_lanes(dissipated[0] * area);
+      fracture_dissipation_shear.add_lanes(dissipated[1] * area);
+      friction_dissipation.add_lanes(dissipated[2] * area);
     }
 
     MixedModeCohesiveLaw::Dissipation
@@ -773,18 +810,18 @@ namespace GrainFrac
       return result;
     }
 
-    std::map<std::string, double>
+    std::map<std::string, ExactSum>
     MixedModeCohesiveLaw::energies(const InterfaceSet   &interfaces,
                                    const AlignedDoubles &u) const
     {
       // Recoverable energy from the state as it is, without advancing it.
-      V stored = {}, contact = {};
-      InterfaceKernel::visit_points(
+      const auto stored_and_contact = InterfaceKernel::integrate_over_faces<2>(
         interfaces,
         u,
         [&](const unsigned int                      batch,
             const unsigned int                      q,
-            const InterfaceKernel::PointKinematics &point) {
+            const InterfaceKernel::PointKinematics &point,
+            V                                       density[2]) {
           const double *state = state_values.data() + state_index(batch, q, 0);
           const V       normal_jumps =
             InterfaceKernel::normal_opening(point.jump, point.normal);
@@ -811,24 +848,19 @@ namespace GrainFrac
               const double opening = std::max(normal_jump, 0.),
                            closing = std::max(-normal_jump, 0.);
               const double D       = state[damage * simd_width + l];
-              const double energy =
+              density[0][l] =
                 D < 1
                   ? 0.5 * (1 - D) *
                       (point.k_t[l] * opening * opening + point.k_s[l] * shear2)
                   : 0.5 * point.k_s[l] * relative2;
-              const double area =
-                interfaces.jxw(batch, q)[l] * interfaces.count_weight(batch)[l];
-              stored[l] += energy * area;
-              contact[l] += 0.5 * point.k_penalty[l] * closing * closing * area;
+              density[1][l] = 0.5 * point.k_penalty[l] * closing * closing;
             }
         });
-      return {{"interface_energy", sum_lanes(stored)},
-              {"contact_energy", sum_lanes(contact)},
-              {"fracture_dissipation_tension",
-               sum_lanes(fracture_dissipation_tension)},
-              {"fracture_dissipation_shear",
-               sum_lanes(fracture_dissipation_shear)},
-              {"friction_dissipation", sum_lanes(friction_dissipation)}};
+      return {{"interface_energy", stored_and_contact[0]},
+              {"contact_energy", stored_and_contact[1]},
+              {"fracture_dissipation_tension", fracture_dissipation_tension},
+              {"fracture_dissipation_shear", fracture_dissipation_shear},
+              {"friction_dissipation", friction_dissipation}};
     }
   } // namespace InterfaceLaws
 } // namespace GrainFrac

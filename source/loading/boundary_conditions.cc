@@ -264,8 +264,8 @@ namespace GrainFrac
                 dof.previous_velocity = v;
               }
             const double d = displacement[dof.offset];
-            load.work += (d - dof.previous_displacement) * 0.5 *
-                         (dof.previous_force + dof.force);
+            load.work.add((d - dof.previous_displacement) * 0.5 *
+                          (dof.previous_force + dof.force));
             dof.previous_displacement = d;
             dof.previous_force        = dof.force;
           }
@@ -301,12 +301,12 @@ namespace GrainFrac
   }
 
   double
-  BoundaryConditions::local_external_work() const
+  BoundaryConditions::external_work(MPI_Comm communicator) const
   {
-    double work = 0;
+    ExactSum work;
     for (const auto &load : loads)
       work += load.work;
-    return work;
+    return sum_over_ranks(work, communicator);
   }
 
   std::vector<std::string>
@@ -319,16 +319,17 @@ namespace GrainFrac
   }
 
   std::vector<dealii::Tensor<1, 3>>
-  BoundaryConditions::local_resultant_forces() const
+  BoundaryConditions::resultant_forces(MPI_Comm communicator) const
   {
-    std::vector<dealii::Tensor<1, 3>> forces;
-    for (const auto &load : loads)
-      {
-        dealii::Tensor<1, 3> resultant;
-        for (const auto &dof : load.dofs)
-          resultant[dof.component] += dof.force;
-        forces.push_back(resultant);
-      }
+    std::vector<ExactSum> sums(3 * loads.size());
+    for (std::size_t l = 0; l < loads.size(); ++l)
+      for (const auto &dof : loads[l].dofs)
+        sums[3 * l + dof.component].add(dof.force);
+    const auto totals = sums_over_ranks(sums, communicator);
+    std::vector<dealii::Tensor<1, 3>> forces(loads.size());
+    for (std::size_t l = 0; l < loads.size(); ++l)
+      for (unsigned int c = 0; c < 3; ++c)
+        forces[l][c] = totals[3 * l + c];
     return forces;
   }
 
@@ -393,7 +394,8 @@ namespace GrainFrac
                                  keys,
                                  values,
                                  width);
-        work.push_back(load.work);
+        const auto digits = load.work.state();
+        work.insert(work.end(), digits.begin(), digits.end());
         SavedState state;
         load.plugin->save_state(state);
         plugin_states[load.plugin->name] = encode_state(state);
@@ -411,9 +413,10 @@ namespace GrainFrac
     const auto work = checkpoint.read_rank_sums("load_work");
     const auto plugin_states =
       decode_state(checkpoint.read_text("load_plugins"));
-    require(work.size() == loads.size(),
+    constexpr unsigned int n = ExactSum::n_state_values;
+    require(work.size() == n * loads.size(),
             "checkpoint: it was written with another number of active "
-            "loads.");
+            "loads, or by another version of GrainFrac.");
     for (std::size_t i = 0; i < loads.size(); ++i)
       {
         auto                               &load = loads[i];
@@ -433,27 +436,31 @@ namespace GrainFrac
             dof.previous_force        = saved[3];
             dof.force                 = saved[4];
           }
-        load.work = work[i];
+        load.work.set_state(std::vector<double>(work.begin() + n * i,
+                                                work.begin() + n * (i + 1)));
         load.plugin->load_state(
           decode_state(saved_entry(plugin_states, load.plugin->name)));
       }
   }
 
-  std::vector<std::pair<dealii::Tensor<1, 3>, dealii::Tensor<1, 3>>>
-  BoundaryConditions::local_displacement_moments(
-    const AlignedDoubles &displacement) const
+  std::vector<dealii::Tensor<1, 3>>
+  BoundaryConditions::mean_displacements(const AlignedDoubles &displacement,
+                                         MPI_Comm communicator) const
   {
-    std::vector<std::pair<dealii::Tensor<1, 3>, dealii::Tensor<1, 3>>> moments;
-    for (const auto &load : loads)
-      {
-        dealii::Tensor<1, 3> moment, mass;
-        for (const auto &dof : load.dofs)
-          {
-            moment[dof.component] += dof.mass * displacement[dof.offset];
-            mass[dof.component] += dof.mass;
-          }
-        moments.emplace_back(moment, mass);
-      }
-    return moments;
+    // Per load and component: the sums of m u and of m.
+    std::vector<ExactSum> sums(6 * loads.size());
+    for (std::size_t l = 0; l < loads.size(); ++l)
+      for (const auto &dof : loads[l].dofs)
+        {
+          sums[6 * l + dof.component].add(dof.mass * displacement[dof.offset]);
+          sums[6 * l + 3 + dof.component].add(dof.mass);
+        }
+    const auto totals = sums_over_ranks(sums, communicator);
+    std::vector<dealii::Tensor<1, 3>> means(loads.size());
+    for (std::size_t l = 0; l < loads.size(); ++l)
+      for (unsigned int c = 0; c < 3; ++c)
+        if (totals[6 * l + 3 + c] > 0)
+          means[l][c] = totals[6 * l + c] / totals[6 * l + 3 + c];
+    return means;
   }
 } // namespace GrainFrac

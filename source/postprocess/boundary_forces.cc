@@ -1,5 +1,6 @@
 #include <deal.II/base/mpi.h>
 
+#include <grainfrac/core/exact_sum.h>
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/postprocess/boundary_forces.h>
 
@@ -16,15 +17,10 @@ namespace GrainFrac
     BoundaryForces::evaluate(const Simulator &simulator,
                              HistoryColumns  &columns)
     {
-      const auto         &bc     = simulator.boundary_conditions();
-      const auto          names  = bc.load_names();
-      const auto          forces = bc.local_resultant_forces();
-      std::vector<double> local, global(3 * forces.size());
-      for (const auto &force : forces)
-        for (unsigned int c = 0; c < 3; ++c)
-          local.push_back(force[c]);
-      dealii::Utilities::MPI::sum(local, simulator.communicator(), global);
-      const char axis[3] = {'x', 'y', 'z'};
+      const auto &bc      = simulator.boundary_conditions();
+      const auto  names   = bc.load_names();
+      const auto  forces  = bc.resultant_forces(simulator.communicator());
+      const char  axis[3] = {'x', 'y', 'z'};
       for (std::size_t l = 0; l < names.size(); ++l)
         {
           std::string column = "force_" + names[l] + "_";
@@ -32,7 +28,7 @@ namespace GrainFrac
             if (character == ' ')
               character = '_';
           for (unsigned int c = 0; c < 3; ++c)
-            columns.emplace_back(column + axis[c], global[3 * l + c]);
+            columns.emplace_back(column + axis[c], forces[l][c]);
         }
     }
 

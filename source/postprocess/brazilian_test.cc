@@ -3,6 +3,7 @@
 
 #include <grainfrac/core/axis.h>
 #include <grainfrac/core/error.h>
+#include <grainfrac/core/exact_sum.h>
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/postprocess/brazilian_test.h>
 
@@ -61,10 +62,8 @@ namespace GrainFrac
     void
     BrazilianTest::evaluate(const Simulator &simulator, HistoryColumns &columns)
     {
-      const double local = simulator.boundary_conditions()
-                             .local_resultant_forces()[load_index][loaded_axis];
-      const double force =
-        dealii::Utilities::MPI::sum(local, simulator.communicator());
+      const double force = simulator.boundary_conditions().resultant_forces(
+        simulator.communicator())[load_index][loaded_axis];
       const double stress =
         2 * std::abs(force) / (dealii::numbers::PI * diameter * thickness);
       // A split is a drop of the stress once tensile cracks exist: the

@@ -2,6 +2,7 @@
 
 #include <grainfrac/core/axis.h>
 #include <grainfrac/core/error.h>
+#include <grainfrac/core/exact_sum.h>
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/postprocess/compression_test.h>
 
@@ -48,18 +49,14 @@ namespace GrainFrac
     CompressionTest::evaluate(const Simulator &simulator,
                               HistoryColumns  &columns)
     {
-      const auto &bc = simulator.boundary_conditions();
-      const auto  moment =
-        bc.local_displacement_moments(simulator.displacement())[load_index];
-      const std::vector<double> local = {
-        bc.local_resultant_forces()[load_index][axis],
-        moment.first[axis],
-        moment.second[axis]};
-      std::vector<double> global(local.size());
-      dealii::Utilities::MPI::sum(local, simulator.communicator(), global);
-      const double stress = std::abs(global[0]) / cross_section;
+      const auto  &bc   = simulator.boundary_conditions();
+      const auto   comm = simulator.communicator();
+      const double stress =
+        std::abs(bc.resultant_forces(comm)[load_index][axis]) / cross_section;
       const double strain =
-        global[2] > 0 ? std::abs(global[1] / global[2]) / length : 0.;
+        std::abs(bc.mean_displacements(simulator.displacement(),
+                                       comm)[load_index][axis]) /
+        length;
       // The crack counts are taken whenever the stress reaches a new peak,
       // so that at the end they are those at the UCS. The sum inside the
       // branch is collective: stress is the same reduced value on every

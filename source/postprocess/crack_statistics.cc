@@ -1,5 +1,6 @@
 #include <deal.II/base/mpi.h>
 
+#include <grainfrac/core/exact_sum.h>
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/postprocess/crack_statistics.h>
 
@@ -32,15 +33,18 @@ namespace GrainFrac
                                                {"tensile_cracks",
                                                 counts.tensile_cracks}}
           : std::vector<std::pair<const char *, double>>{};
-      std::vector<double> local;
-      for (const auto &entry : count_columns)
-        local.push_back(entry.second);
+      std::vector<ExactSum> local(count_columns.size() + 8);
+      for (std::size_t i = 0; i < count_columns.size(); ++i)
+        local[i] += count_columns[i].second;
 
       // Where the damage is: the area of the broken faces and its centroid,
       // and the centroid of the faces weighted by area times damage.
       const auto damage = law.face_damage(interfaces);
-      double     weight = 0, moment[3] = {0, 0, 0}, broken_area = 0,
-             broken_moment[3] = {0, 0, 0};
+      // Exact sums face by face: the same on any partition.
+      ExactSum *const broken_area   = local.data() + count_columns.size();
+      ExactSum *const broken_moment = broken_area + 1;
+      ExactSum *const weight        = broken_area + 4;
+      ExactSum *const moment        = broken_area + 5;
       if (!damage.empty())
         for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
           for (unsigned int l = 0; l < simd_width; ++l)
@@ -49,29 +53,18 @@ namespace GrainFrac
               if (interfaces.count_weight(b)[l] == 0 || D <= 0)
                 continue;
               const auto &face = interfaces.face(b, l);
-              weight += face.area * D;
+              *weight += face.area * D;
               for (unsigned int d = 0; d < 3; ++d)
                 moment[d] += face.area * D * face.centre[d];
               if (D >= 1)
                 {
-                  broken_area += face.area;
+                  *broken_area += face.area;
                   for (unsigned int d = 0; d < 3; ++d)
                     broken_moment[d] += face.area * face.centre[d];
                 }
             }
-      for (const double value : {broken_area,
-                                 broken_moment[0],
-                                 broken_moment[1],
-                                 broken_moment[2],
-                                 weight,
-                                 moment[0],
-                                 moment[1],
-                                 moment[2]})
-        local.push_back(value);
-
-      std::vector<double> global(local.size());
-      dealii::Utilities::MPI::sum(local, simulator.communicator(), global);
-      std::size_t i = 0;
+      const auto  global = sums_over_ranks(local, simulator.communicator());
+      std::size_t i      = 0;
       for (const auto &entry : count_columns)
         columns.emplace_back(entry.first, global[i++]);
       const double area = global[i], total_weight = global[i + 4];

@@ -1,6 +1,7 @@
 #include <deal.II/base/mpi.h>
 
 #include <grainfrac/core/error.h>
+#include <grainfrac/core/exact_sum.h>
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/postprocess/crack_tip_stress.h>
 
@@ -64,7 +65,7 @@ namespace GrainFrac
                 ": the interface law does not "
                 "report tractions.");
       // Force and area per segment, then both summed over the ranks.
-      std::vector<double> local(2 * n_segments, 0.), global(2 * n_segments);
+      std::vector<ExactSum> local(2 * n_segments);
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
         for (unsigned int l = 0; l < W; ++l)
           {
@@ -90,7 +91,7 @@ namespace GrainFrac
                 local[2 * k + 1] += area;
               }
           }
-      dealii::Utilities::MPI::sum(local, simulator.communicator(), global);
+      const auto global = sums_over_ranks(local, simulator.communicator());
       for (unsigned int k = 0; k < n_segments; ++k)
         columns.emplace_back("crack_tip_stress_" + std::to_string(k + 1),
                              global[2 * k + 1] > 0

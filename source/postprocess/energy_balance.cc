@@ -1,5 +1,6 @@
 #include <deal.II/base/mpi.h>
 
+#include <grainfrac/core/exact_sum.h>
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/postprocess/energy_balance.h>
 
@@ -18,17 +19,19 @@ namespace GrainFrac
     void
     EnergyBalance::evaluate(const Simulator &simulator, HistoryColumns &columns)
     {
-      const auto          comm  = simulator.communicator();
-      std::vector<double> local = {
-        simulator.grains().strain_energy(simulator.displacement()),
-        simulator.boundary_conditions().local_external_work()};
+      // Every sum is exact over the cells and faces (ExactSum): the balance
+      // is the same on any number of ranks.
+      const auto            comm  = simulator.communicator();
+      std::vector<ExactSum> local = {
+        simulator.grains().strain_energy(simulator.displacement())};
       const auto law_energies =
         simulator.interface_law().energies(simulator.interfaces(),
                                            simulator.displacement());
       for (const auto &entry : law_energies)
         local.push_back(entry.second);
-      std::vector<double> global(local.size());
-      dealii::Utilities::MPI::sum(local, comm, global);
+      auto global = sums_over_ranks(local, comm);
+      global.insert(global.begin() + 1,
+                    simulator.boundary_conditions().external_work(comm));
 
       // The simulator has the kinetic energy of this step already.
       const double kinetic_energy = simulator.kinetic_energy();

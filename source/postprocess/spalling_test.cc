@@ -3,6 +3,7 @@
 
 #include <grainfrac/core/axis.h>
 #include <grainfrac/core/error.h>
+#include <grainfrac/core/exact_sum.h>
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/postprocess/spalling_test.h>
 
@@ -148,7 +149,7 @@ namespace GrainFrac
           section_positions.push_back(x);
 
       face_section.assign(std::size_t(interfaces.n_batches()) * simd_width, -1);
-      std::vector<double> local_areas(section_positions.size(), 0.);
+      std::vector<ExactSum> local_areas(section_positions.size());
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
         for (unsigned int l = 0; l < simd_width; ++l)
           {
@@ -165,22 +166,21 @@ namespace GrainFrac
             face_section[std::size_t(b) * simd_width + l] = index;
             local_areas[index] += face.area;
           }
-      section_areas.resize(section_positions.size());
-      dealii::Utilities::MPI::sum(local_areas, communicator, section_areas);
+      section_areas = sums_over_ranks(local_areas, communicator);
     }
 
     void
     SpallingTest::evaluate(const Simulator &simulator, HistoryColumns &columns)
     {
-      const auto         &velocity = simulator.velocity();
-      const auto         &mass     = simulator.mass();
-      std::vector<double> local    = {0, 0}, global(2);
+      const auto           &velocity = simulator.velocity();
+      const auto           &mass     = simulator.mass();
+      std::vector<ExactSum> local(2);
       for (const std::size_t offset : free_end_offsets)
         {
           local[0] += mass[offset] * velocity[offset];
           local[1] += mass[offset];
         }
-      dealii::Utilities::MPI::sum(local, simulator.communicator(), global);
+      const auto   global = sums_over_ranks(local, simulator.communicator());
       const double free_surface = outward_sign * global[0] / global[1];
       // The pull-back is the lowest velocity after the current peak.
       if (free_surface > peak_velocity)
@@ -197,10 +197,9 @@ namespace GrainFrac
       // share of its face), not counting initial cracks; then the new spall
       // planes in the order they form, those of one interval from the free
       // end inward.
-      const auto         &interfaces = simulator.interfaces();
-      const auto         &law        = simulator.interface_law();
-      std::vector<double> local_broken(section_positions.size(), 0.),
-        broken(section_positions.size());
+      const auto           &interfaces = simulator.interfaces();
+      const auto           &law        = simulator.interface_law();
+      std::vector<ExactSum> local_broken(section_positions.size());
       if (law_has_damage)
         for (std::size_t i = 0; i < face_section.size(); ++i)
           if (face_section[i] >= 0)
@@ -213,9 +212,8 @@ namespace GrainFrac
                     local_broken[face_section[i]] += interfaces.jxw(b, q)[l];
                 }
             }
-      dealii::Utilities::MPI::sum(local_broken,
-                                  simulator.communicator(),
-                                  broken);
+      const auto broken =
+        sums_over_ranks(local_broken, simulator.communicator());
       std::vector<unsigned int> new_planes;
       for (unsigned int k = 0; k < section_positions.size(); ++k)
         if (broken[k] >= spall_threshold * section_areas[k] &&

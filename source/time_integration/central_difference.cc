@@ -40,21 +40,29 @@ namespace GrainFrac
             kick               = broadcast(velocity_step * c_new);
     const V dt_d               = broadcast(displacement_step);
     const double *__restrict m = mass.data();
-    V dissipated               = {};
-    for (std::size_t i = 0; i < n; i += simd_width)
+    const V work_factor        = broadcast(alpha * velocity_step);
+    // One subtotal per cell (lane), summed over its degrees of freedom in a
+    // fixed order and then exactly over the cells.
+    for (std::size_t batch = 0; batch < n; batch += DofLayout::dofs_per_batch)
       {
-        const V v_old = load(v + i);
-        const V v_new = keep * v_old + kick * load(invm + i) * load(f + i);
-        const V v_mid = 0.5 * (v_old + v_new);
-        // Power of the damping force alpha m v at the midpoint, on the free
-        // components only: prescribed ones are restored after the update.
-        const V free_mass = load(invm + i) > 0. ? load(m + i) : broadcast(0.);
-        dissipated += free_mass * v_mid * v_mid;
-        store(v + i, v_new);
-        store(d + i, load(d + i) + dt_d * v_new);
+        V dissipated = {};
+        for (std::size_t i = batch; i < batch + DofLayout::dofs_per_batch;
+             i += simd_width)
+          {
+            const V v_old = load(v + i);
+            const V v_new = keep * v_old + kick * load(invm + i) * load(f + i);
+            const V v_mid = 0.5 * (v_old + v_new);
+            // Power of the damping force alpha m v at the midpoint, on the
+            // free components only: prescribed ones are restored after the
+            // update.
+            const V free_mass =
+              load(invm + i) > 0. ? load(m + i) : broadcast(0.);
+            dissipated += free_mass * v_mid * v_mid;
+            store(v + i, v_new);
+            store(d + i, load(d + i) + dt_d * v_new);
+          }
+        result.damping_dissipation.add_lanes(work_factor * dissipated);
       }
-    for (unsigned int l = 0; l < simd_width; ++l)
-      result.damping_dissipation += alpha * velocity_step * dissipated[l];
     return result;
   }
 } // namespace GrainFrac

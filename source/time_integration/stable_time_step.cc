@@ -50,12 +50,14 @@ namespace GrainFrac
     double lambda = 0;
     for (unsigned int iteration = 0; iteration < iterations; ++iteration)
       {
-        // Normalise in the mass norm: x^T M x = 1.
-        double local_norm = 0;
-        for (std::size_t i = 0; i < n_owned; ++i)
-          local_norm += mass[i] * x[i] * x[i];
-        const double norm =
-          std::sqrt(dealii::Utilities::MPI::sum(local_norm, communicator));
+        // Normalise in the mass norm: x^T M x = 1. The sums are exact over
+        // the cells, so that the step does not depend on the partition.
+        const double norm = std::sqrt(
+          sum_over_ranks(layout.sum_over_owned_cells([&](const std::size_t i) {
+            const auto xi = load(x.data() + i);
+            return load(mass.data() + i) * xi * xi;
+          }),
+                         communicator));
         for (std::size_t i = 0; i < n_owned; ++i)
           x[i] /= norm;
 
@@ -65,11 +67,11 @@ namespace GrainFrac
         interfaces.add_initial_stiffness_forces(x, kx);
 
         // kx holds -K x; the Rayleigh quotient is x^T K x / x^T M x.
-        double local_quotient = 0;
-        for (std::size_t i = 0; i < n_owned; ++i)
-          local_quotient -= x[i] * kx[i];
         const double new_lambda =
-          dealii::Utilities::MPI::sum(local_quotient, communicator);
+          -sum_over_ranks(layout.sum_over_owned_cells([&](const std::size_t i) {
+            return load(x.data() + i) * load(kx.data() + i);
+          }),
+                          communicator);
         limits.iterations  = iteration + 1;
         limits.last_change = std::abs(new_lambda - lambda) / new_lambda;
         lambda             = new_lambda;

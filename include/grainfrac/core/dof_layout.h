@@ -7,6 +7,7 @@
 
 #include <deal.II/lac/la_parallel_vector.h>
 
+#include <grainfrac/core/exact_sum.h>
 #include <grainfrac/core/simd.h>
 
 #include <array>
@@ -176,6 +177,29 @@ namespace GrainFrac
     /** Completes the exchange: ghost slots hold the owners' values. */
     void
     exchange_ghosts_finish(AlignedDoubles &values) const;
+
+    /**
+     * The sum over the owned cells of @p term(i), a VectorizedDouble of the
+     * simd_width cells of a batch at the offset i of one of their degrees of
+     * freedom: summed in a fixed order inside each cell, and exactly
+     * (ExactSum) over the cells, so that with sum_over_ranks() the total
+     * does not depend on the partition. Padding lanes must give zero.
+     */
+    template <typename Term>
+    ExactSum
+    sum_over_owned_cells(const Term &term) const
+    {
+      ExactSum total;
+      for (unsigned int b = 0; b < n_owned_batches(); ++b)
+        {
+          const std::size_t first     = std::size_t(b) * dofs_per_batch;
+          VectorizedDouble  cell_sums = term(first);
+          for (unsigned int j = 1; j < dofs_per_cell; ++j)
+            cell_sums += term(first + j * simd_width);
+          total.add_lanes(cell_sums);
+        }
+      return total;
+    }
 
     /** Whether this rank has ghost cells (and so needs exchanges at all). */
     bool

@@ -297,10 +297,10 @@ namespace GrainFrac
     TimeStepLimits       limits;
 
     AlignedDoubles d, v, f, inverse_mass, velocity_at_step;
-    double         dt                     = 0;
-    double         current_time           = 0;
-    unsigned int   step_number            = 0;
-    double         local_damping          = 0;
+    double         dt           = 0;
+    double         current_time = 0;
+    unsigned int   step_number  = 0;
+    ExactSum       local_damping; // J, this rank
     double         reference_energy       = 0;
     double         kinetic_energy_at_step = 0;
     double         max_wave_speed         = 0;

@@ -4,6 +4,7 @@
 #include <deal.II/base/symmetric_tensor.h>
 
 #include <grainfrac/core/dof_layout.h>
+#include <grainfrac/core/exact_sum.h>
 #include <grainfrac/grains/grain_materials.h>
 
 #include <vector>
@@ -40,8 +41,11 @@ namespace GrainFrac
     void
     apply(const AlignedDoubles &u, AlignedDoubles &force) const;
 
-    /** Elastic strain energy of the owned grains (J), a local sum. */
-    double
+    /**
+     * Elastic strain energy of the owned grains (J), summed exactly over the
+     * cells (sum_over_ranks() gives the total).
+     */
+    ExactSum
     strain_energy(const AlignedDoubles &u) const;
 
     /** Volume average of the stress in each owned slot (Pa). */
@@ -88,7 +92,7 @@ namespace GrainFrac
     loop(const AlignedDoubles &u,
          AlignedDoubles       *force,
          VectorizedDouble     *stresses,
-         double               *energy) const;
+         ExactSum             *energy) const;
 
     const DofLayout         *layout = nullptr;
     AlignedDoubles           geometry;

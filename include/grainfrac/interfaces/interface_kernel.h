@@ -2,9 +2,12 @@
 #define grainfrac_interfaces_interface_kernel_h
 
 #include <grainfrac/core/dof_layout.h>
+#include <grainfrac/core/exact_sum.h>
 #include <grainfrac/core/gauss_points.h>
 #include <grainfrac/core/simd.h>
 #include <grainfrac/interfaces/interface_set.h>
+
+#include <array>
 
 namespace GrainFrac
 {
@@ -13,7 +16,9 @@ namespace GrainFrac
    * the four face nodes of a batch of faces, interpolate it to the four
    * integration points, let the law turn each jump into a traction, and
    * scatter the nodal forces back, +F on the minus side and -F on the plus
-   * side (the traction pulls the two faces together).
+   * side (the traction pulls the two faces together). Run the batches pass
+   * by pass (InterfaceSet::pass_batches(), add_deferred_forces()), so that
+   * every node sums its forces in an order its cell fixes.
    */
   namespace InterfaceKernel
   {
@@ -127,16 +132,28 @@ namespace GrainFrac
 
           if (force != nullptr)
             {
-              double *fd = force->data();
+              // One side of a face whose cells see it in different reference
+              // directions waits in the stash for its pass (InterfaceSet).
+              double *const fd       = force->data();
+              const auto    deferred = interfaces.deferred_side(b);
+              double *const stash    = interfaces.deferred_forces(b);
               for (unsigned int v = 0; v < 4; ++v)
                 for (unsigned int c = 0; c < 3; ++c)
-                  for (unsigned int l = 0; l < simd_width; ++l)
-                    {
-                      fd[minus[v * simd_width + l] + c * stride] +=
-                        node_force[v][c][l];
-                      fd[plus[v * simd_width + l] + c * stride] -=
-                        node_force[v][c][l];
-                    }
+                  {
+                    if (deferred == InterfaceSet::DeferredSide::minus)
+                      store(stash + (v * 3 + c) * simd_width, node_force[v][c]);
+                    else
+                      for (unsigned int l = 0; l < simd_width; ++l)
+                        fd[minus[v * simd_width + l] + c * stride] +=
+                          node_force[v][c][l];
+                    if (deferred == InterfaceSet::DeferredSide::plus)
+                      store(stash + (v * 3 + c) * simd_width,
+                            -node_force[v][c]);
+                    else
+                      for (unsigned int l = 0; l < simd_width; ++l)
+                        fd[plus[v * simd_width + l] + c * stride] -=
+                          node_force[v][c][l];
+                  }
             }
         }
     }
@@ -151,6 +168,20 @@ namespace GrainFrac
     visit_points(const InterfaceSet   &interfaces,
                  const AlignedDoubles &u,
                  Visitor             &&visitor);
+
+    /**
+     * Integrals over the faces this rank counts: @p term(batch, q,
+     * kinematics, values) gives @p n_values densities per area at every
+     * integration point, which are weighted, summed over the four points of
+     * each face in order, and then summed exactly over the faces (ExactSum),
+     * so that with sum_over_ranks() the totals do not depend on the
+     * partition. Reads the laws' state without advancing it.
+     */
+    template <unsigned int n_values, typename Term>
+    inline std::array<ExactSum, n_values>
+    integrate_over_faces(const InterfaceSet   &interfaces,
+                         const AlignedDoubles &u,
+                         Term                &&term);
 
     /** loop() with the integration rule chosen at run time. */
     template <typename TractionFunction>
@@ -187,6 +218,33 @@ namespace GrainFrac
                  for (unsigned int c = 0; c < 3; ++c)
                    traction[c] = V{};
                });
+    }
+
+    template <unsigned int n_values, typename Term>
+    inline std::array<ExactSum, n_values>
+    integrate_over_faces(const InterfaceSet   &interfaces,
+                         const AlignedDoubles &u,
+                         Term                &&term)
+    {
+      std::array<ExactSum, n_values> totals;
+      V                              face_sums[n_values];
+      visit_points(interfaces,
+                   u,
+                   [&](const unsigned int     batch,
+                       const unsigned int     q,
+                       const PointKinematics &point) {
+                     V values[n_values];
+                     term(batch, q, point, values);
+                     const V weight = load(interfaces.jxw(batch, q)) *
+                                      load(interfaces.count_weight(batch));
+                     for (unsigned int k = 0; k < n_values; ++k)
+                       face_sums[k] =
+                         (q == 0 ? V{} : face_sums[k]) + values[k] * weight;
+                     if (q + 1 == InterfaceSet::points_per_face)
+                       for (unsigned int k = 0; k < n_values; ++k)
+                         totals[k].add_lanes(face_sums[k]);
+                   });
+      return totals;
     }
   } // namespace InterfaceKernel
 } // namespace GrainFrac

@@ -3,6 +3,7 @@
 
 #include <deal.II/base/parameter_handler.h>
 
+#include <grainfrac/core/exact_sum.h>
 #include <grainfrac/core/plugin_base.h>
 #include <grainfrac/core/plugin_registry.h>
 #include <grainfrac/core/simd.h>
@@ -36,7 +37,9 @@ namespace GrainFrac
       /**
        * Adds the interface forces of the batches [begin, end) of
        * @p interfaces at displacement @p u to @p force, and advances the
-       * law's history to @p u.
+       * law's history to @p u. The time loop calls it pass by pass
+       * (InterfaceSet::pass_batches()), each pass followed by
+       * InterfaceSet::add_deferred_forces(); add_all_forces() does both.
        */
       virtual void
       add_forces(const InterfaceSet   &interfaces,
@@ -44,6 +47,12 @@ namespace GrainFrac
                  AlignedDoubles       &force,
                  unsigned int          begin,
                  unsigned int          end) = 0;
+
+      /** The forces of every batch, pass by pass, added to @p force. */
+      void
+      add_all_forces(const InterfaceSet   &interfaces,
+                     const AlignedDoubles &u,
+                     AlignedDoubles       &force);
 
       /**
        * Whether the law damages interfaces at all; a law that does provides
@@ -103,11 +112,14 @@ namespace GrainFrac
       point_state(unsigned int batch, unsigned int q, unsigned int lane) const;
 
       /**
-       * The energies of the law at @p u: named values (J), summed over
-       * the faces this rank counts. Every law reports "interface_energy", the
-       * recoverable elastic energy; laws that dissipate add their own names.
+       * The energies of the law at @p u: named values (J), summed exactly
+       * over the faces this rank counts (InterfaceKernel::
+       * integrate_over_faces() does this), so that their totals over the
+       * ranks do not depend on the partition. Every law reports
+       * "interface_energy", the recoverable elastic energy; laws that
+       * dissipate add their own names.
        */
-      virtual std::map<std::string, double>
+      virtual std::map<std::string, ExactSum>
       energies(const InterfaceSet   &interfaces,
                const AlignedDoubles &u) const = 0;
 
@@ -136,7 +148,10 @@ namespace GrainFrac
       /**
        * Totals this rank has accumulated (dissipated energies) whose sum
        * over the ranks the law reports; restored per rank on the same
-       * number of ranks (bitwise), as totals on rank 0 otherwise.
+       * number of ranks, as totals on rank 0 otherwise. Keep them as
+       * ExactSum and return their state(): the entry-wise sums of states are
+       * exact, so that a restart on any number of ranks continues bit for
+       * bit.
        */
       virtual std::vector<double>
       rank_totals() const;

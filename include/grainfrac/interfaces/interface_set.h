@@ -10,6 +10,7 @@
 #include <grainfrac/grains/grain_map.h>
 #include <grainfrac/interfaces/interface_properties.h>
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -95,7 +96,11 @@ namespace GrainFrac
       return batch_count;
     }
 
-    /** Batches [0, n_inner_batches) have both sides owned by this rank. */
+    /**
+     * Batches [0, n_inner_batches) have both sides owned by this rank: the
+     * first batches of pass 0, which can run while the ghost values are in
+     * flight.
+     */
     unsigned int
     n_inner_batches() const
     {
@@ -162,6 +167,59 @@ namespace GrainFrac
       return faces[std::size_t(batch) * simd_width + lane];
     }
 
+    // --- the order of the nodal sums -----------------------------------------
+    //
+    // A node of a hexahedron lies on one face of its cell per reference
+    // direction (faces 0-1: x, 2-3: y, 4-5: z). The batches are grouped in
+    // three passes, and pass d adds to every node at most one force: that of
+    // its cell's face in direction d. A node's force is therefore the grain
+    // force plus its x, y and z face forces in this order, whichever rank owns
+    // the cell and in whichever order the batches of a pass run: the result
+    // does not depend on the partition. A face that is x for one cell and y
+    // for the other (the cells of a general mesh are oriented differently)
+    // is evaluated in the earlier pass, which adds one side; the other side's
+    // forces wait in a stash for their pass (add_deferred_forces()).
+
+    /** The batches of pass @p direction (0, 1, 2): [first, second). */
+    std::pair<unsigned int, unsigned int>
+    pass_batches(const unsigned int direction) const
+    {
+      return {pass_first[direction], pass_first[direction + 1]};
+    }
+
+    /** Which side of the faces of @p batch waits for a later pass. */
+    enum class DeferredSide : std::uint8_t
+    {
+      none,
+      minus,
+      plus
+    };
+
+    DeferredSide
+    deferred_side(const unsigned int batch) const
+    {
+      return batch_deferred_side[batch];
+    }
+
+    /**
+     * Where the face loop stores the forces of the deferred side of
+     * @p batch: [face node][component][lane], the force on that side's node.
+     * Scratch that carries them from one pass to a later one.
+     */
+    double *
+    deferred_forces(const unsigned int batch) const
+    {
+      return deferred_stash.data() +
+             std::size_t(batch_deferred_index[batch]) * 4 * 3 * simd_width;
+    }
+
+    /**
+     * Adds the stashed forces of the deferred sides that belong to pass
+     * @p direction to @p force; call it after the batches of that pass.
+     */
+    void
+    add_deferred_forces(unsigned int direction, AlignedDoubles &force) const;
+
     /**
      * Adds the forces of linear springs with the initial stiffness (the
      * larger of k_t and k_penalty normal, k_s tangential): the interface part
@@ -182,19 +240,24 @@ namespace GrainFrac
     }
 
   private:
-    unsigned int               batch_count       = 0;
-    unsigned int               inner_batch_count = 0;
-    unsigned int               face_count        = 0;
-    bool                       nodal             = false;
-    std::vector<std::uint32_t> minus_nodes;
-    std::vector<std::uint32_t> plus_nodes;
-    AlignedDoubles             normals;
-    AlignedDoubles             weights;
-    AlignedDoubles             stiffnesses;
-    AlignedDoubles             counted;
-    std::vector<FaceInfo>      faces;
-    InterfaceProperties        face_properties;
-    double                     time_step_limit = 0;
+    unsigned int                batch_count       = 0;
+    unsigned int                inner_batch_count = 0;
+    unsigned int                face_count        = 0;
+    bool                        nodal             = false;
+    std::vector<std::uint32_t>  minus_nodes;
+    std::vector<std::uint32_t>  plus_nodes;
+    AlignedDoubles              normals;
+    AlignedDoubles              weights;
+    AlignedDoubles              stiffnesses;
+    AlignedDoubles              counted;
+    std::vector<FaceInfo>       faces;
+    std::array<unsigned int, 4> pass_first = {{0, 0, 0, 0}};
+    std::vector<DeferredSide>   batch_deferred_side;
+    std::vector<unsigned int>   batch_deferred_index;
+    std::vector<unsigned int>   deferred_batches[3];
+    mutable AlignedDoubles      deferred_stash;
+    InterfaceProperties         face_properties;
+    double                      time_step_limit = 0;
   };
 } // namespace GrainFrac
 

@@ -47,7 +47,7 @@ namespace GrainFrac
       point_tractions(const InterfaceSet   &interfaces,
                       const AlignedDoubles &u) const override;
 
-      std::map<std::string, double>
+      std::map<std::string, ExactSum>
       energies(const InterfaceSet   &interfaces,
                const AlignedDoubles &u) const override;
     };

@@ -46,7 +46,8 @@ namespace GrainFrac
     class MixedModeCohesiveLaw : public LawWithKernel<MixedModeCohesiveLaw>
     {
     public:
-      using V = VectorizedDouble;
+      using V    = VectorizedDouble;
+      using Mask = decltype(V{} == V{});
 
       /** Indices of the state variables of a point. */
       enum StateVariable : unsigned int
@@ -86,7 +87,7 @@ namespace GrainFrac
        * compression), the fracture energies dissipated in tension and shear,
        * and the friction dissipation (J).
        */
-      std::map<std::string, double>
+      std::map<std::string, ExactSum>
       energies(const InterfaceSet   &interfaces,
                const AlignedDoubles &u) const override;
 
@@ -132,7 +133,7 @@ namespace GrainFrac
       load_face_state(unsigned int  batch,
                       unsigned int  lane,
                       const double *values) override;
-      /** The three dissipation totals, lane by lane. */
+      /** The states of the three dissipation totals. */
       std::vector<double>
       rank_totals() const override;
       void
@@ -234,11 +235,16 @@ namespace GrainFrac
       void
       scale_strengths(PointData<Number> &p, Number factor) const;
 
-      /** evaluate() on a batch: points that damage, slide or broke. */
+      /**
+       * evaluate() on a batch: points that damage, slide or broke. Lanes in
+       * @p elastic are overwritten by the elastic path afterwards and
+       * dissipate nothing.
+       */
       void
       inelastic_traction(unsigned int                            batch,
                          unsigned int                            q,
                          const InterfaceKernel::PointKinematics &point,
+                         Mask                                    elastic,
                          V                                       traction[3]);
 
       std::size_t
@@ -262,10 +268,12 @@ namespace GrainFrac
       bool scale_energies = true;
 
       AlignedDoubles      state_values;
-      const InterfaceSet *interface_set                = nullptr;
-      V                   fracture_dissipation_tension = {};
-      V                   fracture_dissipation_shear   = {};
-      V                   friction_dissipation         = {};
+      const InterfaceSet *interface_set = nullptr;
+      // Energy dissipated on this rank since the start (J): exact sums of
+      // each point's dissipation in each step.
+      ExactSum fracture_dissipation_tension;
+      ExactSum fracture_dissipation_shear;
+      ExactSum friction_dissipation;
     };
   } // namespace InterfaceLaws
 } // namespace GrainFrac

@@ -9,6 +9,7 @@
 #include <grainfrac/checkpoint/checkpoint_reader.h>
 #include <grainfrac/checkpoint/checkpoint_writer.h>
 #include <grainfrac/core/dof_layout.h>
+#include <grainfrac/core/exact_sum.h>
 #include <grainfrac/grains/elastic_grain_operator.h>
 #include <grainfrac/loading/boundary_load.h>
 
@@ -106,26 +107,33 @@ namespace GrainFrac
     prescribed_velocity_at_step(bool            first_step,
                                 AlignedDoubles &velocity) const;
 
-    /** Work done by all loads so far, summed over this rank's nodes (J). */
+    /**
+     * Work done by all loads so far (J), summed exactly over every node's
+     * step increments and over the ranks: the same on any partition.
+     * Collective.
+     */
     double
-    local_external_work() const;
+    external_work(MPI_Comm communicator) const;
 
     /** Names of the active loads, in order. */
     std::vector<std::string>
     load_names() const;
 
-    /** Resultant force of each load on this rank's nodes (N). */
+    /**
+     * Resultant force of each load over all its nodes (N), summed exactly
+     * (ExactSum): the same on any partition. Collective.
+     */
     std::vector<dealii::Tensor<1, 3>>
-    local_resultant_forces() const;
+    resultant_forces(MPI_Comm communicator) const;
 
     /**
-     * For each load and component, over this rank's loaded nodes: the sum of
-     * mass times @p displacement (kg m) and the sum of mass (kg); their
-     * ratio, summed over ranks, is the mean displacement of the loaded
-     * boundary.
+     * The mass-weighted mean of @p displacement (m) over each load's nodes,
+     * per component (zero for components the load does not touch), summed
+     * exactly. Collective.
      */
-    std::vector<std::pair<dealii::Tensor<1, 3>, dealii::Tensor<1, 3>>>
-    local_displacement_moments(const AlignedDoubles &displacement) const;
+    std::vector<dealii::Tensor<1, 3>>
+    mean_displacements(const AlignedDoubles &displacement,
+                       MPI_Comm              communicator) const;
 
     /**
      * Writes the loads' history into @p checkpoint: per loaded node the last
@@ -168,7 +176,7 @@ namespace GrainFrac
       std::unique_ptr<BoundaryLoads::BoundaryLoad> plugin;
       std::vector<LoadedDof>                       dofs;
       std::vector<TractionPoint>                   points;
-      double                                       work = 0;
+      ExactSum                                     work; // J, this rank
     };
 
     /** Doubles per loaded dof in a checkpoint; see save(). */

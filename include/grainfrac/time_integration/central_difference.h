@@ -2,6 +2,7 @@
 #define grainfrac_time_integration_central_difference_h
 
 #include <grainfrac/core/dof_layout.h>
+#include <grainfrac/core/exact_sum.h>
 #include <grainfrac/core/simd.h>
 
 namespace GrainFrac
@@ -30,7 +31,7 @@ namespace GrainFrac
     /** Result of one update pass. */
     struct UpdateResult
     {
-      double damping_dissipation = 0; // J, this rank, this step
+      ExactSum damping_dissipation; // J, this rank, this step
     };
 
     explicit CentralDifference(const double mass_damping_coefficient = 0)
