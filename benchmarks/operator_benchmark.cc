@@ -4,6 +4,10 @@
 // (the mixed-mode cohesive law, interfaces damaging and breaking during the
 // run). References:
 //
+//  - "matrix_free": the strongest deal.II-native way, the same DG operator
+//    written with MatrixFree, FEEvaluation on the cells and FEFaceEvaluation
+//    on the faces, the interface springs as the face term (step-59, ExaDG);
+//    elastic case, runs under MPI too;
 //  - "reference": the textbook deal.II way, forces evaluated each step by a
 //    loop over cells with FEValues and over interior faces with
 //    FEInterfaceValues (as step-74 assembles), applied to a vector;
@@ -15,7 +19,13 @@
 // figure is a full step: force evaluation plus the central-difference
 // update of velocity and displacement.
 //
+// Under mpirun GrainFrac's step runs on every rank as in a simulation (ghost
+// exchange overlapped with the grain forces and the inner faces), timed as
+// wall time per step over all cells; the references are serial and are
+// skipped there, and with --no-references.
+//
 // Usage: grainfrac-benchmark [--cells-along-bar N] [--steps S]
+//                            [--no-references]
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
@@ -33,11 +43,16 @@
 
 #include <deal.II/grid/grid_generator.h>
 
+#include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/full_matrix.h>
+#include <deal.II/lac/la_parallel_vector.h>
 #include <deal.II/lac/sparse_matrix.h>
 #include <deal.II/lac/sparsity_pattern.h>
 #include <deal.II/lac/vector.h>
+
+#include <deal.II/matrix_free/fe_evaluation.h>
+#include <deal.II/matrix_free/matrix_free.h>
 
 #include <grainfrac/core/dof_layout.h>
 #include <grainfrac/core/key_hash.h>
@@ -47,10 +62,13 @@
 #include <grainfrac/interfaces/mixed_mode_cohesive_law.h>
 #include <grainfrac/time_integration/central_difference.h>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -70,7 +88,10 @@ namespace
       .count();
   }
 
-  /** Best of three runs of @p body, in seconds. */
+  /**
+   * Best of three runs of @p body, in seconds of wall time: every rank
+   * starts together and the slowest one counts.
+   */
   template <typename Body>
   double
   best_of_three(const Body &body)
@@ -78,11 +99,22 @@ namespace
     double best = 1e300;
     for (unsigned int repetition = 0; repetition < 3; ++repetition)
       {
+        MPI_Barrier(MPI_COMM_WORLD);
         const auto start = std::chrono::steady_clock::now();
         body();
         best = std::min(best, seconds_since(start));
       }
-    return best;
+    return dealii::Utilities::MPI::max(best, MPI_COMM_WORLD);
+  }
+
+  /** The resident memory of this process now (bytes), from /proc. */
+  double
+  resident_bytes()
+  {
+    std::ifstream statm("/proc/self/statm");
+    double        size = 0, resident = 0;
+    statm >> size >> resident;
+    return resident * double(sysconf(_SC_PAGESIZE));
   }
 
   double
@@ -111,6 +143,138 @@ namespace
     const double mu = youngs_modulus / (2 * (1 + poissons_ratio));
     return {stiffness_factor * youngs_modulus / h, stiffness_factor * mu / h};
   }
+
+  /**
+   * The elastic operator the way deal.II's matrix-free DG programs write it
+   * (step-59, ExaDG): a MatrixFree loop with FEEvaluation on the cells
+   * (2^3 Gauss points, isotropic stress) and FEFaceEvaluation on the interior
+   * faces (2^2 Gauss points, the linear springs of the interfaces as the
+   * face term), vectorised over deal.II's VectorizedArray. It computes
+   * f = -K u, the force GrainFrac's operator computes, in deal.II's DoF
+   * numbering. The bar's cubes are all alike, so one k_t and k_s serve every
+   * face.
+   */
+  class MatrixFreeOperator
+  {
+  public:
+    using VectorType = dealii::LinearAlgebra::distributed::Vector<double>;
+
+    MatrixFreeOperator(const dealii::DoFHandler<3> &dofs,
+                       const double                 k_t,
+                       const double                 k_s)
+        : normal_stiffness(k_t)
+        , shear_stiffness(k_s)
+    {
+      typename dealii::MatrixFree<3, double>::AdditionalData data;
+      data.tasks_parallel_scheme =
+        dealii::MatrixFree<3, double>::AdditionalData::none;
+      data.mapping_update_flags =
+        dealii::update_gradients | dealii::update_JxW_values;
+      data.mapping_update_flags_inner_faces = dealii::update_values |
+                                              dealii::update_JxW_values |
+                                              dealii::update_normal_vectors;
+      dealii::AffineConstraints<double> no_constraints;
+      no_constraints.close();
+      matrix_free.reinit(dealii::MappingQ<3>(1),
+                         dofs,
+                         no_constraints,
+                         dealii::QGauss<1>(2),
+                         data);
+    }
+
+    void
+    initialize_dof_vector(VectorType &vector) const
+    {
+      matrix_free.initialize_dof_vector(vector);
+    }
+
+    /** @p force = -K @p u (the ghost values of @p u are exchanged here). */
+    void
+    apply(VectorType &force, const VectorType &u) const
+    {
+      matrix_free.loop(
+        &MatrixFreeOperator::cell_forces,
+        &MatrixFreeOperator::face_forces,
+        &MatrixFreeOperator::no_boundary_forces,
+        this,
+        force,
+        u,
+        true,
+        dealii::MatrixFree<3, double>::DataAccessOnFaces::values,
+        dealii::MatrixFree<3, double>::DataAccessOnFaces::values);
+    }
+
+  private:
+    using Number = dealii::VectorizedArray<double>;
+
+    void
+    cell_forces(const dealii::MatrixFree<3, double>         &data,
+                VectorType                                  &force,
+                const VectorType                            &u,
+                const std::pair<unsigned int, unsigned int> &cells) const
+    {
+      const double lambda = youngs_modulus * poissons_ratio /
+                            ((1 + poissons_ratio) * (1 - 2 * poissons_ratio));
+      const double mu = youngs_modulus / (2 * (1 + poissons_ratio));
+      dealii::FEEvaluation<3, 1, 2, 3, double> phi(data);
+      for (unsigned int cell = cells.first; cell < cells.second; ++cell)
+        {
+          phi.reinit(cell);
+          phi.gather_evaluate(u, dealii::EvaluationFlags::gradients);
+          for (const unsigned int q : phi.quadrature_point_indices())
+            {
+              const auto strain = phi.get_symmetric_gradient(q);
+              const auto stress = (lambda * dealii::trace(strain)) *
+                                    dealii::unit_symmetric_tensor<3, Number>() +
+                                  (2 * mu) * strain;
+              phi.submit_symmetric_gradient(-stress, q);
+            }
+          phi.integrate_scatter(dealii::EvaluationFlags::gradients, force);
+        }
+    }
+
+    void
+    face_forces(const dealii::MatrixFree<3, double>         &data,
+                VectorType                                  &force,
+                const VectorType                            &u,
+                const std::pair<unsigned int, unsigned int> &faces) const
+    {
+      dealii::FEFaceEvaluation<3, 1, 2, 3, double> minus(data, true),
+        plus(data, false);
+      for (unsigned int face = faces.first; face < faces.second; ++face)
+        {
+          minus.reinit(face);
+          plus.reinit(face);
+          minus.gather_evaluate(u, dealii::EvaluationFlags::values);
+          plus.gather_evaluate(u, dealii::EvaluationFlags::values);
+          for (const unsigned int q : minus.quadrature_point_indices())
+            {
+              const auto opening = plus.get_value(q) - minus.get_value(q);
+              const auto normal  = minus.get_normal_vector(q);
+              const auto traction =
+                shear_stiffness * opening +
+                ((normal_stiffness - shear_stiffness) * (opening * normal)) *
+                  normal;
+              minus.submit_value(traction, q);
+              plus.submit_value(-traction, q);
+            }
+          minus.integrate_scatter(dealii::EvaluationFlags::values, force);
+          plus.integrate_scatter(dealii::EvaluationFlags::values, force);
+        }
+    }
+
+    void
+    no_boundary_forces(const dealii::MatrixFree<3, double> &,
+                       VectorType &,
+                       const VectorType &,
+                       const std::pair<unsigned int, unsigned int> &) const
+    {
+    }
+
+    dealii::MatrixFree<3, double> matrix_free;
+    double                        normal_stiffness;
+    double                        shear_stiffness;
+  };
 
   /**
    * The textbook evaluation of the internal force K u, as a matrix-free
@@ -400,21 +564,37 @@ main(int argc, char **argv)
 {
   dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
   unsigned int                             cells_along_bar = 160, steps = 200;
-  for (int i = 1; i + 1 < argc; i += 2)
+  bool                                     references = true;
+  for (int i = 1; i < argc; ++i)
     {
       const std::string option = argv[i];
-      if (option == "--cells-along-bar")
-        cells_along_bar = std::stoi(argv[i + 1]);
-      else if (option == "--steps")
-        steps = std::stoi(argv[i + 1]);
+      if (option == "--cells-along-bar" && i + 1 < argc)
+        cells_along_bar = std::stoi(argv[++i]);
+      else if (option == "--steps" && i + 1 < argc)
+        steps = std::stoi(argv[++i]);
+      else if (option == "--no-references")
+        references = false;
       else
         {
-          std::cerr
-            << "usage: grainfrac-benchmark [--cells-along-bar N] [--steps S]"
-            << std::endl;
+          std::cerr << "usage: grainfrac-benchmark [--cells-along-bar N] "
+                       "[--steps S] [--no-references]"
+                    << std::endl;
           return 2;
         }
     }
+  if (cells_along_bar < 4 || cells_along_bar % 4 != 0 || steps == 0)
+    {
+      std::cerr << "grainfrac-benchmark: --cells-along-bar must be a positive "
+                   "multiple of 4 and --steps positive."
+                << std::endl;
+      return 2;
+    }
+  const unsigned int ranks =
+    dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+  const bool is_root =
+    dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0;
+  // The references are serial (dealii::Vector over every DoF).
+  references = references && ranks == 1;
 
   // A structured bar of cubic 1 mm grains, 20 x 20 in cross-section.
   const unsigned int                              cross = 20;
@@ -433,6 +613,8 @@ main(int argc, char **argv)
   dealii::FESystem<3>   fe(dealii::FE_DGQ<3>(1), 3);
   dealii::DoFHandler<3> dofs(mesh);
   dofs.distribute_dofs(fe);
+  // What deal.II's mesh and DoF handler hold, before GrainFrac's data.
+  const double resident_with_mesh = resident_bytes();
 
   dealii::ParameterHandler prm;
   GrainMaterials::declare_parameters(prm);
@@ -459,12 +641,14 @@ main(int argc, char **argv)
   law.initialize(interfaces);
   const CentralDifference integrator;
 
-  const double n_cells = mesh.n_active_cells();
+  const double n_cells = mesh.n_global_active_cells();
 
-  // Forces of all three methods at one random displacement.
+  // Forces of all three methods at one random displacement. The references'
+  // vectors span every DoF; they stay empty when the references are skipped.
+  const unsigned int     reference_dofs = references ? dofs.n_dofs() : 0;
   AlignedDoubles         u = layout.make_vector(), force = layout.make_vector();
-  dealii::Vector<double> u_dealii(dofs.n_dofs()), reference_ku(dofs.n_dofs()),
-    sparse_ku(dofs.n_dofs()), our_force(dofs.n_dofs());
+  dealii::Vector<double> u_dealii(reference_dofs), reference_ku(reference_dofs),
+    sparse_ku(reference_dofs), our_force(reference_dofs);
   for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
     if (!layout.is_padding(s))
       for (unsigned int c = 0; c < 3; ++c)
@@ -472,28 +656,32 @@ main(int argc, char **argv)
           {
             const double value =
               1e-6 * hashed_value(layout.dof_index(s, c, n) + 17);
-            u[layout.offset(s, c, n)]           = value;
-            u_dealii[layout.dof_index(s, c, n)] = value;
+            u[layout.offset(s, c, n)] = value;
+            if (references)
+              u_dealii[layout.dof_index(s, c, n)] = value;
           }
-  grains.apply(u, force);
-  law.add_all_forces(interfaces, u, force);
-  for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
-    if (!layout.is_padding(s))
-      for (unsigned int c = 0; c < 3; ++c)
-        for (unsigned int n = 0; n < 8; ++n)
-          our_force[layout.dof_index(s, c, n)] = force[layout.offset(s, c, n)];
-
-  TextbookOperator textbook(dofs);
-  textbook.vmult(reference_ku, u_dealii);
+  TextbookOperator             textbook(dofs);
   dealii::SparsityPattern      pattern;
   dealii::SparseMatrix<double> matrix;
-  const auto assembly_start = std::chrono::steady_clock::now();
-  textbook.assemble(pattern, matrix);
-  const double assembly_time = seconds_since(assembly_start);
-  matrix.vmult(sparse_ku, u_dealii);
-
+  double                       assembly_time = 0;
   double scale = 0, difference_reference = 0, difference_sparse = 0;
-  for (unsigned int i = 0; i < dofs.n_dofs(); ++i)
+  if (references)
+    {
+      grains.apply(u, force);
+      law.add_all_forces(interfaces, u, force);
+      for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+        if (!layout.is_padding(s))
+          for (unsigned int c = 0; c < 3; ++c)
+            for (unsigned int n = 0; n < 8; ++n)
+              our_force[layout.dof_index(s, c, n)] =
+                force[layout.offset(s, c, n)];
+      textbook.vmult(reference_ku, u_dealii);
+      const auto assembly_start = std::chrono::steady_clock::now();
+      textbook.assemble(pattern, matrix);
+      assembly_time = seconds_since(assembly_start);
+      matrix.vmult(sparse_ku, u_dealii);
+    }
+  for (unsigned int i = 0; i < reference_dofs; ++i)
     {
       scale                = std::max(scale, std::abs(reference_ku[i]));
       difference_reference = std::max(difference_reference,
@@ -501,8 +689,11 @@ main(int argc, char **argv)
       difference_sparse =
         std::max(difference_sparse, std::abs(our_force[i] + sparse_ku[i]));
     }
-  difference_reference /= scale;
-  difference_sparse /= scale;
+  if (references)
+    {
+      difference_reference /= scale;
+      difference_sparse /= scale;
+    }
   if (difference_reference > 1e-10 || difference_sparse > 1e-10)
     {
       std::cerr << "grainfrac-benchmark: the three force evaluations disagree "
@@ -516,8 +707,8 @@ main(int argc, char **argv)
   for (std::size_t i = 0; i < inverse_mass.size(); ++i)
     inverse_mass[i] =
       grains.lumped_mass()[i] > 0 ? 1. / grains.lumped_mass()[i] : 0.;
-  dealii::Vector<double> inverse_mass_dealii(dofs.n_dofs());
-  for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+  dealii::Vector<double> inverse_mass_dealii(reference_dofs);
+  for (unsigned int s = 0; s < layout.n_owned_slots() && references; ++s)
     if (!layout.is_padding(s))
       for (unsigned int comp = 0; comp < 3; ++comp)
         for (unsigned int n = 0; n < 8; ++n)
@@ -538,6 +729,8 @@ main(int argc, char **argv)
   struct Timings
   {
     double full, bulk, interfaces, update;
+    double bytes    = 0; // moved per cell-step (bytes_per_cell_step)
+    double resident = 0; // memory of the process during the step (bytes)
   };
   const auto time_our_step = [&](InterfaceLaws::InterfaceLaw &law,
                                  const AlignedDoubles        &start,
@@ -556,12 +749,35 @@ main(int argc, char **argv)
     const auto interface_forces = [&]() {
       law.add_all_forces(interfaces, displacement, force);
     };
+    // As Simulator::compute_forces(): the grain forces and the inner faces
+    // of pass 0 while the ghost values are in flight, then the passes.
+    const std::size_t n_owned =
+      std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
+    const auto step_forces = [&]() {
+      layout.exchange_ghosts_start(displacement);
+      grains.apply(displacement, force);
+      law.add_forces(
+        interfaces, displacement, force, 0, interfaces.n_inner_batches());
+      layout.exchange_ghosts_finish(displacement);
+      for (unsigned int direction = 0; direction < 3; ++direction)
+        {
+          const auto [first, end] = interfaces.pass_batches(direction);
+          law.add_forces(interfaces,
+                         displacement,
+                         force,
+                         std::max(first, interfaces.n_inner_batches()),
+                         end);
+          interfaces.add_deferred_forces(direction, force);
+        }
+      std::fill(force.begin() + n_owned, force.end(), 0.);
+    };
     Timings timings;
     timings.full = per_cell_step(steps, [&]() {
-      grains.apply(displacement, force);
-      interface_forces();
+      step_forces();
       update();
     });
+    timings.resident =
+      dealii::Utilities::MPI::max(resident_bytes(), MPI_COMM_WORLD);
     timings.bulk =
       per_cell_step(steps, [&]() { grains.apply(displacement, force); });
     timings.interfaces = per_cell_step(steps, interface_forces);
@@ -569,11 +785,14 @@ main(int argc, char **argv)
     return timings;
   };
 
-  // A step on deal.II vectors with @p forces(ku, u) = internal force.
+  // A step on deal.II vectors with @p forces(ku, u) = internal force; 0
+  // when the references are skipped.
   const auto time_dealii_step = [&](const unsigned int            n,
                                     const dealii::Vector<double> &start,
                                     const double                  dt,
                                     const auto                   &forces) {
+    if (!references)
+      return 0.;
     dealii::Vector<double> velocity(dofs.n_dofs()), displacement(start),
       ku(dofs.n_dofs());
     return per_cell_step(n, [&]() {
@@ -583,18 +802,62 @@ main(int argc, char **argv)
   };
 
   // Memory bandwidth in the same run: a triad over arrays as large as the
-  // state, the limit that a step streaming its data can reach.
-  AlignedDoubles a = layout.make_vector(), b = layout.make_vector(),
-                 c = layout.make_vector();
-  std::fill(b.begin(), b.end(), 1.);
-  std::fill(c.begin(), c.end(), 2.);
-  const double triad = best_of_three([&]() {
-                         for (unsigned int repeat = 0; repeat < 20; ++repeat)
-                           for (std::size_t i = 0; i < a.size(); ++i)
-                             a[i] = b[i] + 0.5 * c[i];
-                       }) /
-                       20;
-  const double bandwidth = 3 * a.size() * sizeof(double) / triad;
+  // state, the limit that a step streaming its data can reach; on R ranks
+  // all stream at once and the node's total counts. Measured after the
+  // first case, so that its arrays are not in that case's memory figure.
+  double     bandwidth     = 0;
+  const auto measure_triad = [&]() {
+    AlignedDoubles a = layout.make_vector(), b = layout.make_vector(),
+                   c = layout.make_vector();
+    std::fill(b.begin(), b.end(), 1.);
+    std::fill(c.begin(), c.end(), 2.);
+    const double triad = best_of_three([&]() {
+                           for (unsigned int repeat = 0; repeat < 20; ++repeat)
+                             for (std::size_t i = 0; i < a.size(); ++i)
+                               a[i] = b[i] + 0.5 * c[i];
+                         }) /
+                         20;
+    bandwidth = 3. *
+                dealii::Utilities::MPI::sum(double(a.size()), MPI_COMM_WORLD) *
+                sizeof(double) / triad;
+  };
+
+  // The bytes a step moves per cell, counted from the arrays its passes
+  // stream (doc/benchmark.md): the grain pass reads u and writes f, the
+  // update reads f and the inverse mass and reads and writes v and d; the
+  // face loop reads per face its node offsets, normals, weights,
+  // stiffnesses and count flag, and @p law_bytes of law data (state read and
+  // written, strength factors). Gathers of u and scatters into f hit cache
+  // (the neighbours' rows were just streamed) and are not counted.
+  const double owned_cells = layout.n_owned_slots();
+  const double global_owned =
+    dealii::Utilities::MPI::sum(owned_cells, MPI_COMM_WORLD);
+  const auto bytes_per_cell_step = [&](const double law_bytes) {
+    const double nodal_array = double(layout.n_owned_batches()) *
+                               DofLayout::dofs_per_batch * sizeof(double);
+    const double face_data =
+      double(interfaces.n_batches()) * simd_width *
+      (2 * 4 * sizeof(std::uint32_t) + (4 * 3 + 4 + 3 + 1) * sizeof(double));
+    const double local = 8 * nodal_array + double(grains.cell_data_bytes()) +
+                         face_data + law_bytes;
+    return dealii::Utilities::MPI::sum(local, MPI_COMM_WORLD) / global_owned;
+  };
+
+  // One ghost exchange per step: the displacement of the cells on the
+  // partition boundary.
+  const double bytes_sent =
+    dealii::Utilities::MPI::max(double(layout.n_values_sent() * sizeof(double)),
+                                MPI_COMM_WORLD);
+  // Interfaces over all ranks, each counted once.
+  const double n_counted_faces = [&]() {
+    double counted = 0;
+    for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+      for (unsigned int l = 0; l < simd_width; ++l)
+        counted += interfaces.count_weight(b)[l];
+    return dealii::Utilities::MPI::sum(counted, MPI_COMM_WORLD);
+  }();
+  // Memory per grain: of the rank with the most, over its own grains.
+  const double owned_per_rank = owned_cells;
 
   const auto ns    = [](const double seconds) { return 1e9 * seconds; };
   const auto print = [&](const std::string &name,
@@ -605,39 +868,127 @@ main(int argc, char **argv)
                          const double       difference_sparse,
                          const std::string &extra) {
     // The sparse product exists only for the linear law: null otherwise.
-    const bool has_sparse = sparse > 0;
-    const auto or_null    = [&](const double value) {
+    const bool has_sparse    = sparse > 0;
+    const auto value_or_null = [](const bool has, const double value) {
       std::ostringstream text;
       text << value;
-      return has_sparse ? text.str() : std::string("null");
+      return has ? text.str() : std::string("null");
     };
+    const auto or_null = [&](const double value) {
+      return value_or_null(has_sparse, value);
+    };
+    const auto reference_or_null = [&](const double value) {
+      return value_or_null(references, value);
+    };
+    if (!is_root)
+      return;
     std::cout << "{\"case\": \"" << name
-              << "\", \"cells\": " << mesh.n_active_cells()
-              << ", \"interfaces\": " << interfaces.n_faces()
+              << "\", \"cells\": " << mesh.n_global_active_cells()
+              << ", \"interfaces\": " << n_counted_faces
               << ", \"interface_batches\": " << interfaces.n_batches()
-              << ", \"steps\": " << steps
-              << ", \"ranks\": 1, \"simd_width\": " << simd_width
+              << ", \"steps\": " << steps << ", \"ranks\": " << ranks
+              << ", \"simd_width\": " << simd_width
               << ", \"ns_per_cell_step\": " << ns(ours.full)
-              << ", \"reference_ns_per_cell_step\": " << ns(reference)
+              << ", \"bytes_per_cell_step\": " << ours.bytes
+              << ", \"floor_ns_per_cell_step\": " << ns(ours.bytes / bandwidth)
+              << ", \"step_over_floor\": " << ours.full * bandwidth / ours.bytes
+              << ", \"reference_ns_per_cell_step\": "
+              << reference_or_null(ns(reference))
               << ", \"sparse_ns_per_cell_step\": " << or_null(ns(sparse))
-              << ", \"speedup_over_reference\": " << reference / ours.full
+              << ", \"speedup_over_reference\": "
+              << reference_or_null(reference / ours.full)
               << ", \"speedup_over_sparse\": " << or_null(sparse / ours.full)
               << ", \"bulk_ns_per_cell_step\": " << ns(ours.bulk)
               << ", \"interface_ns_per_cell_step\": " << ns(ours.interfaces)
               << ", \"update_ns_per_cell_step\": " << ns(ours.update)
               << ", \"triad_bandwidth_GBps\": " << bandwidth * 1e-9
               << ", \"sparse_nonzeros_per_row\": "
-              << or_null(double(matrix.n_nonzero_elements()) / dofs.n_dofs())
+              << or_null(has_sparse
+                           ? double(matrix.n_nonzero_elements()) / dofs.n_dofs()
+                           : 0.)
               << ", \"sparse_assembly_s\": " << or_null(assembly_time)
-              << ", \"force_difference_reference\": " << difference_reference
+              << ", \"force_difference_reference\": "
+              << reference_or_null(difference_reference)
               << ", \"force_difference_sparse\": " << or_null(difference_sparse)
+              << ", \"bytes_sent_per_rank_step\": " << bytes_sent
+              << ", \"memory_per_grain_bytes\": "
+              << value_or_null(!references, ours.resident / owned_per_rank)
+              << ", \"memory_beyond_mesh_per_grain_bytes\": "
+              << value_or_null(!references,
+                               (ours.resident - resident_with_mesh) /
+                                 owned_per_rank)
               << extra << "}" << std::endl;
   };
 
   // The elastic case. The time step does not change the cost here.
+  double elastic_resident = 0;
   {
     const double dt   = 1e-9;
-    const auto   ours = time_our_step(law, u, dt);
+    auto         ours = time_our_step(law, u, dt);
+    ours.bytes        = bytes_per_cell_step(0.);
+    elastic_resident  = ours.resident;
+    measure_triad();
+
+    // The deal.II-native peer on the same mesh, in deal.II's numbering:
+    // forces compared at the random displacement (ours with the ghost
+    // exchange, as in a step), then the same step timed.
+    const auto [k_t, k_s] = face_stiffness(h * h * h, h * h * h, h * h);
+    const MatrixFreeOperator       matrix_free(dofs, k_t, k_s);
+    MatrixFreeOperator::VectorType mf_u, mf_force, mf_velocity, mf_inverse_mass;
+    for (auto *vector : {&mf_u, &mf_force, &mf_velocity, &mf_inverse_mass})
+      matrix_free.initialize_dof_vector(*vector);
+    AlignedDoubles u_exchanged = u;
+    layout.exchange_ghosts_start(u_exchanged);
+    layout.exchange_ghosts_finish(u_exchanged);
+    grains.apply(u_exchanged, force);
+    law.add_all_forces(interfaces, u_exchanged, force);
+    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+      if (!layout.is_padding(s))
+        for (unsigned int c = 0; c < 3; ++c)
+          for (unsigned int n = 0; n < 8; ++n)
+            {
+              mf_u(layout.dof_index(s, c, n)) = u[layout.offset(s, c, n)];
+              mf_inverse_mass(layout.dof_index(s, c, n)) =
+                inverse_mass[layout.offset(s, c, n)];
+            }
+    matrix_free.apply(mf_force, mf_u);
+    double mf_scale = 0, mf_difference = 0;
+    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+      if (!layout.is_padding(s))
+        for (unsigned int c = 0; c < 3; ++c)
+          for (unsigned int n = 0; n < 8; ++n)
+            {
+              const double theirs = mf_force(layout.dof_index(s, c, n));
+              mf_scale            = std::max(mf_scale, std::abs(theirs));
+              mf_difference =
+                std::max(mf_difference,
+                         std::abs(theirs - force[layout.offset(s, c, n)]));
+            }
+    mf_difference = dealii::Utilities::MPI::max(mf_difference, MPI_COMM_WORLD) /
+                    dealii::Utilities::MPI::max(mf_scale, MPI_COMM_WORLD);
+    if (!(mf_difference <= 1e-10))
+      {
+        std::cerr << "grainfrac-benchmark: the MatrixFree forces disagree "
+                     "with GrainFrac's (relative "
+                  << mf_difference << ")" << std::endl;
+        return 1;
+      }
+    const unsigned int n_local = mf_u.locally_owned_size();
+    const double       mf_step = per_cell_step(steps, [&]() {
+      matrix_free.apply(mf_force, mf_u);
+      for (unsigned int i = 0; i < n_local; ++i)
+        {
+          mf_velocity.local_element(i) +=
+            dt * mf_inverse_mass.local_element(i) * mf_force.local_element(i);
+          mf_u.local_element(i) += dt * mf_velocity.local_element(i);
+        }
+    });
+    std::ostringstream matrix_free_figures;
+    matrix_free_figures << ", \"matrix_free_ns_per_cell_step\": " << ns(mf_step)
+                        << ", \"speedup_over_matrix_free\": "
+                        << mf_step / ours.full
+                        << ", \"force_difference_matrix_free\": "
+                        << mf_difference;
     const double reference =
       time_dealii_step(std::max(1u, steps / 50),
                        u_dealii,
@@ -654,7 +1005,7 @@ main(int argc, char **argv)
           sparse,
           difference_reference,
           difference_sparse,
-          "");
+          matrix_free_figures.str());
   }
 
   // The fracture case: the mixed-mode cohesive law (default parameters) on
@@ -668,6 +1019,8 @@ main(int argc, char **argv)
   // twice the onset, so that every face damages: the cost when no batch can
   // take the elastic path.
   {
+    const double resident_before =
+      dealii::Utilities::MPI::max(resident_bytes(), MPI_COMM_WORLD);
     dealii::ParameterHandler law_prm;
     InterfaceLaws::MixedModeCohesiveLaw::declare_parameters(law_prm);
     InterfaceLaws::MixedModeCohesiveLaw cohesive;
@@ -693,9 +1046,9 @@ main(int argc, char **argv)
     });
     const AlignedDoubles u_everywhere =
       random_field([&](const double) { return 2 * onset; });
-    dealii::Vector<double> u_fracture_dealii(dofs.n_dofs()),
-      reference_force(dofs.n_dofs());
-    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+    dealii::Vector<double> u_fracture_dealii(reference_dofs),
+      reference_force(reference_dofs);
+    for (unsigned int s = 0; s < layout.n_owned_slots() && references; ++s)
       if (!layout.is_padding(s))
         for (unsigned int c = 0; c < 3; ++c)
           for (unsigned int n = 0; n < 8; ++n)
@@ -740,13 +1093,28 @@ main(int argc, char **argv)
         });
     };
 
+    // Shares of the interfaces over all ranks.
+    const auto share =
+      [&](const InterfaceLaws::InterfaceLaw::DamageStatistics &counts,
+          const bool                                           broken_only) {
+        const double local = (broken_only ? 0. : counts.partly_damaged) +
+                             counts.tensile_cracks + counts.shear_cracks;
+        return dealii::Utilities::MPI::sum(local, MPI_COMM_WORLD) /
+               n_counted_faces;
+      };
+
     // Both from a fresh state: the first step's forces agree.
-    grains.apply(u_fracture, force);
-    cohesive.add_all_forces(interfaces, u_fracture, force);
-    const auto fresh_statistics = cohesive.damage_statistics(interfaces);
-    textbook_cohesive(reference_force, u_fracture_dealii);
+    AlignedDoubles u_fresh = u_fracture;
+    layout.exchange_ghosts_start(u_fresh);
+    layout.exchange_ghosts_finish(u_fresh);
+    grains.apply(u_fresh, force);
+    cohesive.add_all_forces(interfaces, u_fresh, force);
+    const double fresh_share =
+      share(cohesive.damage_statistics(interfaces), false);
+    if (references)
+      textbook_cohesive(reference_force, u_fracture_dealii);
     double fracture_scale = 0, fracture_difference = 0;
-    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+    for (unsigned int s = 0; s < layout.n_owned_slots() && references; ++s)
       if (!layout.is_padding(s))
         for (unsigned int c = 0; c < 3; ++c)
           for (unsigned int n = 0; n < 8; ++n)
@@ -759,7 +1127,8 @@ main(int argc, char **argv)
                          std::abs(force[layout.offset(s, c, n)] +
                                   reference_force[i]));
             }
-    fracture_difference /= fracture_scale;
+    if (references)
+      fracture_difference /= fracture_scale;
     if (fracture_difference > 1e-10)
       {
         std::cerr << "grainfrac-benchmark: the fracture-law forces disagree "
@@ -770,28 +1139,35 @@ main(int argc, char **argv)
 
     cohesive.initialize(interfaces);
     std::fill(textbook_state.begin(), textbook_state.end(), 0.);
-    const double dt         = 0.5 * interfaces.local_time_step_limit();
-    const auto   ours       = time_our_step(cohesive, u_fracture, dt);
+    const double dt =
+      0.5 * dealii::Utilities::MPI::min(interfaces.local_time_step_limit(),
+                                        MPI_COMM_WORLD);
+    auto         ours       = time_our_step(cohesive, u_fracture, dt);
     const auto   statistics = cohesive.damage_statistics(interfaces);
     const double reference  = time_dealii_step(std::max(1u, steps / 50),
                                               u_fracture_dealii,
                                               dt,
                                               textbook_cohesive);
-    const auto   share =
-      [&](const InterfaceLaws::InterfaceLaw::DamageStatistics &counts) {
-        return (counts.partly_damaged + counts.tensile_cracks +
-                counts.shear_cracks) /
-               interfaces.n_faces();
-      };
+    // The cohesive law reads and writes its 13 state variables per point
+    // and reads the points' strength factors.
+    constexpr double state_bytes_per_batch =
+      (2. * InterfaceLaws::MixedModeCohesiveLaw::n_state_variables + 1) *
+      InterfaceSet::points_per_face * simd_width * sizeof(double);
+    ours.bytes =
+      bytes_per_cell_step(interfaces.n_batches() * state_bytes_per_batch);
+    // The elastic case's memory and what this case adds (the law's state):
+    // the references and the MatrixFree peer have come and gone since, and
+    // the allocator need not return their memory.
+    ours.resident = elastic_resident + ours.resident - resident_before;
     cohesive.initialize(interfaces);
     const auto   all_inelastic = time_our_step(cohesive, u_everywhere, dt);
-    const double share_all     = share(cohesive.damage_statistics(interfaces));
+    const double share_all =
+      share(cohesive.damage_statistics(interfaces), false);
     std::ostringstream extra;
-    extra << ", \"damaged_share_first_step\": " << share(fresh_statistics)
-          << ", \"damaged_share_end\": " << share(statistics)
-          << ", \"broken_share_end\": "
-          << (statistics.tensile_cracks + statistics.shear_cracks) /
-               interfaces.n_faces()
+    extra << ", \"matrix_free_ns_per_cell_step\": null"
+          << ", \"damaged_share_first_step\": " << fresh_share
+          << ", \"damaged_share_end\": " << share(statistics, false)
+          << ", \"broken_share_end\": " << share(statistics, true)
           << ", \"all_damaged_ns_per_cell_step\": " << ns(all_inelastic.full)
           << ", \"all_damaged_interface_ns_per_cell_step\": "
           << ns(all_inelastic.interfaces)

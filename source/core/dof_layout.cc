@@ -6,6 +6,10 @@
 #include <grainfrac/core/dof_layout.h>
 #include <grainfrac/core/error.h>
 
+#include <algorithm>
+#include <map>
+#include <set>
+
 namespace GrainFrac
 {
   void
@@ -86,70 +90,93 @@ namespace GrainFrac
             }
     pad_to_batch();
 
-    slot_dof_indices.assign(std::size_t(slot_cells.size()) * dofs_per_cell,
-                            dealii::numbers::invalid_dof_index);
+    // deal.II numbers the DoFs of a discontinuous element cell by cell, in
+    // the element's order: a cell's DoFs are its first one plus the local
+    // index, and one index per slot is enough (8 bytes instead of 192). A
+    // DoF handler numbered otherwise gets the full table.
+    for (unsigned int j = 0; j < dofs_per_cell; ++j)
+      fe_dof_of_layout_index[layout_index_of_fe_dof[j]] = j;
+    slot_first_dof.assign(slot_cells.size(),
+                          dealii::numbers::invalid_dof_index);
+    slot_dof_indices.clear();
     std::vector<dealii::types::global_dof_index> cell_dofs(dofs_per_cell);
-    for (unsigned int s = 0; s < slot_cells.size(); ++s)
+    bool                                         contiguous = true;
+    for (unsigned int s = 0; s < slot_cells.size() && contiguous; ++s)
       if (!is_padding(s))
         {
           slot_cells[s]->get_dof_indices(cell_dofs);
+          slot_first_dof[s] = cell_dofs[0];
           for (unsigned int j = 0; j < dofs_per_cell; ++j)
-            slot_dof_indices[std::size_t(s) * dofs_per_cell +
-                             layout_index_of_fe_dof[j]] = cell_dofs[j];
+            contiguous = contiguous && cell_dofs[j] == cell_dofs[0] + j;
         }
+    if (!contiguous)
+      {
+        slot_dof_indices.assign(std::size_t(slot_cells.size()) * dofs_per_cell,
+                                dealii::numbers::invalid_dof_index);
+        for (unsigned int s = 0; s < slot_cells.size(); ++s)
+          if (!is_padding(s))
+            {
+              slot_cells[s]->get_dof_indices(cell_dofs);
+              for (unsigned int j = 0; j < dofs_per_cell; ++j)
+                slot_dof_indices[std::size_t(s) * dofs_per_cell +
+                                 layout_index_of_fe_dof[j]] = cell_dofs[j];
+            }
+      }
 
     slot_keys.assign(slot_cells.size(), 0);
     for (unsigned int s = 0; s < slot_cells.size(); ++s)
       if (!is_padding(s))
         slot_keys[s] = partition_independent_key(slot_cells[s]);
 
-    owned_dofs = dof_handler.locally_owned_dofs();
+    owned_dofs   = dof_handler.locally_owned_dofs();
+    communicator = dof_handler.get_triangulation().get_communicator();
+    exchanges.clear();
+    if (dealii::Utilities::MPI::n_mpi_processes(communicator) == 1)
+      return;
 
-    // The exchange buffer holds the owned DoFs and, as ghosts, the DoFs of
-    // the ghost slots only (not the whole ghost layer deal.II keeps).
-    dealii::IndexSet ghost_dofs(dof_handler.n_dofs());
+    // One message per neighbouring rank each way: the owned cells that share
+    // a face with a cell of that rank, and the ghost cells it owns, both in
+    // the order of their keys, so that sender and receiver agree on it. The
+    // buffers hold the partition boundary only.
+    std::map<unsigned int, std::vector<std::pair<std::uint64_t, unsigned int>>>
+      to_send, to_receive;
+    for (unsigned int s = 0; s < owned_slot_count; ++s)
+      if (!is_padding(s))
+        {
+          std::set<unsigned int> ranks;
+          for (const unsigned int f : slot_cells[s]->face_indices())
+            if (!slot_cells[s]->at_boundary(f) &&
+                slot_cells[s]->neighbor(f)->is_ghost())
+              ranks.insert(slot_cells[s]->neighbor(f)->subdomain_id());
+          for (const unsigned int rank : ranks)
+            to_send[rank].emplace_back(slot_keys[s], s);
+        }
     for (unsigned int s = owned_slot_count; s < slot_cells.size(); ++s)
       if (!is_padding(s))
-        for (unsigned int i = 0; i < dofs_per_cell; ++i)
-          ghost_dofs.add_index(
-            slot_dof_indices[std::size_t(s) * dofs_per_cell + i]);
-    ghost_dofs.compress();
-    exchange_buffer.reinit(owned_dofs,
-                           ghost_dofs,
-                           dof_handler.get_triangulation().get_communicator());
-
-    send_map.clear();
-    receive_map.clear();
-    const auto &partitioner = *exchange_buffer.get_partitioner();
-    if (dealii::Utilities::MPI::n_mpi_processes(
-          dof_handler.get_triangulation().get_communicator()) > 1)
+        to_receive[slot_cells[s]->subdomain_id()].emplace_back(slot_keys[s], s);
+    std::set<unsigned int> neighbours;
+    for (const auto &entry : to_send)
+      neighbours.insert(entry.first);
+    for (const auto &entry : to_receive)
+      neighbours.insert(entry.first);
+    for (const unsigned int rank : neighbours)
       {
-        // Owned cells with a ghost neighbour send their values; sending all
-        // owned values would be correct too, but costs a full copy per step.
-        for (unsigned int s = 0; s < owned_slot_count; ++s)
-          if (!is_padding(s))
-            {
-              bool on_partition_boundary = false;
-              for (const unsigned int f : slot_cells[s]->face_indices())
-                if (!slot_cells[s]->at_boundary(f) &&
-                    slot_cells[s]->neighbor(f)->is_ghost())
-                  on_partition_boundary = true;
-              if (on_partition_boundary)
-                for (unsigned int c = 0; c < n_components; ++c)
-                  for (unsigned int n = 0; n < nodes_per_cell; ++n)
-                    send_map.emplace_back(offset(s, c, n),
-                                          partitioner.global_to_local(
-                                            dof_index(s, c, n)));
-            }
-        for (unsigned int s = owned_slot_count; s < slot_cells.size(); ++s)
-          if (!is_padding(s))
-            for (unsigned int c = 0; c < n_components; ++c)
-              for (unsigned int n = 0; n < nodes_per_cell; ++n)
-                receive_map.emplace_back(offset(s, c, n),
-                                         partitioner.global_to_local(
-                                           dof_index(s, c, n)));
+        Exchange exchange;
+        exchange.rank = rank;
+        for (auto *list : {&to_send[rank], &to_receive[rank]})
+          std::sort(list->begin(), list->end());
+        for (const auto &[key, slot] : to_send[rank])
+          exchange.send_slots.push_back(slot);
+        for (const auto &[key, slot] : to_receive[rank])
+          exchange.receive_slots.push_back(slot);
+        exchange.send_values.resize(exchange.send_slots.size() * dofs_per_cell);
+        exchange.receive_values.resize(exchange.receive_slots.size() *
+                                       dofs_per_cell);
+        exchanges.push_back(std::move(exchange));
       }
+    requests.resize(2 * exchanges.size());
   }
+
 
   void
   DofLayout::copy_to_dealii(
@@ -175,23 +202,58 @@ namespace GrainFrac
             values[offset(s, c, n)] = source(dof_index(s, c, n));
   }
 
+  std::size_t
+  DofLayout::n_values_sent() const
+  {
+    std::size_t n = 0;
+    for (const auto &exchange : exchanges)
+      n += exchange.send_values.size();
+    return n;
+  }
+
   void
   DofLayout::exchange_ghosts_start(const AlignedDoubles &values) const
   {
-    if (!has_ghosts())
-      return;
-    for (const auto &[layout_index, buffer_index] : send_map)
-      exchange_buffer.local_element(buffer_index) = values[layout_index];
-    exchange_buffer.update_ghost_values_start();
+    // A fixed tag: a rank has one exchange in flight at a time.
+    constexpr int tag = 1107;
+    for (std::size_t e = 0; e < exchanges.size(); ++e)
+      {
+        auto &exchange = exchanges[e];
+        MPI_Irecv(exchange.receive_values.data(),
+                  exchange.receive_values.size(),
+                  MPI_DOUBLE,
+                  exchange.rank,
+                  tag,
+                  communicator,
+                  &requests[2 * e]);
+        double *packed = exchange.send_values.data();
+        for (const unsigned int slot : exchange.send_slots)
+          for (unsigned int c = 0; c < n_components; ++c)
+            for (unsigned int n = 0; n < nodes_per_cell; ++n)
+              *packed++ = values[offset(slot, c, n)];
+        MPI_Isend(exchange.send_values.data(),
+                  exchange.send_values.size(),
+                  MPI_DOUBLE,
+                  exchange.rank,
+                  tag,
+                  communicator,
+                  &requests[2 * e + 1]);
+      }
   }
 
   void
   DofLayout::exchange_ghosts_finish(AlignedDoubles &values) const
   {
-    if (!has_ghosts())
+    if (exchanges.empty())
       return;
-    exchange_buffer.update_ghost_values_finish();
-    for (const auto &[layout_index, buffer_index] : receive_map)
-      values[layout_index] = exchange_buffer.local_element(buffer_index);
+    MPI_Waitall(requests.size(), requests.data(), MPI_STATUSES_IGNORE);
+    for (const auto &exchange : exchanges)
+      {
+        const double *packed = exchange.receive_values.data();
+        for (const unsigned int slot : exchange.receive_slots)
+          for (unsigned int c = 0; c < n_components; ++c)
+            for (unsigned int n = 0; n < nodes_per_cell; ++n)
+              values[offset(slot, c, n)] = *packed++;
+      }
   }
 } // namespace GrainFrac

@@ -154,8 +154,10 @@ namespace GrainFrac
               const unsigned int component,
               const unsigned int node) const
     {
-      return slot_dof_indices[std::size_t(slot) * dofs_per_cell +
-                              component * nodes_per_cell + node];
+      const unsigned int index = component * nodes_per_cell + node;
+      return slot_dof_indices.empty()
+               ? slot_first_dof[slot] + fe_dof_of_layout_index[index]
+               : slot_dof_indices[std::size_t(slot) * dofs_per_cell + index];
     }
 
     /** Copies the owned entries into a deal.II vector of locally owned DoFs. */
@@ -201,11 +203,15 @@ namespace GrainFrac
       return total;
     }
 
+    /** Values this rank sends to its neighbours in one exchange. */
+    std::size_t
+    n_values_sent() const;
+
     /** Whether this rank has ghost cells (and so needs exchanges at all). */
     bool
     has_ghosts() const
     {
-      return !receive_map.empty() || !send_map.empty();
+      return !exchanges.empty();
     }
 
   private:
@@ -213,15 +219,27 @@ namespace GrainFrac
     CellIterator                                       end_iterator;
     std::vector<unsigned int>                          slot_of_active_cell;
     std::vector<std::pair<unsigned int, unsigned int>> category_batches;
-    std::vector<dealii::types::global_dof_index>       slot_dof_indices;
-    std::vector<std::uint64_t>                         slot_keys;
-    unsigned int                                       owned_slot_count = 0;
-    dealii::IndexSet                                   owned_dofs;
+    // deal.II DoF of each slot's first DoF, and of each (component, node)
+    // relative to it; the full table only if the numbering is not cell by
+    // cell (see reinit()).
+    std::vector<dealii::types::global_dof_index> slot_first_dof;
+    std::array<unsigned int, dofs_per_cell>      fe_dof_of_layout_index = {};
+    std::vector<dealii::types::global_dof_index> slot_dof_indices;
+    std::vector<std::uint64_t>                   slot_keys;
+    unsigned int                                 owned_slot_count = 0;
+    dealii::IndexSet                             owned_dofs;
 
-    // Pairs (index in the layout, local index in the exchange buffer).
-    std::vector<std::pair<std::size_t, unsigned int>>          send_map;
-    std::vector<std::pair<std::size_t, unsigned int>>          receive_map;
-    mutable dealii::LinearAlgebra::distributed::Vector<double> exchange_buffer;
+    // The ghost exchange with one neighbouring rank: the slots sent and
+    // received, in the order of their keys, and their packed values.
+    struct Exchange
+    {
+      unsigned int              rank;
+      std::vector<unsigned int> send_slots, receive_slots;
+      std::vector<double>       send_values, receive_values;
+    };
+    MPI_Comm                         communicator = MPI_COMM_SELF;
+    mutable std::vector<Exchange>    exchanges;
+    mutable std::vector<MPI_Request> requests;
   };
 } // namespace GrainFrac
 

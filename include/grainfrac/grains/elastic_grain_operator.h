@@ -66,6 +66,16 @@ namespace GrainFrac
       return bulk_time_step_limit;
     }
 
+    /**
+     * Bytes of cell data (geometry, Lame parameters) apply() reads besides
+     * the nodal arrays: what the benchmark's bandwidth floor counts.
+     */
+    std::size_t
+    cell_data_bytes() const
+    {
+      return (geometry.size() + lambda.size() + mu.size()) * sizeof(double);
+    }
+
     /** Volume of the cell in @p slot (m^3). */
     double
     cell_volume(const unsigned int slot) const

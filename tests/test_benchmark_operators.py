@@ -1,0 +1,69 @@
+"""The operators the benchmark compares compute the same forces: GrainFrac's
+step, the MatrixFree peer, the textbook FEValues/FEInterfaceValues loop and
+the assembled sparse matrix agree to 1e-10 of the largest force at a random
+displacement (elastic case), GrainFrac's cohesive law and the textbook loop
+with the same law point by point agree in the fracture case, and GrainFrac
+and MatrixFree still agree on 2 ranks. A reduced bar of 8 x 20 x 20 grains
+and two steps: the figures it prints are not timed here (speed is measured
+by running the benchmark itself, doc/benchmark.md); the test checks the
+forces and that every documented key is there."""
+
+import json
+import os
+import subprocess
+
+from grainfrac_testing import MPIEXEC, check, fail
+
+BENCHMARK = os.path.join(os.path.dirname(os.environ["GRAINFRAC"]),
+                         "grainfrac-benchmark")
+KEYS = ("cells", "interfaces", "ranks", "ns_per_cell_step",
+        "bytes_per_cell_step", "floor_ns_per_cell_step", "step_over_floor",
+        "matrix_free_ns_per_cell_step", "bytes_sent_per_rank_step",
+        "memory_per_grain_bytes", "triad_bandwidth_GBps")
+
+
+def run(ranks, options):
+    command = [BENCHMARK, "--cells-along-bar", "8", "--steps", "2"] + options
+    if ranks > 1:
+        command = [MPIEXEC, "--allow-run-as-root", "--oversubscribe", "-np",
+                   str(ranks)] + command
+    result = subprocess.run(command, capture_output=True, text=True, timeout=300)
+    if result.returncode != 0:
+        print(result.stdout, result.stderr)
+        fail("grainfrac-benchmark exited with %d: %s"
+             % (result.returncode, result.stderr.strip()))
+    return {line["case"]: line for line in
+            (json.loads(text) for text in result.stdout.splitlines()
+             if text.startswith("{"))}
+
+
+serial = run(1, [])
+elastic, fracture = serial["elastic"], serial["fracture"]
+check(all(key in elastic and key in fracture for key in KEYS),
+      "both cases print every documented key")
+check(elastic["cells"] == 3200 and elastic["ranks"] == 1, "8 x 20 x 20 grains, 1 rank")
+for name in ("reference", "sparse", "matrix_free"):
+    difference = elastic["force_difference_" + name]
+    check(difference < 1e-10,
+          "elastic: GrainFrac's forces equal the %s operator's to %.1e (limit 1e-10)"
+          % (name, difference))
+check(fracture["force_difference_reference"] < 1e-10,
+      "fracture: the cohesive law's forces equal the textbook loop's to %.1e"
+      % fracture["force_difference_reference"])
+check(elastic["bytes_per_cell_step"] > 0 and
+      abs(elastic["floor_ns_per_cell_step"] -
+          elastic["bytes_per_cell_step"] / elastic["triad_bandwidth_GBps"])
+      <= 1e-3 * elastic["floor_ns_per_cell_step"],
+      "the floor is the bytes moved at the triad bandwidth (%.0f bytes, %.1f ns)"
+      % (elastic["bytes_per_cell_step"], elastic["floor_ns_per_cell_step"]))
+
+parallel = run(2, [])["elastic"]
+check(parallel["ranks"] == 2 and parallel["cells"] == 3200
+      and parallel["reference_ns_per_cell_step"] is None,
+      "on 2 ranks: all 3,200 grains, the serial references skipped")
+check(parallel["force_difference_matrix_free"] < 1e-10
+      and parallel["bytes_sent_per_rank_step"] > 0,
+      "on 2 ranks GrainFrac's forces equal MatrixFree's to %.1e, with %d bytes "
+      "of ghost values sent per rank and step"
+      % (parallel["force_difference_matrix_free"],
+         parallel["bytes_sent_per_rank_step"]))
