@@ -354,10 +354,11 @@ namespace
           if (face.area == 0)
             continue;
           area += face.area;
-          const auto &minus = assembly.layout.cell(face.minus_slot);
-          const auto &plus  = assembly.layout.cell(face.plus_slot);
-          outward = outward && std::abs(face.normal.norm() - 1) < 1e-12 &&
-                    (face.normal * (plus->center() - minus->center()) > 0);
+          const auto &minus  = assembly.layout.cell(face.minus_slot);
+          const auto &plus   = assembly.layout.cell(face.plus_slot);
+          const auto  normal = interfaces.face_normal(b, l);
+          outward            = outward && std::abs(normal.norm() - 1) < 1e-12 &&
+                    (normal * (plus->center() - minus->center()) > 0);
         }
     check(outward, "distorted mesh: unit normals, from minus to plus");
     // Moving interior vertices keeps the total interior face area close to
@@ -382,9 +383,9 @@ namespace
           dealii::Tensor<1, 3> centres =
             structured.layout.cell(face.plus_slot)->center() -
             structured.layout.cell(face.minus_slot)->center();
-          worst_normal =
-            std::max(worst_normal,
-                     (face.normal - centres / centres.norm()).norm());
+          worst_normal = std::max(
+            worst_normal,
+            (straight.face_normal(b, l) - centres / centres.norm()).norm());
           for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
             for (unsigned int c = 0; c < 3; ++c)
               worst_normal =
@@ -489,7 +490,7 @@ namespace
       [](const double a, const double b, const double tolerance) {
         return std::abs(a - b) <= tolerance * std::max(std::abs(b), 1e-300);
       };
-    const dealii::Tensor<1, 3> n = face.normal;
+    const dealii::Tensor<1, 3> n = interfaces.face_normal(0, 0);
     dealii::Tensor<1, 3>       tangent({0., 1., 0.});
     tangent -= (tangent * n) * n;
     tangent /= tangent.norm();

@@ -156,8 +156,10 @@ namespace GrainFrac
     const std::size_t      n_b = interfaces.n_batches();
     face_types.assign(n_b * W, 0);
     cracked_faces.assign(n_b * W, 0);
-    factors.assign(n_b * points_per_face * W, 1.);
     const double lambda = settings.homogeneity_index;
+    // Homogeneous interfaces share one batch of ones instead of a factor per
+    // point (32 bytes per interface).
+    factors.assign(lambda > 0 ? n_b * points_per_face * W : W, 1.);
     // The Weibull factor is the inverse CDF of a uniform number derived from
     // the seed and the interface key (and the point), never from a stream
     // consumed in loop order, so the field does not depend on the partition.
@@ -175,12 +177,14 @@ namespace GrainFrac
              std::max(face.minus_material, face.plus_material)});
           if (type != settings.type_of_material_pair.end())
             face_types[std::size_t(b) * W + l] = type->second;
+          const auto centre = settings.initial_crack_boxes.empty()
+                                ? dealii::Point<3>()
+                                : interfaces.face_centre(b, l);
           for (const auto &[low, high] : settings.initial_crack_boxes)
             {
               bool inside = true;
               for (unsigned int d = 0; d < 3; ++d)
-                inside = inside && face.centre[d] >= low[d] &&
-                         face.centre[d] <= high[d];
+                inside = inside && centre[d] >= low[d] && centre[d] <= high[d];
               if (inside)
                 cracked_faces[std::size_t(b) * W + l] = 1;
             }

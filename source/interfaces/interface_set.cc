@@ -83,6 +83,7 @@ namespace GrainFrac
                        const InterfaceProperties::Parameters &properties)
   {
     constexpr unsigned int W = simd_width;
+    this->layout             = &layout;
     nodal                    = parameters.nodal_integration;
 
     // Collect the faces with the reference direction of each side.
@@ -191,10 +192,7 @@ namespace GrainFrac
     weights.assign(std::size_t(batch_count) * 4 * W, 0.);
     stiffnesses.assign(std::size_t(batch_count) * 3 * W, 0.);
     counted.assign(std::size_t(batch_count) * W, 0.);
-    faces.assign(
-      std::size_t(batch_count) * W,
-      FaceInfo{
-        0, 0, 0, dealii::Point<3>(), dealii::Tensor<1, 3>(), 0., 0, 0, 0});
+    faces.assign(std::size_t(batch_count) * W, FaceInfo{0, 0, 0, 0., 0, 0, 0});
     // Lanes without a face get zero weight but a unit normal and unit
     // stiffness, so that a law sees finite input there and its (zero-
     // weighted) traction cannot be NaN.
@@ -303,16 +301,9 @@ namespace GrainFrac
             std::min(time_step_limit, 2. / std::sqrt(omega_squared));
         }
 
-      dealii::Tensor<1, 3> centre_normal =
-        TrilinearGeometry::face_area_vector(x, 0.5, 0.5);
-      centre_normal /= centre_normal.norm();
-      if (centre_normal * minus_to_plus < 0)
-        centre_normal *= -1.;
       faces[index] = FaceInfo{candidate.minus_slot,
                               candidate.plus_slot,
                               candidate.minus_face,
-                              TrilinearGeometry::face_point(x, 0.5, 0.5),
-                              centre_normal,
                               area,
                               8 * layout.cell_key(candidate.minus_slot) +
                                 candidate.minus_face,
@@ -326,6 +317,48 @@ namespace GrainFrac
       place(candidates[i], index_of_candidate[i]);
 
     face_properties.reinit(*this, properties);
+  }
+
+  namespace
+  {
+    /** The vertices of face @p face_no of @p cell, in its face order. */
+    TrilinearGeometry::FaceVertices
+    face_vertices(const DofLayout::CellIterator &cell,
+                  const unsigned int             face_no)
+    {
+      TrilinearGeometry::FaceVertices x;
+      for (unsigned int v = 0; v < 4; ++v)
+        x[v] = cell->vertex(
+          dealii::GeometryInfo<3>::face_to_cell_vertices(face_no, v));
+      return x;
+    }
+  } // namespace
+
+  dealii::Point<3>
+  InterfaceSet::face_centre(const unsigned int batch,
+                            const unsigned int lane) const
+  {
+    const FaceInfo &info = face(batch, lane);
+    return TrilinearGeometry::face_point(
+      face_vertices(layout->cell(info.minus_slot), info.minus_face_no),
+      0.5,
+      0.5);
+  }
+
+  dealii::Tensor<1, 3>
+  InterfaceSet::face_normal(const unsigned int batch,
+                            const unsigned int lane) const
+  {
+    const FaceInfo      &info       = face(batch, lane);
+    const auto          &minus_cell = layout->cell(info.minus_slot);
+    dealii::Tensor<1, 3> normal     = TrilinearGeometry::face_area_vector(
+      face_vertices(minus_cell, info.minus_face_no), 0.5, 0.5);
+    normal /= normal.norm();
+    if (normal *
+          (layout->cell(info.plus_slot)->center() - minus_cell->center()) <
+        0)
+      normal *= -1.;
+    return normal;
   }
 
   void

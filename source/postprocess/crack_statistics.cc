@@ -52,15 +52,16 @@ namespace GrainFrac
               const double D = damage[std::size_t(b) * simd_width + l];
               if (interfaces.count_weight(b)[l] == 0 || D <= 0)
                 continue;
-              const auto &face = interfaces.face(b, l);
-              *weight += face.area * D;
+              const double area   = interfaces.face(b, l).area;
+              const auto   centre = interfaces.face_centre(b, l);
+              *weight += area * D;
               for (unsigned int d = 0; d < 3; ++d)
-                moment[d] += face.area * D * face.centre[d];
+                moment[d] += area * D * centre[d];
               if (D >= 1)
                 {
-                  *broken_area += face.area;
+                  *broken_area += area;
                   for (unsigned int d = 0; d < 3; ++d)
-                    broken_moment[d] += face.area * face.centre[d];
+                    broken_moment[d] += area * centre[d];
                 }
             }
       const auto  global = sums_over_ranks(local, simulator.communicator());

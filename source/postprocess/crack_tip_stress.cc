@@ -64,32 +64,38 @@ namespace GrainFrac
               "Postprocess/" + name +
                 ": the interface law does not "
                 "report tractions.");
+      if (!faces_found)
+        {
+          for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+            for (unsigned int l = 0; l < W; ++l)
+              {
+                if (interfaces.count_weight(b)[l] == 0 ||
+                    std::abs(interfaces.face_normal(b, l)[1]) < 0.99)
+                  continue;
+                const auto centre = interfaces.face_centre(b, l);
+                if (std::abs(centre[1] - plane_y) > 1e-6 * segment_length ||
+                    centre[0] <= tip_x)
+                  continue;
+                const unsigned int k = static_cast<unsigned int>(
+                  (centre[0] - tip_x) / segment_length);
+                if (k < n_segments)
+                  faces_ahead.push_back({{b, l, k}});
+              }
+          faces_found = true;
+        }
       // Force and area per segment, then both summed over the ranks.
       std::vector<ExactSum> local(2 * n_segments);
-      for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
-        for (unsigned int l = 0; l < W; ++l)
+      for (const auto &[b, l, k] : faces_ahead)
+        for (unsigned int q = 0; q < P; ++q)
           {
-            const auto &face = interfaces.face(b, l);
-            if (interfaces.count_weight(b)[l] == 0 ||
-                std::abs(face.normal[1]) < 0.99 ||
-                std::abs(face.centre[1] - plane_y) > 1e-6 * segment_length ||
-                face.centre[0] <= tip_x)
-              continue;
-            const unsigned int k = static_cast<unsigned int>(
-              (face.centre[0] - tip_x) / segment_length);
-            if (k >= n_segments)
-              continue;
-            for (unsigned int q = 0; q < P; ++q)
-              {
-                const double *t =
-                  tractions.data() + ((std::size_t(b) * P + q) * W + l) * 3;
-                double normal_traction = 0;
-                for (unsigned int c = 0; c < 3; ++c)
-                  normal_traction += t[c] * interfaces.normal(b, q)[c * W + l];
-                const double area = interfaces.jxw(b, q)[l];
-                local[2 * k] += normal_traction * area;
-                local[2 * k + 1] += area;
-              }
+            const double *t =
+              tractions.data() + ((std::size_t(b) * P + q) * W + l) * 3;
+            double normal_traction = 0;
+            for (unsigned int c = 0; c < 3; ++c)
+              normal_traction += t[c] * interfaces.normal(b, q)[c * W + l];
+            const double area = interfaces.jxw(b, q)[l];
+            local[2 * k] += normal_traction * area;
+            local[2 * k + 1] += area;
           }
       const auto global = sums_over_ranks(local, simulator.communicator());
       for (unsigned int k = 0; k < n_segments; ++k)

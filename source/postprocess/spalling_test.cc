@@ -129,10 +129,9 @@ namespace GrainFrac
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
         for (unsigned int l = 0; l < simd_width; ++l)
           {
-            const auto &face = interfaces.face(b, l);
             if (interfaces.count_weight(b)[l] != 0 &&
-                std::abs(face.normal[axis]) > 0.99)
-              local_positions.push_back(face.centre[axis]);
+                std::abs(interfaces.face_normal(b, l)[axis]) > 0.99)
+              local_positions.push_back(interfaces.face_centre(b, l)[axis]);
           }
       // Every rank builds the same list of sections from all positions;
       // positions closer than a millionth of the bar length are one.
@@ -153,18 +152,17 @@ namespace GrainFrac
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
         for (unsigned int l = 0; l < simd_width; ++l)
           {
-            const auto &face = interfaces.face(b, l);
             if (interfaces.count_weight(b)[l] == 0 ||
-                std::abs(face.normal[axis]) <= 0.99)
+                std::abs(interfaces.face_normal(b, l)[axis]) <= 0.99)
               continue;
             const auto section =
               std::lower_bound(section_positions.begin(),
                                section_positions.end(),
-                               face.centre[axis] - tolerance);
+                               interfaces.face_centre(b, l)[axis] - tolerance);
             const int index =
               static_cast<int>(section - section_positions.begin());
             face_section[std::size_t(b) * simd_width + l] = index;
-            local_areas[index] += face.area;
+            local_areas[index] += interfaces.face(b, l).area;
           }
       section_areas = sums_over_ranks(local_areas, communicator);
     }

@@ -97,8 +97,10 @@ namespace GrainFrac
     const double *
     strength_factors(const unsigned int batch, const unsigned int q) const
     {
-      return factors.data() +
-             (std::size_t(batch) * points_per_face + q) * simd_width;
+      return factors.size() == simd_width
+               ? factors.data()
+               : factors.data() +
+                   (std::size_t(batch) * points_per_face + q) * simd_width;
     }
 
     double
@@ -127,7 +129,8 @@ namespace GrainFrac
     Parameters                settings;
     std::vector<std::uint8_t> face_types;    // [batch * W + lane]
     std::vector<std::uint8_t> cracked_faces; // [batch * W + lane]
-    AlignedDoubles            factors;       // [(batch * 4 + q) * W + lane]
+    // [(batch * 4 + q) * W + lane], or one batch of ones if homogeneous.
+    AlignedDoubles factors;
   };
 } // namespace GrainFrac
 

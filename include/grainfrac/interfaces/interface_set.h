@@ -54,15 +54,17 @@ namespace GrainFrac
       parse_parameters(dealii::ParameterHandler &prm);
     };
 
-    /** Per real face: what output and postprocessors need. */
+    /**
+     * Per real face: what output and postprocessors need (its centre and
+     * normal are computed when asked for, face_centre() and face_normal(),
+     * rather than stored for every face).
+     */
     struct FaceInfo
     {
-      unsigned int         minus_slot;
-      unsigned int         plus_slot;
-      unsigned int         minus_face_no;
-      dealii::Point<3>     centre;
-      dealii::Tensor<1, 3> normal;
-      double               area;
+      unsigned int minus_slot;
+      unsigned int plus_slot;
+      unsigned int minus_face_no;
+      double       area;
       /** Partition-independent key: minus cell key * 8 + its face number. */
       std::uint64_t key;
       /** Material ids of the two grains. */
@@ -167,6 +169,14 @@ namespace GrainFrac
       return faces[std::size_t(batch) * simd_width + lane];
     }
 
+    /** The centre of a real face (m): its parametric midpoint. */
+    dealii::Point<3>
+    face_centre(unsigned int batch, unsigned int lane) const;
+
+    /** The unit normal at the centre of a real face, from minus to plus. */
+    dealii::Tensor<1, 3>
+    face_normal(unsigned int batch, unsigned int lane) const;
+
     // --- the order of the nodal sums -----------------------------------------
     //
     // A node of a hexahedron lies on one face of its cell per reference
@@ -251,6 +261,7 @@ namespace GrainFrac
     AlignedDoubles              stiffnesses;
     AlignedDoubles              counted;
     std::vector<FaceInfo>       faces;
+    const DofLayout            *layout     = nullptr;
     std::array<unsigned int, 4> pass_first = {{0, 0, 0, 0}};
     std::vector<DeferredSide>   batch_deferred_side;
     std::vector<unsigned int>   batch_deferred_index;

@@ -3,6 +3,9 @@
 
 #include <grainfrac/postprocess/postprocessor.h>
 
+#include <array>
+#include <vector>
+
 namespace GrainFrac
 {
   namespace Postprocessors
@@ -35,6 +38,10 @@ namespace GrainFrac
       double       tip_x          = 0;
       double       segment_length = 0;
       unsigned int n_segments     = 10;
+      // The faces on the plane ahead of the tip: (batch, lane, segment),
+      // found at the first evaluation.
+      std::vector<std::array<unsigned int, 3>> faces_ahead;
+      bool                                     faces_found = false;
     };
   } // namespace Postprocessors
 } // namespace GrainFrac
