@@ -942,28 +942,20 @@ main(int argc, char **argv)
     layout.exchange_ghosts_finish(u_exchanged);
     grains.apply(u_exchanged, force);
     law.add_all_forces(interfaces, u_exchanged, force);
-    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
-      if (!layout.is_padding(s))
-        for (unsigned int c = 0; c < 3; ++c)
-          for (unsigned int n = 0; n < 8; ++n)
-            {
-              mf_u(layout.dof_index(s, c, n)) = u[layout.offset(s, c, n)];
-              mf_inverse_mass(layout.dof_index(s, c, n)) =
-                inverse_mass[layout.offset(s, c, n)];
-            }
+    MatrixFreeOperator::VectorType our_force;
+    matrix_free.initialize_dof_vector(our_force);
+    layout.copy_to_dealii(u, mf_u);
+    layout.copy_to_dealii(inverse_mass, mf_inverse_mass);
+    layout.copy_to_dealii(force, our_force);
     matrix_free.apply(mf_force, mf_u);
     double mf_scale = 0, mf_difference = 0;
-    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
-      if (!layout.is_padding(s))
-        for (unsigned int c = 0; c < 3; ++c)
-          for (unsigned int n = 0; n < 8; ++n)
-            {
-              const double theirs = mf_force(layout.dof_index(s, c, n));
-              mf_scale            = std::max(mf_scale, std::abs(theirs));
-              mf_difference =
-                std::max(mf_difference,
-                         std::abs(theirs - force[layout.offset(s, c, n)]));
-            }
+    for (unsigned int i = 0; i < mf_force.locally_owned_size(); ++i)
+      {
+        const double theirs = mf_force.local_element(i);
+        mf_scale            = std::max(mf_scale, std::abs(theirs));
+        mf_difference       = std::max(mf_difference,
+                                 std::abs(theirs - our_force.local_element(i)));
+      }
     mf_difference = dealii::Utilities::MPI::max(mf_difference, MPI_COMM_WORLD) /
                     dealii::Utilities::MPI::max(mf_scale, MPI_COMM_WORLD);
     if (!(mf_difference <= 1e-10))

@@ -190,18 +190,6 @@ namespace GrainFrac
             target(dof_index(s, c, n)) = values[offset(s, c, n)];
   }
 
-  void
-  DofLayout::copy_from_dealii(
-    const dealii::LinearAlgebra::distributed::Vector<double> &source,
-    AlignedDoubles                                           &values) const
-  {
-    for (unsigned int s = 0; s < owned_slot_count; ++s)
-      if (!is_padding(s))
-        for (unsigned int c = 0; c < n_components; ++c)
-          for (unsigned int n = 0; n < nodes_per_cell; ++n)
-            values[offset(s, c, n)] = source(dof_index(s, c, n));
-  }
-
   std::size_t
   DofLayout::n_values_sent() const
   {

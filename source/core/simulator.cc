@@ -399,11 +399,12 @@ namespace GrainFrac
   Simulator::check_stability(const double kinetic_energy,
                              const double max_speed) const
   {
-    const double work = loads.external_work(mpi_communicator);
+    // The work put in and the damping dissipation, in one reduction.
+    const auto totals =
+      sums_over_ranks({loads.local_external_work(), local_damping},
+                      mpi_communicator);
     const double bound =
-      10. * (reference_energy + std::abs(work) +
-             sum_over_ranks(local_damping, mpi_communicator)) +
-      1e-30;
+      10. * (reference_energy + std::abs(totals[0]) + totals[1]) + 1e-30;
     std::ostringstream message;
     message << std::scientific << std::setprecision(3);
     if (!std::isfinite(kinetic_energy) || !std::isfinite(max_speed))

@@ -300,13 +300,13 @@ namespace GrainFrac
                        : 0.5 * (dof.velocity_before + dof.previous_velocity);
   }
 
-  double
-  BoundaryConditions::external_work(MPI_Comm communicator) const
+  ExactSum
+  BoundaryConditions::local_external_work() const
   {
     ExactSum work;
     for (const auto &load : loads)
       work += load.work;
-    return sum_over_ranks(work, communicator);
+    return work;
   }
 
   std::vector<std::string>

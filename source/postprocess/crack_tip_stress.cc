@@ -47,6 +47,29 @@ namespace GrainFrac
     }
 
     void
+    CrackTipStress::initialize(const Simulator &simulator)
+    {
+      constexpr unsigned int W          = simd_width;
+      const auto            &interfaces = simulator.interfaces();
+      faces_ahead.clear();
+      for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+        for (unsigned int l = 0; l < W; ++l)
+          {
+            if (interfaces.count_weight(b)[l] == 0 ||
+                std::abs(interfaces.face_normal(b, l)[1]) < 0.99)
+              continue;
+            const auto centre = interfaces.face_centre(b, l);
+            if (std::abs(centre[1] - plane_y) > 1e-6 * segment_length ||
+                centre[0] <= tip_x)
+              continue;
+            const unsigned int k =
+              static_cast<unsigned int>((centre[0] - tip_x) / segment_length);
+            if (k < n_segments)
+              faces_ahead.push_back({{b, l, k}});
+          }
+    }
+
+    void
     CrackTipStress::evaluate(const Simulator &simulator,
                              HistoryColumns  &columns)
     {
@@ -64,25 +87,6 @@ namespace GrainFrac
               "Postprocess/" + name +
                 ": the interface law does not "
                 "report tractions.");
-      if (!faces_found)
-        {
-          for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
-            for (unsigned int l = 0; l < W; ++l)
-              {
-                if (interfaces.count_weight(b)[l] == 0 ||
-                    std::abs(interfaces.face_normal(b, l)[1]) < 0.99)
-                  continue;
-                const auto centre = interfaces.face_centre(b, l);
-                if (std::abs(centre[1] - plane_y) > 1e-6 * segment_length ||
-                    centre[0] <= tip_x)
-                  continue;
-                const unsigned int k = static_cast<unsigned int>(
-                  (centre[0] - tip_x) / segment_length);
-                if (k < n_segments)
-                  faces_ahead.push_back({{b, l, k}});
-              }
-          faces_found = true;
-        }
       // Force and area per segment, then both summed over the ranks.
       std::vector<ExactSum> local(2 * n_segments);
       for (const auto &[b, l, k] : faces_ahead)

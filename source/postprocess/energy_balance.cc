@@ -23,15 +23,14 @@ namespace GrainFrac
       // is the same on any number of ranks.
       const auto            comm  = simulator.communicator();
       std::vector<ExactSum> local = {
-        simulator.grains().strain_energy(simulator.displacement())};
+        simulator.grains().strain_energy(simulator.displacement()),
+        simulator.boundary_conditions().local_external_work()};
       const auto law_energies =
         simulator.interface_law().energies(simulator.interfaces(),
                                            simulator.displacement());
       for (const auto &entry : law_energies)
         local.push_back(entry.second);
-      auto global = sums_over_ranks(local, comm);
-      global.insert(global.begin() + 1,
-                    simulator.boundary_conditions().external_work(comm));
+      const auto global = sums_over_ranks(local, comm);
 
       // The simulator has the kinetic energy of this step already.
       const double kinetic_energy = simulator.kinetic_energy();

@@ -166,12 +166,6 @@ namespace GrainFrac
       const AlignedDoubles                               &values,
       dealii::LinearAlgebra::distributed::Vector<double> &target) const;
 
-    /** The reverse of copy_to_dealii(); ghost slots are left untouched. */
-    void
-    copy_from_dealii(
-      const dealii::LinearAlgebra::distributed::Vector<double> &source,
-      AlignedDoubles                                           &values) const;
-
     /** Starts sending the owned values that neighbouring ranks need. */
     void
     exchange_ghosts_start(const AlignedDoubles &values) const;

@@ -95,16 +95,6 @@ namespace GrainFrac
     return condition >= 0. ? if_true : if_false;
   }
 
-  /** The sum of the lanes. */
-  inline double
-  sum_lanes(const VectorizedDouble value)
-  {
-    double total = 0;
-    for (unsigned int l = 0; l < simd_width; ++l)
-      total += value[l];
-    return total;
-  }
-
   inline VectorizedDouble
   max(const VectorizedDouble a, const VectorizedDouble b)
   {

@@ -108,12 +108,12 @@ namespace GrainFrac
                                 AlignedDoubles &velocity) const;
 
     /**
-     * Work done by all loads so far (J), summed exactly over every node's
-     * step increments and over the ranks: the same on any partition.
-     * Collective.
+     * Work done by all loads so far on this rank's nodes (J), summed exactly
+     * over every node's step increments; sum_over_ranks() gives the total,
+     * the same on any partition.
      */
-    double
-    external_work(MPI_Comm communicator) const;
+    ExactSum
+    local_external_work() const;
 
     /** Names of the active loads, in order. */
     std::vector<std::string>

@@ -27,6 +27,10 @@ namespace GrainFrac
       void
       parse_parameters(dealii::ParameterHandler &prm) override;
 
+      /** Finds the faces on the plane ahead of the tip. */
+      void
+      initialize(const Simulator &simulator) override;
+
       void
       evaluate(const Simulator &simulator, HistoryColumns &columns) override;
 
@@ -38,10 +42,8 @@ namespace GrainFrac
       double       tip_x          = 0;
       double       segment_length = 0;
       unsigned int n_segments     = 10;
-      // The faces on the plane ahead of the tip: (batch, lane, segment),
-      // found at the first evaluation.
+      // The faces on the plane ahead of the tip: (batch, lane, segment).
       std::vector<std::array<unsigned int, 3>> faces_ahead;
-      bool                                     faces_found = false;
     };
   } // namespace Postprocessors
 } // namespace GrainFrac
