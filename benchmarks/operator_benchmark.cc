@@ -62,6 +62,8 @@
 #include <grainfrac/interfaces/mixed_mode_cohesive_law.h>
 #include <grainfrac/time_integration/central_difference.h>
 
+#include "fused_elastic_step.h"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -981,6 +983,81 @@ main(int argc, char **argv)
                         << mf_step / ours.full
                         << ", \"force_difference_matrix_free\": "
                         << mf_difference;
+
+    // The cell-centric fused step (fused_elastic_step.h), a prototype of the
+    // kernel doc/benchmark.md plans: checked against one step of GrainFrac's
+    // (velocity and displacement after it), then timed with the same ghost
+    // exchange before each sweep.
+    try
+      {
+        const FusedElasticStep fused(layout,
+                                     grains,
+                                     interfaces,
+                                     materials.material(0).lame_lambda(),
+                                     materials.material(0).shear_modulus());
+        AlignedDoubles ours_v = layout.make_vector(), ours_d = u_exchanged;
+        grains.apply(u_exchanged, force);
+        law.add_all_forces(interfaces, u_exchanged, force);
+        integrator.update(layout,
+                          force,
+                          inverse_mass,
+                          grains.lumped_mass(),
+                          dt,
+                          dt,
+                          ours_v,
+                          ours_d);
+        AlignedDoubles fused_v = layout.make_vector(),
+                       fused_d = layout.make_vector();
+        fused.step(u_exchanged, fused_d, fused_v, dt);
+        const std::size_t n_owned =
+          std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
+        double v_scale = 0, v_difference = 0, d_scale = 0, d_difference = 0;
+        for (std::size_t i = 0; i < n_owned; ++i)
+          {
+            v_scale = std::max(v_scale, std::abs(ours_v[i]));
+            v_difference =
+              std::max(v_difference, std::abs(ours_v[i] - fused_v[i]));
+            d_scale = std::max(d_scale, std::abs(ours_d[i]));
+            d_difference =
+              std::max(d_difference, std::abs(ours_d[i] - fused_d[i]));
+          }
+        const double fused_difference =
+          std::max(dealii::Utilities::MPI::max(v_difference, MPI_COMM_WORLD) /
+                     dealii::Utilities::MPI::max(v_scale, MPI_COMM_WORLD),
+                   dealii::Utilities::MPI::max(d_difference, MPI_COMM_WORLD) /
+                     dealii::Utilities::MPI::max(d_scale, MPI_COMM_WORLD));
+        if (!(fused_difference <= 1e-10))
+          {
+            std::cerr << "grainfrac-benchmark: the fused step disagrees with "
+                         "GrainFrac's (relative "
+                      << fused_difference << ")" << std::endl;
+            return 1;
+          }
+        AlignedDoubles buffers[2]  = {u, layout.make_vector()};
+        AlignedDoubles velocity    = layout.make_vector();
+        unsigned int   current     = 0;
+        const double   fused_time  = per_cell_step(steps, [&]() {
+          layout.exchange_ghosts_start(buffers[current]);
+          layout.exchange_ghosts_finish(buffers[current]);
+          fused.step(buffers[current], buffers[1 - current], velocity, dt);
+          current = 1 - current;
+        });
+        const double   fused_bytes = fused.bytes_per_cell();
+        matrix_free_figures
+          << ", \"fused_ns_per_cell_step\": " << ns(fused_time)
+          << ", \"fused_bytes_per_cell_step\": " << fused_bytes
+          << ", \"fused_step_over_floor\": "
+          << fused_time * bandwidth / fused_bytes
+          << ", \"fused_speedup\": " << ours.full / fused_time
+          << ", \"fused_difference\": " << fused_difference;
+      }
+    catch (const std::runtime_error &error)
+      {
+        if (is_root)
+          std::cerr << "grainfrac-benchmark: " << error.what()
+                    << "; fused step not timed" << std::endl;
+        matrix_free_figures << ", \"fused_ns_per_cell_step\": null";
+      }
     const double reference =
       time_dealii_step(std::max(1u, steps / 50),
                        u_dealii,

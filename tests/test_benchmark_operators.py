@@ -1,7 +1,8 @@
 """The operators the benchmark compares compute the same forces: GrainFrac's
 step, the MatrixFree peer, the textbook FEValues/FEInterfaceValues loop and
 the assembled sparse matrix agree to 1e-10 of the largest force at a random
-displacement (elastic case), GrainFrac's cohesive law and the textbook loop
+displacement (elastic case), one step of the cell-centric fused prototype
+gives the velocity and displacement of GrainFrac's step, GrainFrac's cohesive law and the textbook loop
 with the same law point by point agree in the fracture case, and GrainFrac
 and MatrixFree still agree on 2 ranks. A reduced bar of 8 x 20 x 20 grains
 and two steps: the figures it prints are not timed here (speed is measured
@@ -41,12 +42,19 @@ serial = run(1, [])
 elastic, fracture = serial["elastic"], serial["fracture"]
 check(all(key in elastic and key in fracture for key in KEYS),
       "both cases print every documented key")
+check("fused_ns_per_cell_step" in elastic
+      and elastic["fused_bytes_per_cell_step"] < elastic["bytes_per_cell_step"],
+      "the fused prototype streams %.0f bytes per cell-step against %.0f"
+      % (elastic["fused_bytes_per_cell_step"], elastic["bytes_per_cell_step"]))
 check(elastic["cells"] == 3200 and elastic["ranks"] == 1, "8 x 20 x 20 grains, 1 rank")
 for name in ("reference", "sparse", "matrix_free"):
     difference = elastic["force_difference_" + name]
     check(difference < 1e-10,
           "elastic: GrainFrac's forces equal the %s operator's to %.1e (limit 1e-10)"
           % (name, difference))
+check(elastic["fused_difference"] < 1e-12,
+      "elastic: one step of the fused prototype gives GrainFrac's velocity and "
+      "displacement to %.1e (limit 1e-12)" % elastic["fused_difference"])
 check(fracture["force_difference_reference"] < 1e-10,
       "fracture: the cohesive law's forces equal the textbook loop's to %.1e"
       % fracture["force_difference_reference"])
@@ -67,3 +75,6 @@ check(parallel["force_difference_matrix_free"] < 1e-10
       "of ghost values sent per rank and step"
       % (parallel["force_difference_matrix_free"],
          parallel["bytes_sent_per_rank_step"]))
+check(parallel["fused_difference"] < 1e-12,
+      "on 2 ranks the fused prototype, reading its neighbours' ghost values, "
+      "still gives GrainFrac's step to %.1e" % parallel["fused_difference"])
