@@ -2,7 +2,9 @@
 // with a tolerance and returns non-zero when it fails.
 //
 //   grainfrac-unit-tests patch_test | pulse_shapes | parameter_defaults |
-//                        face_orientation
+//                        face_orientation | cohesive_law | interface_types |
+//                        batch_versus_point | weibull_field | exact_sum |
+//                        mass_lumping
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
@@ -20,6 +22,7 @@
 #include <deal.II/grid/grid_tools.h>
 
 #include <grainfrac/core/dof_layout.h>
+#include <grainfrac/core/error.h>
 #include <grainfrac/core/exact_sum.h>
 #include <grainfrac/core/key_hash.h>
 #include <grainfrac/core/simulator.h>
@@ -29,9 +32,11 @@
 #include <grainfrac/loading/pulse_shape.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <iomanip>
 #include <iostream>
 #include <map>
 #include <sstream>
@@ -908,6 +913,145 @@ namespace
    * ExactSum: the sum is exact, rounded once, and does not depend on the
    * order of the terms or on how they are split into partial sums.
    */
+  /**
+   * A layout and grain operator of one hexahedron, the unit cube of edge
+   * 1 mm with vertex 7 moved to (@p corner, @p corner, @p corner) mm.
+   */
+  struct OneCell
+  {
+    dealii::parallel::distributed::Triangulation<3> mesh;
+    dealii::FESystem<3>                             fe;
+    dealii::DoFHandler<3>                           dofs;
+    GrainMaterials                                  materials;
+    DofLayout                                       layout;
+    ElasticGrainOperator                            grains;
+
+    explicit OneCell(const double corner)
+        : mesh(MPI_COMM_WORLD)
+        , fe(dealii::FE_DGQ<3>(1), 3)
+    {
+      std::vector<dealii::Point<3>> x(8);
+      for (unsigned int v = 0; v < 8; ++v)
+        x[v] = 1e-3 * dealii::Point<3>(v & 1, (v >> 1) & 1, (v >> 2) & 1);
+      x[7] = 1e-3 * dealii::Point<3>(corner, corner, corner);
+      dealii::Triangulation<3> coarse;
+      dealii::GridGenerator::general_cell(coarse, x);
+      mesh.copy_triangulation(coarse);
+      dofs.reinit(mesh);
+      dofs.distribute_dofs(fe);
+      dealii::ParameterHandler prm;
+      GrainMaterials::declare_parameters(prm);
+      materials.parse_parameters(prm);
+      layout.reinit(dofs,
+                    ElasticGrainOperator::classify_cells(dofs),
+                    ElasticGrainOperator::n_categories);
+    }
+  };
+
+  /**
+   * Row-sum lumping on a hexahedron with a folded corner: every nodal mass
+   * is positive although vertex quadrature would give that corner a
+   * negative one, and the masses keep the cell's mass and first moment
+   * (both integrated here with an independent 3x3x3 Gauss rule). A cell
+   * folded until its Jacobian is negative at a Gauss point is refused with
+   * its position and scaled Jacobian.
+   */
+  void
+  mass_lumping()
+  {
+    OneCell    folded(0.6);
+    const auto density = folded.materials.material(0).density;
+    folded.grains.reinit(folded.layout, folded.materials);
+    const auto                     &cell = folded.layout.cell(0);
+    std::array<dealii::Point<3>, 8> x;
+    for (unsigned int v = 0; v < 8; ++v)
+      x[v] = cell->vertex(v);
+    // d x / d xi of the trilinear map, and the map itself.
+    const auto map = [&](const dealii::Point<3> &xi) {
+      dealii::Point<3> point;
+      for (unsigned int v = 0; v < 8; ++v)
+        {
+          double weight = 1;
+          for (unsigned int k = 0; k < 3; ++k)
+            weight *= ((v >> k) & 1) ? xi[k] : 1 - xi[k];
+          point += weight * x[v];
+        }
+      return point;
+    };
+    const auto det_jacobian = [&](const dealii::Point<3> &xi) {
+      dealii::Tensor<2, 3> J;
+      for (unsigned int v = 0; v < 8; ++v)
+        for (unsigned int k = 0; k < 3; ++k)
+          {
+            double derivative = 1;
+            for (unsigned int j = 0; j < 3; ++j)
+              derivative *= (j == k) ? (((v >> j) & 1) ? 1. : -1.)
+                                     : (((v >> j) & 1) ? xi[j] : 1 - xi[j]);
+            for (unsigned int c = 0; c < 3; ++c)
+              J[c][k] += derivative * x[v][c];
+          }
+      return dealii::determinant(J);
+    };
+    check(
+      folded.layout.batch_range(ElasticGrainOperator::general_cells).second > 0,
+      "the folded cell is not affine");
+    const double       corner_det = det_jacobian(dealii::Point<3>(1, 1, 1));
+    std::ostringstream corner_mass;
+    corner_mass << std::setprecision(3) << density * corner_det / 8;
+    check(corner_det < 0,
+          "vertex quadrature would give its folded corner the mass rho det "
+          "J / 8 = " +
+            corner_mass.str() + " kg");
+
+    const double     g[3] = {0.5 - std::sqrt(0.15), 0.5, 0.5 + std::sqrt(0.15)};
+    const double     w[3] = {5. / 18, 8. / 18, 5. / 18};
+    double           mass = 0;
+    dealii::Point<3> moment;
+    for (unsigned int i = 0; i < 27; ++i)
+      {
+        const dealii::Point<3> xi(g[i % 3], g[(i / 3) % 3], g[i / 9]);
+        const double           weight =
+          w[i % 3] * w[(i / 3) % 3] * w[i / 9] * density * det_jacobian(xi);
+        mass += weight;
+        moment += weight * map(xi);
+      }
+    double           smallest = 1e300, lumped = 0;
+    dealii::Point<3> lumped_moment;
+    for (unsigned int v = 0; v < 8; ++v)
+      {
+        const double m = folded.grains.node_mass(0, v);
+        smallest       = std::min(smallest, m);
+        lumped += m;
+        lumped_moment += m * x[v];
+      }
+    std::ostringstream figures;
+    figures << std::setprecision(3) << "every nodal mass is positive (smallest "
+            << smallest << " kg, " << smallest / (mass / 8)
+            << " of the mean m / 8)";
+    check(smallest > 0, figures.str());
+    check(std::abs(lumped - mass) < 1e-13 * mass,
+          "the nodal masses sum to the cell's mass rho V");
+    check((lumped_moment - moment).norm() < 1e-13 * moment.norm(),
+          "and keep its first moment, the centre of mass");
+
+    OneCell     inverted(0.4);
+    std::string message;
+    try
+      {
+        inverted.grains.reinit(inverted.layout, inverted.materials);
+      }
+    catch (const InputError &error)
+      {
+        message = error.what();
+      }
+    check(message.find("scaled Jacobian") != std::string::npos &&
+            message.find("near 0.000") != std::string::npos &&
+            message.find("at a Gauss point") != std::string::npos,
+          "a cell folded beyond its Gauss points is refused with where and "
+          "how bad: \"" +
+            message.substr(0, 120) + "...\"");
+  }
+
   void
   exact_sum()
   {
@@ -1002,7 +1146,8 @@ main(int argc, char **argv)
     {"interface_types", interface_types},
     {"batch_versus_point", batch_versus_point},
     {"weibull_field", weibull_field},
-    {"exact_sum", exact_sum}};
+    {"exact_sum", exact_sum},
+    {"mass_lumping", mass_lumping}};
   if (argc != 2 || cases.count(argv[1]) == 0)
     {
       std::cerr

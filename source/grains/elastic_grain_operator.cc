@@ -8,7 +8,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <limits>
+#include <sstream>
+#include <string>
 
 namespace GrainFrac
 {
@@ -46,6 +49,78 @@ namespace GrainFrac
             1e-12 * scale)
           return false;
       return true;
+    }
+
+    /** N_v at Gauss point q of the unit cell (lexicographic numbering). */
+    double
+    trilinear_shape_value(const unsigned int v, const unsigned int q)
+    {
+      double value = 1;
+      for (unsigned int k = 0; k < 3; ++k)
+        {
+          const double xi = gauss_points[(q >> k) & 1];
+          value *= ((v >> k) & 1) ? xi : 1 - xi;
+        }
+      return value;
+    }
+
+    std::string
+    position(const DofLayout::CellIterator &cell)
+    {
+      std::ostringstream text;
+      text << std::setprecision(4) << cell->center()[0] << ", "
+           << cell->center()[1] << ", " << cell->center()[2];
+      return text.str();
+    }
+
+    /**
+     * The scaled Jacobian of a cell at a reference point: det J over the
+     * product of the lengths of J's columns, 1 for a cube, 0 for a
+     * degenerate cell and negative for an inverted one.
+     */
+    double
+    scaled_jacobian(const Vertices &x, const dealii::Point<3> &xi)
+    {
+      const auto J       = TrilinearGeometry::jacobian(x, xi);
+      double     lengths = 1;
+      for (unsigned int d = 0; d < 3; ++d)
+        {
+          double column = 0;
+          for (unsigned int c = 0; c < 3; ++c)
+            column += J[c][d] * J[c][d];
+          lengths *= std::sqrt(column);
+        }
+      return lengths > 0 ? dealii::determinant(J) / lengths : 0.;
+    }
+
+    /**
+     * Refuses a cell whose Jacobian is not positive at a Gauss point (its
+     * stiffness and mass cannot be integrated), with where it is, how bad,
+     * and what to change.
+     */
+    [[noreturn]] void
+    throw_unusable_cell(const Vertices &x, const std::string &where)
+    {
+      double at_gauss_points = 1, at_corners = 1;
+      for (unsigned int q = 0; q < 8; ++q)
+        at_gauss_points =
+          std::min(at_gauss_points, scaled_jacobian(x, gauss_point(q)));
+      for (unsigned int v = 0; v < 8; ++v)
+        at_corners = std::min(
+          at_corners,
+          scaled_jacobian(x, dealii::GeometryInfo<3>::unit_cell_vertex(v)));
+      std::ostringstream text;
+      text << std::setprecision(3) << "A cell of the mesh near " << where
+           << " m is inverted or degenerate: its scaled Jacobian (det J over "
+              "the product of its edge lengths, 1 for a cube) is "
+           << at_gauss_points << " at a Gauss point and " << at_corners
+           << " at a corner; it must be positive at the Gauss points. Check "
+              "the vertex order of that cell, or remesh: with Gmsh, split "
+              "tetrahedra into hexahedra (Mesh.SubdivisionAlgorithm = 2 "
+              "without Mesh.RecombineAll, as parameter_files/ucs_cylinder.geo "
+              "does), use smaller elements near curved surfaces, or a "
+              "structured (transfinite) hexahedral mesh.";
+      throw InputError(text.str());
     }
 
     /** LS-DYNA's characteristic length of a solid: volume over largest face. */
@@ -110,16 +185,16 @@ namespace GrainFrac
         const unsigned int b = s / W, lane = s % W;
 
         double volume = 0;
+        double gauss_determinants[8];
+        for (unsigned int q = 0; q < 8; ++q)
+          gauss_determinants[q] =
+            dealii::determinant(TrilinearGeometry::jacobian(x, gauss_point(q)));
+        if (*std::min_element(gauss_determinants, gauss_determinants + 8) <= 0)
+          throw_unusable_cell(x, position(cell));
         for (unsigned int q = 0; q < 8; ++q)
           {
             const auto   J   = TrilinearGeometry::jacobian(x, gauss_point(q));
-            const double det = dealii::determinant(J);
-            require(det > 0,
-                    "A cell of the mesh is inverted or degenerate (negative "
-                    "Jacobian) near " +
-                      std::to_string(cell->center()[0]) + ", " +
-                      std::to_string(cell->center()[1]) + ", " +
-                      std::to_string(cell->center()[2]) + " m.");
+            const double det = gauss_determinants[q];
             volume += det / 8.;
             if (s < layout->n_owned_slots())
               {
@@ -138,15 +213,26 @@ namespace GrainFrac
           }
         volumes[s] = volume;
 
-        // Vertex quadrature of the mass: node v gets rho det J(v) / 8.
+        // Row-sum lumping with the Gauss points of the stiffness: node v
+        // gets rho sum_q N_v(x_q) det J(x_q) / 8, positive because every N_v
+        // is positive at the interior points and det J was checked there;
+        // it keeps the mass and its first moment (sum_v N_v = 1, sum_v N_v
+        // x_v = x). Vertex quadrature, rho det J(x_v) / 8, would turn
+        // negative at a corner folded by a curved boundary. On an affine
+        // cell both are rho V / 8, kept in that closed form.
+        const bool cell_is_affine = is_affine(x);
         for (unsigned int v = 0; v < 8; ++v)
           {
-            const double m =
-              material.density *
-              dealii::determinant(TrilinearGeometry::jacobian(
-                x, dealii::GeometryInfo<3>::unit_cell_vertex(v))) /
-              8.;
-            require(m > 0, "A cell of the mesh has a non-positive nodal mass.");
+            double m = 0;
+            if (cell_is_affine)
+              m = material.density * volume / 8.;
+            else
+              for (unsigned int q = 0; q < 8; ++q)
+                m += material.density * trilinear_shape_value(v, q) *
+                     gauss_determinants[q] / 8.;
+            require(m > 0,
+                    "A cell of the mesh has a non-positive nodal mass near " +
+                      position(cell) + " m.");
             node_masses[std::size_t(s) * 8 + v] = m;
             if (s < layout->n_owned_slots())
               for (unsigned int c = 0; c < 3; ++c)

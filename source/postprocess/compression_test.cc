@@ -37,12 +37,15 @@ namespace GrainFrac
     void
     CompressionTest::initialize(const Simulator &simulator)
     {
-      load_index        = active_load_index(simulator,
+      load_index    = active_load_index(simulator,
                                      load_name,
                                      "Postprocess/" + name + "/Load");
-      const auto extent = mesh_extent(simulator);
-      length            = extent[axis];
-      cross_section     = extent[(axis + 1) % 3] * extent[(axis + 2) % 3];
+      length        = mesh_extent(simulator)[axis];
+      cross_section = loaded_area(simulator, load_index, axis);
+      require(cross_section > 0,
+              "Postprocess/" + name + "/Load: the load `" + load_name +
+                "' has no faces facing the " + "xyz"[axis] +
+                " axis, so it is no platen to divide its force by.");
     }
 
     void
@@ -114,4 +117,6 @@ GRAINFRAC_REGISTER_POSTPROCESSOR(
   "platen over the specimen length, the other held), and "
   "compressive_strength, the peak stress so far (Pa), with the numbers of "
   "tensile and shear cracks when it was reached (tensile_cracks_at_peak, "
-  "shear_cracks_at_peak). Length and area from the mesh.")
+  "shear_cracks_at_peak). The length is the mesh's extent along the axis, "
+  "the area that of the loaded platen's faces projected on the plane "
+  "normal to it (a prism, a cylinder or any other cross-section).")

@@ -1,7 +1,10 @@
 #include <deal.II/base/mpi.h>
 
 #include <grainfrac/core/error.h>
+#include <grainfrac/core/exact_sum.h>
+#include <grainfrac/core/gauss_points.h>
 #include <grainfrac/core/simulator.h>
+#include <grainfrac/core/trilinear_geometry.h>
 #include <grainfrac/postprocess/postprocessor.h>
 
 #include <algorithm>
@@ -53,6 +56,34 @@ namespace GrainFrac
       dealii::Utilities::MPI::max(local, simulator.communicator(), global);
       return {
         {global[0] + global[3], global[1] + global[4], global[2] + global[5]}};
+    }
+
+    double
+    loaded_area(const Simulator   &simulator,
+                const unsigned int load,
+                const unsigned int axis)
+    {
+      const auto &ids = simulator.boundary_conditions().boundary_ids(load);
+      ExactSum    area;
+      for (const auto &cell : simulator.mesh().active_cell_iterators())
+        if (cell->is_locally_owned())
+          for (const unsigned int f : cell->face_indices())
+            if (cell->face(f)->at_boundary() &&
+                ids.count(cell->face(f)->boundary_id()) == 1)
+              {
+                TrilinearGeometry::FaceVertices x;
+                for (unsigned int v = 0; v < 4; ++v)
+                  x[v] = cell->face(f)->vertex(v);
+                // The area vector's component along the axis, integrated
+                // with 2x2 Gauss points over the bilinear face.
+                double projected = 0;
+                for (const double s : {GaussPoints::low, GaussPoints::high})
+                  for (const double t : {GaussPoints::low, GaussPoints::high})
+                    projected +=
+                      0.25 * TrilinearGeometry::face_area_vector(x, s, t)[axis];
+                area.add(std::abs(projected));
+              }
+      return sum_over_ranks(area, simulator.communicator());
     }
 
     CrackCounts

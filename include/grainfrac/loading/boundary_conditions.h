@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -118,6 +119,13 @@ namespace GrainFrac
     /** Names of the active loads, in order. */
     std::vector<std::string>
     load_names() const;
+
+    /** The boundary ids that active load @p load acts on. */
+    const std::set<dealii::types::boundary_id> &
+    boundary_ids(const unsigned int load) const
+    {
+      return loads[load].plugin->boundary_ids();
+    }
 
     /**
      * Resultant force of each load over all its nodes (N), summed exactly

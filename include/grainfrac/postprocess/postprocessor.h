@@ -74,6 +74,17 @@ namespace GrainFrac
     std::array<double, 3>
     mesh_extent(const Simulator &simulator);
 
+    /**
+     * The area (m^2) of the boundary faces that active load @p load acts
+     * on, projected on the plane normal to @p axis: the cross-section a
+     * platen load presses, for any specimen shape; summed exactly over the
+     * ranks; collective.
+     */
+    double
+    loaded_area(const Simulator   &simulator,
+                const unsigned int load,
+                const unsigned int axis);
+
     /** Numbers of broken interfaces by failure mode, over all ranks. */
     struct CrackCounts
     {
