@@ -36,8 +36,8 @@ namespace GrainFrac
    * affine cell follow from its inverse Jacobian (row d of J^{-1} is normal
    * to the faces of direction d, and Nanson's formula gives their area from
    * det J), and the inverse mass is one value per node, not per component.
-   * A boundary face points at its own cell, so its jump is zero and it needs
-   * no mask.
+   * A boundary face points at its own cell (a valid address) and keeps zero
+   * stiffnesses, so it adds no force and needs no branch.
    *
    * Its limits, which the production kernels would have to lift: affine
    * cells only, the linear interface law, neighbours whose face nodes match
@@ -69,7 +69,14 @@ namespace GrainFrac
                     "every cell must be affine");
       refuse_unless(!interfaces.nodal_integration(),
                     "the interfaces must use Gauss points");
-      // Boundary faces (and padding lanes) point at their own cell.
+      // Boundary faces (and padding lanes) point at their own cell; their
+      // stiffnesses stay zero. Padding lanes get an identity inverse
+      // Jacobian and zero JxW, so that their face normals stay finite.
+      for (unsigned int b = 0; b < n_batches; ++b)
+        for (unsigned int k = 0; k < 3; ++k)
+          for (unsigned int l = 0; l < simd_width; ++l)
+            geometry[std::size_t(b) * 10 * simd_width +
+                     (k * 3 + k) * simd_width + l] = 1.;
       for (unsigned int b = 0; b < n_batches; ++b)
         for (unsigned int f = 0; f < 6; ++f)
           for (unsigned int l = 0; l < simd_width; ++l)

@@ -72,6 +72,8 @@
 #include <cstdint>
 #include <fstream>
 #include <iostream>
+#include <limits>
+#include <memory>
 #include <sstream>
 #include <string>
 
@@ -988,13 +990,33 @@ main(int argc, char **argv)
     // kernel doc/benchmark.md plans: checked against one step of GrainFrac's
     // (velocity and displacement after it), then timed with the same ghost
     // exchange before each sweep.
+    // Every rank decides whether its part of the mesh suits the prototype;
+    // all of them skip it if one cannot, so the collectives below match.
+    std::unique_ptr<FusedElasticStep> fused_step;
+    std::string                       refusal;
     try
       {
-        const FusedElasticStep fused(layout,
-                                     grains,
-                                     interfaces,
-                                     materials.material(0).lame_lambda(),
-                                     materials.material(0).shear_modulus());
+        fused_step = std::make_unique<FusedElasticStep>(
+          layout,
+          grains,
+          interfaces,
+          materials.material(0).lame_lambda(),
+          materials.material(0).shear_modulus());
+      }
+    catch (const std::runtime_error &error)
+      {
+        refusal = error.what();
+      }
+    if (dealii::Utilities::MPI::logical_or(!refusal.empty(), MPI_COMM_WORLD))
+      {
+        if (!refusal.empty())
+          std::cerr << "grainfrac-benchmark: " << refusal
+                    << "; fused step not timed" << std::endl;
+        matrix_free_figures << ", \"fused_ns_per_cell_step\": null";
+      }
+    else
+      {
+        const FusedElasticStep &fused = *fused_step;
         AlignedDoubles ours_v = layout.make_vector(), ours_d = u_exchanged;
         grains.apply(u_exchanged, force);
         law.add_all_forces(interfaces, u_exchanged, force);
@@ -1011,15 +1033,21 @@ main(int argc, char **argv)
         fused.step(u_exchanged, fused_d, fused_v, dt);
         const std::size_t n_owned =
           std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
+        // A NaN anywhere (std::max would drop it) makes the difference
+        // infinite, so that the check below fails.
+        const auto worse = [](const double so_far, const double value) {
+          return std::isnan(value) ? std::numeric_limits<double>::infinity()
+                                   : std::max(so_far, value);
+        };
         double v_scale = 0, v_difference = 0, d_scale = 0, d_difference = 0;
         for (std::size_t i = 0; i < n_owned; ++i)
           {
             v_scale = std::max(v_scale, std::abs(ours_v[i]));
             v_difference =
-              std::max(v_difference, std::abs(ours_v[i] - fused_v[i]));
+              worse(v_difference, std::abs(ours_v[i] - fused_v[i]));
             d_scale = std::max(d_scale, std::abs(ours_d[i]));
             d_difference =
-              std::max(d_difference, std::abs(ours_d[i] - fused_d[i]));
+              worse(d_difference, std::abs(ours_d[i] - fused_d[i]));
           }
         const double fused_difference =
           std::max(dealii::Utilities::MPI::max(v_difference, MPI_COMM_WORLD) /
@@ -1050,13 +1078,6 @@ main(int argc, char **argv)
           << fused_time * bandwidth / fused_bytes
           << ", \"fused_speedup\": " << ours.full / fused_time
           << ", \"fused_difference\": " << fused_difference;
-      }
-    catch (const std::runtime_error &error)
-      {
-        if (is_root)
-          std::cerr << "grainfrac-benchmark: " << error.what()
-                    << "; fused step not timed" << std::endl;
-        matrix_free_figures << ", \"fused_ns_per_cell_step\": null";
       }
     const double reference =
       time_dealii_step(std::max(1u, steps / 50),

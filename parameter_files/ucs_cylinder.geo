@@ -16,7 +16,11 @@ Physical Volume(0) = {1};
 eps = 1e-6;
 Physical Surface(2) = Surface In BoundingBox{-radius - eps, -eps, -radius - eps, radius + eps, eps, radius + eps};
 Physical Surface(3) = Surface In BoundingBox{-radius - eps, length - eps, -radius - eps, radius + eps, length + eps, radius + eps};
-Physical Surface(1) = Surface In BoundingBox{-radius - eps, eps, -radius - eps, radius + eps, length - eps, radius + eps};
+// The curved side: every surface but the two ends.
+side[] = Surface{:};
+side[] -= {Surface In BoundingBox{-radius - eps, -eps, -radius - eps, radius + eps, eps, radius + eps}};
+side[] -= {Surface In BoundingBox{-radius - eps, length - eps, -radius - eps, radius + eps, length + eps, radius + eps}};
+Physical Surface(1) = {side[]};
 Mesh.CharacteristicLengthMin = size;
 Mesh.CharacteristicLengthMax = size;
 Mesh.SubdivisionAlgorithm = 2;

@@ -42,19 +42,26 @@ serial = run(1, [])
 elastic, fracture = serial["elastic"], serial["fracture"]
 check(all(key in elastic and key in fracture for key in KEYS),
       "both cases print every documented key")
-check("fused_ns_per_cell_step" in elastic
-      and elastic["fused_bytes_per_cell_step"] < elastic["bytes_per_cell_step"],
-      "the fused prototype streams %.0f bytes per cell-step against %.0f"
-      % (elastic["fused_bytes_per_cell_step"], elastic["bytes_per_cell_step"]))
+fused_bytes = elastic.get("fused_bytes_per_cell_step") or float("inf")
+check(elastic.get("fused_ns_per_cell_step") is not None
+      and fused_bytes < elastic["bytes_per_cell_step"],
+      "the fused prototype runs and streams %.0f bytes per cell-step against "
+      "%.0f" % (fused_bytes, elastic["bytes_per_cell_step"]))
 check(elastic["cells"] == 3200 and elastic["ranks"] == 1, "8 x 20 x 20 grains, 1 rank")
 for name in ("reference", "sparse", "matrix_free"):
     difference = elastic["force_difference_" + name]
     check(difference < 1e-10,
           "elastic: GrainFrac's forces equal the %s operator's to %.1e (limit 1e-10)"
           % (name, difference))
-check(elastic["fused_difference"] < 1e-12,
+def fused_difference(case):
+    """The fused step's difference; infinite when it was not run."""
+    value = case.get("fused_difference")
+    return float("inf") if value is None else value
+
+
+check(fused_difference(elastic) < 1e-12,
       "elastic: one step of the fused prototype gives GrainFrac's velocity and "
-      "displacement to %.1e (limit 1e-12)" % elastic["fused_difference"])
+      "displacement to %.1e (limit 1e-12)" % fused_difference(elastic))
 check(fracture["force_difference_reference"] < 1e-10,
       "fracture: the cohesive law's forces equal the textbook loop's to %.1e"
       % fracture["force_difference_reference"])
@@ -75,6 +82,6 @@ check(parallel["force_difference_matrix_free"] < 1e-10
       "of ghost values sent per rank and step"
       % (parallel["force_difference_matrix_free"],
          parallel["bytes_sent_per_rank_step"]))
-check(parallel["fused_difference"] < 1e-12,
+check(fused_difference(parallel) < 1e-12,
       "on 2 ranks the fused prototype, reading its neighbours' ghost values, "
-      "still gives GrainFrac's step to %.1e" % parallel["fused_difference"])
+      "still gives GrainFrac's step to %.1e" % fused_difference(parallel))

@@ -909,10 +909,7 @@ namespace
         check(same_on_all_points, "one strength per interface by default");
       }
   }
-  /**
-   * ExactSum: the sum is exact, rounded once, and does not depend on the
-   * order of the terms or on how they are split into partial sums.
-   */
+
   /**
    * A layout and grain operator of one hexahedron, the unit cube of edge
    * 1 mm with vertex 7 moved to (@p corner, @p corner, @p corner) mm.
@@ -1052,6 +1049,10 @@ namespace
             message.substr(0, 120) + "...\"");
   }
 
+  /**
+   * ExactSum: the sum is exact, rounded once, and does not depend on the
+   * order of the terms or on how they are split into partial sums.
+   */
   void
   exact_sum()
   {

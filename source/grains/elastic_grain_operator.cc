@@ -1,4 +1,5 @@
 #include <deal.II/base/geometry_info.h>
+#include <deal.II/base/mpi.h>
 
 #include <grainfrac/core/error.h>
 #include <grainfrac/core/trilinear_geometry.h>
@@ -94,12 +95,12 @@ namespace GrainFrac
     }
 
     /**
-     * Refuses a cell whose Jacobian is not positive at a Gauss point (its
-     * stiffness and mass cannot be integrated), with where it is, how bad,
-     * and what to change.
+     * Why a cell whose Jacobian is not positive at a Gauss point (its
+     * stiffness and mass cannot be integrated) is refused: where it is, how
+     * bad, and what to change.
      */
-    [[noreturn]] void
-    throw_unusable_cell(const Vertices &x, const std::string &where)
+    std::string
+    unusable_cell_message(const Vertices &x, const std::string &where)
     {
       double at_gauss_points = 1, at_corners = 1;
       for (unsigned int q = 0; q < 8; ++q)
@@ -120,7 +121,7 @@ namespace GrainFrac
               "without Mesh.RecombineAll, as parameter_files/ucs_cylinder.geo "
               "does), use smaller elements near curved surfaces, or a "
               "structured (transfinite) hexahedral mesh.";
-      throw InputError(text.str());
+      return text.str();
     }
 
     /** LS-DYNA's characteristic length of a solid: volume over largest face. */
@@ -175,6 +176,10 @@ namespace GrainFrac
     volumes.assign(layout->n_slots(), 0.);
     bulk_time_step_limit = std::numeric_limits<double>::max();
 
+    // The first unusable cell this rank sees; every rank learns of it below,
+    // so that all of them stop together rather than one of them leaving the
+    // others waiting in a collective call.
+    std::string problem;
     for (unsigned int s = 0; s < layout->n_slots(); ++s)
       {
         if (layout->is_padding(s))
@@ -190,7 +195,11 @@ namespace GrainFrac
           gauss_determinants[q] =
             dealii::determinant(TrilinearGeometry::jacobian(x, gauss_point(q)));
         if (*std::min_element(gauss_determinants, gauss_determinants + 8) <= 0)
-          throw_unusable_cell(x, position(cell));
+          {
+            if (problem.empty())
+              problem = unusable_cell_message(x, position(cell));
+            continue;
+          }
         for (unsigned int q = 0; q < 8; ++q)
           {
             const auto   J   = TrilinearGeometry::jacobian(x, gauss_point(q));
@@ -230,9 +239,10 @@ namespace GrainFrac
               for (unsigned int q = 0; q < 8; ++q)
                 m += material.density * trilinear_shape_value(v, q) *
                      gauss_determinants[q] / 8.;
-            require(m > 0,
-                    "A cell of the mesh has a non-positive nodal mass near " +
-                      position(cell) + " m.");
+            if (!(m > 0) && problem.empty())
+              problem = "A cell of the mesh has a non-positive nodal mass "
+                        "near " +
+                        position(cell) + " m.";
             node_masses[std::size_t(s) * 8 + v] = m;
             if (s < layout->n_owned_slots())
               for (unsigned int c = 0; c < 3; ++c)
@@ -248,6 +258,10 @@ namespace GrainFrac
                                               material.p_wave_speed());
           }
       }
+    for (const auto &message :
+         dealii::Utilities::MPI::all_gather(layout->get_communicator(),
+                                            problem))
+      require(message.empty(), message);
   }
 
   template <bool affine, bool with_stress, bool with_energy>

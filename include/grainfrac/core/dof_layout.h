@@ -197,6 +197,13 @@ namespace GrainFrac
       return total;
     }
 
+    /** The communicator of the mesh this layout was built for. */
+    MPI_Comm
+    get_communicator() const
+    {
+      return communicator;
+    }
+
     /** Values this rank sends to its neighbours in one exchange. */
     std::size_t
     n_values_sent() const;
