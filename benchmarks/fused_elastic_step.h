@@ -40,10 +40,10 @@ namespace GrainFrac
    * stiffnesses, so it adds no force and needs no branch.
    *
    * Its limits, which the production kernels would have to lift: affine
-   * cells only, the linear interface law, neighbours whose face nodes match
-   * across the face as in a structured mesh (a general mesh needs one
-   * orientation byte per face), no prescribed nodes or damping. The
-   * constructor refuses a mesh outside them.
+   * cells only, one material, the linear interface law, neighbours whose
+   * face nodes match across the face as in a structured mesh (a general
+   * mesh needs one orientation byte per face), no prescribed nodes or
+   * damping. The constructor refuses a mesh outside them.
    */
   class FusedElasticStep
   {

@@ -990,6 +990,7 @@ main(int argc, char **argv)
     // kernel doc/benchmark.md plans: checked against one step of GrainFrac's
     // (velocity and displacement after it), then timed with the same ghost
     // exchange before each sweep.
+    //
     // Every rank decides whether its part of the mesh suits the prototype;
     // all of them skip it if one cannot, so the collectives below match.
     std::unique_ptr<FusedElasticStep> fused_step;

@@ -26,19 +26,20 @@
 #include <grainfrac/core/exact_sum.h>
 #include <grainfrac/core/key_hash.h>
 #include <grainfrac/core/simulator.h>
+#include <grainfrac/core/trilinear_geometry.h>
 #include <grainfrac/grains/elastic_grain_operator.h>
 #include <grainfrac/interfaces/interface_set.h>
 #include <grainfrac/interfaces/mixed_mode_cohesive_law.h>
 #include <grainfrac/loading/pulse_shape.h>
 
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <fstream>
 #include <functional>
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <sstream>
 
 using namespace GrainFrac;
@@ -76,6 +77,23 @@ namespace
         coarse, cells, dealii::Point<3>(0, 0, 0), extent);
       if (distorted)
         dealii::GridTools::distort_random(0.25, coarse, true, 42);
+      build(coarse, true);
+    }
+
+    /**
+     * The mesh @p coarse; the grain operator only with @p with_grains, so
+     * that a test can watch its reinit() refuse a cell.
+     */
+    Assembly(const dealii::Triangulation<3> &coarse, const bool with_grains)
+        : mesh(MPI_COMM_WORLD)
+        , fe(dealii::FE_DGQ<3>(1), 3)
+    {
+      build(coarse, with_grains);
+    }
+
+    void
+    build(const dealii::Triangulation<3> &coarse, const bool with_grains)
+    {
       mesh.copy_triangulation(coarse);
       dofs.reinit(mesh);
       dofs.distribute_dofs(fe);
@@ -91,7 +109,8 @@ namespace
       layout.reinit(dofs,
                     ElasticGrainOperator::classify_cells(dofs),
                     ElasticGrainOperator::n_categories);
-      grains.reinit(layout, materials);
+      if (with_grains)
+        grains.reinit(layout, materials);
     }
 
     /** Sets u(x) at every node of every owned cell. */
@@ -911,39 +930,20 @@ namespace
   }
 
   /**
-   * A layout and grain operator of one hexahedron, the unit cube of edge
-   * 1 mm with vertex 7 moved to (@p corner, @p corner, @p corner) mm.
+   * One hexahedron, the unit cube of edge 1 mm with vertex 7 moved to
+   * (@p corner, @p corner, @p corner) mm; its grain operator not built yet.
    */
-  struct OneCell
+  std::unique_ptr<Assembly>
+  one_folded_cell(const double corner)
   {
-    dealii::parallel::distributed::Triangulation<3> mesh;
-    dealii::FESystem<3>                             fe;
-    dealii::DoFHandler<3>                           dofs;
-    GrainMaterials                                  materials;
-    DofLayout                                       layout;
-    ElasticGrainOperator                            grains;
-
-    explicit OneCell(const double corner)
-        : mesh(MPI_COMM_WORLD)
-        , fe(dealii::FE_DGQ<3>(1), 3)
-    {
-      std::vector<dealii::Point<3>> x(8);
-      for (unsigned int v = 0; v < 8; ++v)
-        x[v] = 1e-3 * dealii::Point<3>(v & 1, (v >> 1) & 1, (v >> 2) & 1);
-      x[7] = 1e-3 * dealii::Point<3>(corner, corner, corner);
-      dealii::Triangulation<3> coarse;
-      dealii::GridGenerator::general_cell(coarse, x);
-      mesh.copy_triangulation(coarse);
-      dofs.reinit(mesh);
-      dofs.distribute_dofs(fe);
-      dealii::ParameterHandler prm;
-      GrainMaterials::declare_parameters(prm);
-      materials.parse_parameters(prm);
-      layout.reinit(dofs,
-                    ElasticGrainOperator::classify_cells(dofs),
-                    ElasticGrainOperator::n_categories);
-    }
-  };
+    std::vector<dealii::Point<3>> x(8);
+    for (unsigned int v = 0; v < 8; ++v)
+      x[v] = 1e-3 * dealii::Point<3>(v & 1, (v >> 1) & 1, (v >> 2) & 1);
+    x[7] = 1e-3 * dealii::Point<3>(corner, corner, corner);
+    dealii::Triangulation<3> coarse;
+    dealii::GridGenerator::general_cell(coarse, x);
+    return std::make_unique<Assembly>(coarse, false);
+  }
 
   /**
    * Row-sum lumping on a hexahedron with a folded corner: every nodal mass
@@ -956,14 +956,14 @@ namespace
   void
   mass_lumping()
   {
-    OneCell    folded(0.6);
-    const auto density = folded.materials.material(0).density;
-    folded.grains.reinit(folded.layout, folded.materials);
-    const auto                     &cell = folded.layout.cell(0);
-    std::array<dealii::Point<3>, 8> x;
+    const auto folded  = one_folded_cell(0.6);
+    const auto density = folded->materials.material(0).density;
+    folded->grains.reinit(folded->layout, folded->materials);
+    const auto                 &cell = folded->layout.cell(0);
+    TrilinearGeometry::Vertices x;
     for (unsigned int v = 0; v < 8; ++v)
       x[v] = cell->vertex(v);
-    // d x / d xi of the trilinear map, and the map itself.
+    // The trilinear map and its Jacobian determinant.
     const auto map = [&](const dealii::Point<3> &xi) {
       dealii::Point<3> point;
       for (unsigned int v = 0; v < 8; ++v)
@@ -976,22 +976,11 @@ namespace
       return point;
     };
     const auto det_jacobian = [&](const dealii::Point<3> &xi) {
-      dealii::Tensor<2, 3> J;
-      for (unsigned int v = 0; v < 8; ++v)
-        for (unsigned int k = 0; k < 3; ++k)
-          {
-            double derivative = 1;
-            for (unsigned int j = 0; j < 3; ++j)
-              derivative *= (j == k) ? (((v >> j) & 1) ? 1. : -1.)
-                                     : (((v >> j) & 1) ? xi[j] : 1 - xi[j]);
-            for (unsigned int c = 0; c < 3; ++c)
-              J[c][k] += derivative * x[v][c];
-          }
-      return dealii::determinant(J);
+      return dealii::determinant(TrilinearGeometry::jacobian(x, xi));
     };
-    check(
-      folded.layout.batch_range(ElasticGrainOperator::general_cells).second > 0,
-      "the folded cell is not affine");
+    check(folded->layout.batch_range(ElasticGrainOperator::general_cells)
+              .second > 0,
+          "the folded cell is not affine");
     const double       corner_det = det_jacobian(dealii::Point<3>(1, 1, 1));
     std::ostringstream corner_mass;
     corner_mass << std::setprecision(3) << density * corner_det / 8;
@@ -1016,7 +1005,7 @@ namespace
     dealii::Point<3> lumped_moment;
     for (unsigned int v = 0; v < 8; ++v)
       {
-        const double m = folded.grains.node_mass(0, v);
+        const double m = folded->grains.node_mass(0, v);
         smallest       = std::min(smallest, m);
         lumped += m;
         lumped_moment += m * x[v];
@@ -1031,11 +1020,11 @@ namespace
     check((lumped_moment - moment).norm() < 1e-13 * moment.norm(),
           "and keep its first moment, the centre of mass");
 
-    OneCell     inverted(0.4);
+    const auto  inverted = one_folded_cell(0.4);
     std::string message;
     try
       {
-        inverted.grains.reinit(inverted.layout, inverted.materials);
+        inverted->grains.reinit(inverted->layout, inverted->materials);
       }
     catch (const InputError &error)
       {

@@ -8,6 +8,7 @@
 #include <grainfrac/grains/elastic_kernel.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <iomanip>
 #include <limits>
@@ -40,14 +41,24 @@ namespace GrainFrac
                               gauss_points[(q >> 2) & 1]);
     }
 
-    bool
-    is_affine(const Vertices &x)
+    using GaussJacobians = std::array<dealii::Tensor<2, 3>, 8>;
+
+    GaussJacobians
+    gauss_jacobians(const Vertices &x)
     {
-      const auto   J0    = TrilinearGeometry::jacobian(x, gauss_point(0));
-      const double scale = J0.norm();
+      GaussJacobians jacobians;
+      for (unsigned int q = 0; q < 8; ++q)
+        jacobians[q] = TrilinearGeometry::jacobian(x, gauss_point(q));
+      return jacobians;
+    }
+
+    /** Whether the Jacobian is the same at every Gauss point (to 1e-12). */
+    bool
+    is_affine(const GaussJacobians &jacobians)
+    {
+      const double scale = jacobians[0].norm();
       for (unsigned int q = 1; q < 8; ++q)
-        if ((TrilinearGeometry::jacobian(x, gauss_point(q)) - J0).norm() >
-            1e-12 * scale)
+        if ((jacobians[q] - jacobians[0]).norm() > 1e-12 * scale)
           return false;
       return true;
     }
@@ -149,7 +160,8 @@ namespace GrainFrac
     for (const auto &cell : dof_handler.active_cell_iterators())
       if (cell->is_locally_owned())
         category[cell->active_cell_index()] =
-          is_affine(cell_vertices(cell)) ? affine_cells : general_cells;
+          is_affine(gauss_jacobians(cell_vertices(cell))) ? affine_cells
+                                                          : general_cells;
     return category;
   }
 
@@ -189,11 +201,11 @@ namespace GrainFrac
         const auto        &material = materials.material(cell->material_id());
         const unsigned int b = s / W, lane = s % W;
 
-        double volume = 0;
-        double gauss_determinants[8];
+        double     volume    = 0;
+        const auto jacobians = gauss_jacobians(x);
+        double     gauss_determinants[8];
         for (unsigned int q = 0; q < 8; ++q)
-          gauss_determinants[q] =
-            dealii::determinant(TrilinearGeometry::jacobian(x, gauss_point(q)));
+          gauss_determinants[q] = dealii::determinant(jacobians[q]);
         if (*std::min_element(gauss_determinants, gauss_determinants + 8) <= 0)
           {
             if (problem.empty())
@@ -202,7 +214,7 @@ namespace GrainFrac
           }
         for (unsigned int q = 0; q < 8; ++q)
           {
-            const auto   J   = TrilinearGeometry::jacobian(x, gauss_point(q));
+            const auto  &J   = jacobians[q];
             const double det = gauss_determinants[q];
             volume += det / 8.;
             if (s < layout->n_owned_slots())
@@ -229,7 +241,7 @@ namespace GrainFrac
         // x_v = x). Vertex quadrature, rho det J(x_v) / 8, would turn
         // negative at a corner folded by a curved boundary. On an affine
         // cell both are rho V / 8, kept in that closed form.
-        const bool cell_is_affine = is_affine(x);
+        const bool cell_is_affine = is_affine(jacobians);
         for (unsigned int v = 0; v < 8; ++v)
           {
             double m = 0;
@@ -239,10 +251,6 @@ namespace GrainFrac
               for (unsigned int q = 0; q < 8; ++q)
                 m += material.density * trilinear_shape_value(v, q) *
                      gauss_determinants[q] / 8.;
-            if (!(m > 0) && problem.empty())
-              problem = "A cell of the mesh has a non-positive nodal mass "
-                        "near " +
-                        position(cell) + " m.";
             node_masses[std::size_t(s) * 8 + v] = m;
             if (s < layout->n_owned_slots())
               for (unsigned int c = 0; c < 3; ++c)
