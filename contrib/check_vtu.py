@@ -25,6 +25,7 @@ EXPECTED_ARRAYS = {
     "displacement": 3,
     "velocity": 3,
     "von_mises_stress": 1,
+    "phase": 1,
     "grain_id": 1,
     "mpi_rank": 1,
 }

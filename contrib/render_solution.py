@@ -98,7 +98,7 @@ def field_unit(name):
         return "m/s"
     if name.endswith("opening"):
         return "m"
-    # material_id, grain_id, mpi_rank and anything unknown: no unit.
+    # phase, grain_id, mpi_rank and anything unknown: no unit.
     return ""
 
 

@@ -15,7 +15,8 @@ namespace GrainFrac
   void
   DofLayout::reinit(const dealii::DoFHandler<3>     &dof_handler,
                     const std::vector<unsigned int> &category_of_cell,
-                    const unsigned int               n_categories)
+                    const unsigned int               n_categories,
+                    const SharesNodes               &shares_nodes)
   {
     const auto &fe = dof_handler.get_fe();
     require(fe.n_dofs_per_cell() == dofs_per_cell && fe.n_components() == 3,
@@ -88,6 +89,51 @@ namespace GrainFrac
                   slot_cells.push_back(neighbor);
                 }
             }
+    // Ghost cells that meet an owned cell at a vertex and share the node
+    // there: the tied node's force needs theirs. Each owned cell remembers
+    // the ranks that hold such a cell as a ghost, so that it is sent there.
+    std::map<unsigned int, std::set<unsigned int>> vertex_ranks_of_slot;
+    if (shares_nodes)
+      {
+        std::vector<CellIterator>                          local_cells;
+        std::vector<std::pair<unsigned int, unsigned int>> vertex_and_cell;
+        for (const auto &cell : dof_handler.active_cell_iterators())
+          if (cell->is_locally_owned() || cell->is_ghost())
+            {
+              for (const unsigned int v : cell->vertex_indices())
+                vertex_and_cell.emplace_back(cell->vertex_index(v),
+                                             local_cells.size());
+              local_cells.push_back(cell);
+            }
+        std::sort(vertex_and_cell.begin(), vertex_and_cell.end());
+        for (std::size_t first = 0; first < vertex_and_cell.size();)
+          {
+            std::size_t end = first + 1;
+            while (end < vertex_and_cell.size() &&
+                   vertex_and_cell[end].first == vertex_and_cell[first].first)
+              ++end;
+            for (std::size_t a = first; a < end; ++a)
+              for (std::size_t b = first; b < end; ++b)
+                {
+                  const auto &owned = local_cells[vertex_and_cell[a].second];
+                  const auto &ghost = local_cells[vertex_and_cell[b].second];
+                  if (!owned->is_locally_owned() || !ghost->is_ghost() ||
+                      !shares_nodes(owned, ghost))
+                    continue;
+                  if (slot_of_active_cell[ghost->active_cell_index()] ==
+                      invalid_slot)
+                    {
+                      slot_of_active_cell[ghost->active_cell_index()] =
+                        slot_cells.size();
+                      slot_cells.push_back(ghost);
+                    }
+                  vertex_ranks_of_slot
+                    [slot_of_active_cell[owned->active_cell_index()]]
+                      .insert(ghost->subdomain_id());
+                }
+            first = end;
+          }
+      }
     pad_to_batch();
 
     // deal.II numbers the DoFs of a discontinuous element cell by cell, in
@@ -135,7 +181,8 @@ namespace GrainFrac
       return;
 
     // One message per neighbouring rank each way: the owned cells that share
-    // a face with a cell of that rank, and the ghost cells it owns, both in
+    // a face (or a tied node) with a cell of that rank, and the ghost cells
+    // it owns, both in
     // the order of their keys, so that sender and receiver agree on it. The
     // buffers hold the partition boundary only.
     std::map<unsigned int, std::vector<std::pair<std::uint64_t, unsigned int>>>
@@ -148,6 +195,9 @@ namespace GrainFrac
             if (!slot_cells[s]->at_boundary(f) &&
                 slot_cells[s]->neighbor(f)->is_ghost())
               ranks.insert(slot_cells[s]->neighbor(f)->subdomain_id());
+          if (const auto found = vertex_ranks_of_slot.find(s);
+              found != vertex_ranks_of_slot.end())
+            ranks.insert(found->second.begin(), found->second.end());
           for (const unsigned int rank : ranks)
             to_send[rank].emplace_back(slot_keys[s], s);
         }

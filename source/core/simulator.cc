@@ -50,12 +50,13 @@ namespace GrainFrac
     prm.declare_entry("Global refinements",
                       "0",
                       dealii::Patterns::Integer(0, 10),
-                      "Times every coarse cell is split into 8 (each cell is a "
-                      "grain).");
+                      "Times every coarse cell is split into 8 (dimensionless; "
+                      "with Grains/Grain model = cells each cell is a grain).");
     Geometry::Registry::instance().declare_all_parameters(prm);
     prm.leave_subsection();
 
     GrainMaterials::declare_parameters(prm);
+    GrainMap::Parameters::declare_parameters(prm);
 
     prm.enter_subsection("Interfaces");
     prm.declare_entry("Law",
@@ -108,6 +109,17 @@ namespace GrainFrac
     prm.leave_subsection();
 
     grain_materials.parse_parameters(prm);
+    grain_parameters.parse_parameters(prm);
+    require(grain_parameters.phase_fractions.empty() ||
+              grain_materials.n_materials() == 1 ||
+              grain_parameters.phase_fractions.size() <=
+                grain_materials.n_materials(),
+            "Grains/Phase volume fractions makes " +
+              std::to_string(grain_parameters.phase_fractions.size()) +
+              " phases, but Grains/Young's modulus, Poisson's ratio and "
+              "Density give " +
+              std::to_string(grain_materials.n_materials()) +
+              " materials: give one value per phase.");
 
     prm.enter_subsection("Interfaces");
     const std::string law_name = prm.get("Law");
@@ -213,12 +225,23 @@ namespace GrainFrac
     triangulation.refine_global(global_refinements);
     end_phase("mesh");
 
+    grain_assignment.reinit(grain_parameters, triangulation);
+    end_phase("grain structure");
+
     dofs.reinit(triangulation);
     dofs.distribute_dofs(fe);
+    DofLayout::SharesNodes shares_nodes;
+    if (!grain_assignment.one_cell_per_grain())
+      shares_nodes = [this](const DofLayout::CellIterator &a,
+                            const DofLayout::CellIterator &b) {
+        return grain_assignment.same_grain(a, b);
+      };
     layout.reinit(dofs,
                   ElasticGrainOperator::classify_cells(dofs),
-                  ElasticGrainOperator::n_categories);
+                  ElasticGrainOperator::n_categories,
+                  shares_nodes);
     grain_operator.reinit(layout, grain_materials);
+    ties.reinit(layout, grain_assignment);
     end_phase("layout and grains");
     interface_set.reinit(layout,
                          grain_operator,
@@ -250,13 +273,15 @@ namespace GrainFrac
               "Initial conditions/Velocity is not finite at some node: `" +
                 initial_velocity_expression + "'.");
 
-    loads.setup(layout, grain_operator, triangulation, v);
+    loads.setup(layout, grain_operator, ties, triangulation, v);
 
     const auto &mass = grain_operator.lumped_mass();
     inverse_mass     = layout.make_vector();
     for (std::size_t i = 0; i < mass.size(); ++i)
       inverse_mass[i] = mass[i] > 0 ? 1. / mass[i] : 0.;
+    ties.tie_inverse_mass(layout, mass, inverse_mass);
     loads.constrain_inverse_mass(inverse_mass);
+    ties.mark_prescribed(inverse_mass);
 
     double local_speed = 0;
     for (unsigned int m = 0; m < grain_materials.n_materials(); ++m)
@@ -269,6 +294,7 @@ namespace GrainFrac
       estimate_stable_time_step(layout,
                                 grain_operator,
                                 interface_set,
+                                ties,
                                 mpi_communicator,
                                 parameters.time_stepping.power_iterations);
     end_phase("stable step");
@@ -309,8 +335,8 @@ namespace GrainFrac
               " s, more than the 4e9 a run can count; lower End time or set "
               "Time stepping/Maximum number of steps.");
 
-    const auto n_cells      = triangulation.n_global_active_cells();
-    const auto n_interfaces = dealii::Utilities::MPI::sum(
+    const auto n_cells = triangulation.n_global_active_cells();
+    interface_count    = dealii::Utilities::MPI::sum(
       [&]() {
         unsigned long long counted = 0;
         for (unsigned int b = 0; b < interface_set.n_batches(); ++b)
@@ -319,11 +345,29 @@ namespace GrainFrac
         return counted;
       }(),
       mpi_communicator);
-    pcout << "GrainFrac: " << n_cells << " grains (cells), " << n_interfaces
-          << " interfaces, " << dofs.n_dofs() << " degrees of freedom, "
+    const auto &structure = grain_assignment.statistics();
+    pcout << "GrainFrac: " << structure.n_grains << " grains ("
+          << GrainMap::model_name(grain_assignment.model()) << "), " << n_cells
+          << " cells, " << interface_count << " interfaces, " << dofs.n_dofs()
+          << " degrees of freedom, "
           << dealii::Utilities::MPI::n_mpi_processes(mpi_communicator)
-          << " rank(s)\n"
-          << std::scientific << std::setprecision(4)
+          << " rank(s)\n";
+    if (!grain_assignment.one_cell_per_grain())
+      {
+        pcout << std::setprecision(4) << "  grain structure: mean grain size "
+              << structure.mean_grain_size << " m (mean equivalent diameter "
+              << structure.mean_equivalent_diameter
+              << " m), grain volumes vary by "
+              << 100 * structure.volume_variation << " %, "
+              << double(n_cells) / structure.n_grains << " cells a grain";
+        for (unsigned int p = 0; p < structure.phase_volume_fractions.size();
+             ++p)
+          pcout << (p == 0 ? "; phase volume fractions " : ", ")
+                << structure.phase_volume_fractions[p];
+        pcout << "\n";
+        std::cout.unsetf(std::ios_base::floatfield);
+      }
+    pcout << std::scientific << std::setprecision(4)
           << "  stable step: bulk limit h_e/c_p = " << limits.bulk
           << " s, interface limit = "
           << limits.interface << " s, eigenvalue limit (grains + interfaces) = "
@@ -377,6 +421,17 @@ namespace GrainFrac
       std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
     std::fill(f.begin() + n_owned, f.end(), 0.);
     loads.add_tractions(current_time, f);
+    // A grain's coincident nodes are one node: each copy gets the sum of
+    // the copies' forces, the ghost copies' from their owners.
+    if (ties.active())
+      {
+        if (ties.needs_exchange())
+          {
+            layout.exchange_ghosts_start(f);
+            layout.exchange_ghosts_finish(f);
+          }
+        ties.sum_over_groups(f, GrainNodeTies::Components::free_only);
+      }
   }
 
   void
@@ -707,6 +762,20 @@ namespace GrainFrac
     const double cells = triangulation.n_global_active_cells();
     json << "{\n"
          << "  \"cells\": " << triangulation.n_global_active_cells() << ",\n"
+         << "  \"grains\": " << grain_assignment.statistics().n_grains << ",\n"
+         << "  \"interfaces\": " << interface_count << ",\n"
+         << "  \"grain_structure\": {\n"
+         << "    \"mean_grain_size\": "
+         << grain_assignment.statistics().mean_grain_size << ",\n"
+         << "    \"mean_equivalent_diameter\": "
+         << grain_assignment.statistics().mean_equivalent_diameter << ",\n"
+         << "    \"volume_variation\": "
+         << grain_assignment.statistics().volume_variation;
+    const auto &fractions =
+      grain_assignment.statistics().phase_volume_fractions;
+    for (std::size_t p = 0; p < fractions.size(); ++p)
+      json << ",\n    \"phase_" << p << "_volume_fraction\": " << fractions[p];
+    json << "\n  },\n"
          << "  \"ranks\": "
          << dealii::Utilities::MPI::n_mpi_processes(mpi_communicator) << ",\n"
          << "  \"steps\": " << step_number << ",\n"

@@ -60,6 +60,7 @@ namespace GrainFrac
   void
   BoundaryConditions::setup(const DofLayout                &layout,
                             const ElasticGrainOperator     &grains,
+                            const GrainNodeTies            &ties,
                             const dealii::Triangulation<3> &mesh,
                             const AlignedDoubles           &initial_velocity)
   {
@@ -101,7 +102,13 @@ namespace GrainFrac
         std::map<std::pair<unsigned int, unsigned int>, std::array<bool, 3>>
           constrained;
 
-        for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+        // Kinematic loads look at the ghost cells' faces too: a node tied
+        // to a ghost cell's node on the loaded boundary is prescribed.
+        const bool kinematic =
+          plugin.kind() == BoundaryLoads::BoundaryLoad::Kind::kinematic;
+        const unsigned int n_slots =
+          kinematic ? layout.n_slots() : layout.n_owned_slots();
+        for (unsigned int s = 0; s < n_slots; ++s)
           {
             if (layout.is_padding(s))
               continue;
@@ -179,9 +186,30 @@ namespace GrainFrac
               }
           }
 
+        for (unsigned int g = 0; g < ties.n_groups(); ++g)
+          {
+            const auto [first, end] = ties.members(g);
+            std::array<bool, 3> any = {{false, false, false}};
+            for (const std::uint32_t *m = first; m != end; ++m)
+              if (const auto found =
+                    constrained.find(GrainNodeTies::slot_and_node(*m));
+                  found != constrained.end())
+                for (unsigned int c = 0; c < 3; ++c)
+                  any[c] = any[c] || found->second[c];
+            if (any[0] || any[1] || any[2])
+              for (const std::uint32_t *m = first; m != end; ++m)
+                {
+                  auto &node = constrained[GrainNodeTies::slot_and_node(*m)];
+                  for (unsigned int c = 0; c < 3; ++c)
+                    node[c] = node[c] || any[c];
+                }
+          }
+
         for (const auto &[node, components] : constrained)
           for (unsigned int c = 0; c < 3; ++c)
             {
+              if (layout.is_ghost(node.first))
+                continue;
               const std::size_t offset =
                 layout.offset(node.first, c, node.second);
               if (!components[c] || taken[offset])

@@ -24,7 +24,7 @@ namespace GrainFrac::Postprocessors
       velocity_x      = displacement_x + 3,
       stress_xx       = velocity_x + 3,
       von_mises_field = stress_xx + 6,
-      material_field,
+      phase_field,
       grain_field,
       rank_field,
       damage_field, // laws with damage only: the last component
@@ -111,7 +111,7 @@ namespace GrainFrac::Postprocessors
               patch.data(stress_xx + c, n) =
                 sigma[voigt_pairs[c][0]][voigt_pairs[c][1]];
             patch.data(von_mises_field, n) = von_mises;
-            patch.data(material_field, n)  = cell->material_id();
+            patch.data(phase_field, n)     = cell->material_id();
             patch.data(grain_field, n) = simulator.grain_map().grain_id(cell);
             patch.data(rank_field, n)  = this_rank;
             if (show_damage)
@@ -129,7 +129,7 @@ namespace GrainFrac::Postprocessors
     for (unsigned int c = 0; c < 6; ++c)
       names.push_back(std::string("stress_") + voigt_names[c]);
     for (const char *name :
-         {"von_mises_stress", "material_id", "grain_id", "mpi_rank"})
+         {"von_mises_stress", "phase", "grain_id", "mpi_rank"})
       names.emplace_back(name);
     if (show_damage)
       names.emplace_back("max_interface_damage");

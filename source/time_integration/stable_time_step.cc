@@ -24,6 +24,7 @@ namespace GrainFrac
   estimate_stable_time_step(const DofLayout            &layout,
                             const ElasticGrainOperator &grains,
                             const InterfaceSet         &interfaces,
+                            const GrainNodeTies        &ties,
                             MPI_Comm                    communicator,
                             const unsigned int          iterations)
   {
@@ -47,6 +48,30 @@ namespace GrainFrac
 
     const std::size_t n_owned =
       std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
+    // A tied node's copies share one value: start from the mass-weighted
+    // mean of the copies, and divide by the group's mass after each product.
+    AlignedDoubles inverse_mass = layout.make_vector();
+    for (std::size_t i = 0; i < mass.size(); ++i)
+      inverse_mass[i] = mass[i] > 0 ? 1. / mass[i] : 0.;
+    const auto tie = [&](AlignedDoubles &values) {
+      if (!ties.active())
+        return;
+      if (ties.needs_exchange())
+        {
+          layout.exchange_ghosts_start(values);
+          layout.exchange_ghosts_finish(values);
+        }
+      ties.sum_over_groups(values);
+    };
+    if (ties.active())
+      {
+        ties.tie_inverse_mass(layout, mass, inverse_mass);
+        for (std::size_t i = 0; i < n_owned; ++i)
+          x[i] *= mass[i];
+        tie(x);
+        for (std::size_t i = 0; i < n_owned; ++i)
+          x[i] *= inverse_mass[i];
+      }
     double lambda = 0;
     for (unsigned int iteration = 0; iteration < iterations; ++iteration)
       {
@@ -76,8 +101,11 @@ namespace GrainFrac
         limits.last_change = std::abs(new_lambda - lambda) / new_lambda;
         lambda             = new_lambda;
 
+        for (std::size_t i = n_owned; i < kx.size(); ++i)
+          kx[i] = 0.;
+        tie(kx);
         for (std::size_t i = 0; i < n_owned; ++i)
-          x[i] = mass[i] > 0 ? -kx[i] / mass[i] : 0.;
+          x[i] = -kx[i] * inverse_mass[i];
         // Ghost and padding entries of kx collected forces of other cells;
         // clear them so that the next product starts clean.
         for (std::size_t i = n_owned; i < kx.size(); ++i)

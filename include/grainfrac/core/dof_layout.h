@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -44,15 +45,23 @@ namespace GrainFrac
 
     using CellIterator = dealii::DoFHandler<3>::active_cell_iterator;
 
+    /** Whether two cells that meet at a vertex share their node there. */
+    using SharesNodes =
+      std::function<bool(const CellIterator &, const CellIterator &)>;
+
     /**
      * @p category_of_cell is indexed by active_cell_index() and read for the
      * locally owned cells; categories 0 .. @p n_categories-1 are laid out in
-     * that order.
+     * that order. The ghost slots hold the ghost cells that share a face
+     * with an owned cell and, with @p shares_nodes, those that meet an owned
+     * cell at a vertex where shares_nodes(owned, ghost) holds (the cells of
+     * a grain of many cells, GrainNodeTies).
      */
     void
     reinit(const dealii::DoFHandler<3>     &dof_handler,
            const std::vector<unsigned int> &category_of_cell,
-           const unsigned int               n_categories);
+           const unsigned int               n_categories,
+           const SharesNodes               &shares_nodes = {});
 
     /** Index of a component of a node of the cell in @p slot. */
     std::size_t

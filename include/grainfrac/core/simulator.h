@@ -18,6 +18,7 @@
 #include <grainfrac/grains/elastic_grain_operator.h>
 #include <grainfrac/grains/grain_map.h>
 #include <grainfrac/grains/grain_materials.h>
+#include <grainfrac/grains/grain_node_ties.h>
 #include <grainfrac/interfaces/interface_law.h>
 #include <grainfrac/interfaces/interface_set.h>
 #include <grainfrac/loading/boundary_conditions.h>
@@ -128,6 +129,18 @@ namespace GrainFrac
     grain_map() const
     {
       return grain_assignment;
+    }
+    /** The tied nodes of the grains of many cells. */
+    const GrainNodeTies &
+    node_ties() const
+    {
+      return ties;
+    }
+    /** Interfaces of the whole specimen (faces between grains). */
+    unsigned long long
+    n_global_interfaces() const
+    {
+      return interface_count;
     }
     const GrainMaterials &
     materials() const
@@ -277,6 +290,7 @@ namespace GrainFrac
     std::unique_ptr<Geometry::GeometryModel>     geometry;
     unsigned int                                 global_refinements;
     GrainMaterials                               grain_materials;
+    GrainMap::Parameters                         grain_parameters;
     GrainMap                                     grain_assignment;
     InterfaceSet::StiffnessParameters            stiffness_parameters;
     InterfaceProperties::Parameters              interface_properties;
@@ -293,6 +307,8 @@ namespace GrainFrac
     DofLayout            layout;
     ElasticGrainOperator grain_operator;
     InterfaceSet         interface_set;
+    GrainNodeTies        ties;
+    unsigned long long   interface_count = 0;
     CentralDifference    integrator;
     TimeStepLimits       limits;
 

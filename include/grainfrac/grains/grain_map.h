@@ -1,37 +1,150 @@
 #ifndef grainfrac_grains_grain_map_h
 #define grainfrac_grains_grain_map_h
 
+#include <deal.II/base/parameter_handler.h>
+
+#include <deal.II/distributed/tria.h>
+
 #include <deal.II/dofs/dof_handler.h>
 
 #include <grainfrac/core/cell_key.h>
 
 #include <cstdint>
+#include <string>
+#include <vector>
 
 namespace GrainFrac
 {
   /**
-   * Which grain each cell belongs to. Interfaces exist only between cells of
-   * different grains, so that a grain can later be a cluster of cells (a
-   * Voronoi grain-based model) without changing the interface layer. Today
-   * every cell is its own grain, identified by its partition-independent
-   * cell key.
+   * Which grain each cell belongs to, and each grain's mineral phase.
+   *
+   * A grain is a set of cells; inside it the displacement is continuous
+   * (GrainNodeTies ties its coincident nodes) and interfaces exist only
+   * between cells of different grains. Where the grains come from is the
+   * grain model:
+   *
+   * - `cells': every cell is its own grain (the paper's model), identified
+   *   by its partition-independent cell key;
+   * - `voronoi': the grain of a cell is the Voronoi region (VoronoiSeeds) its
+   *   centre lies in, the seeds drawn inside the specimen;
+   * - `mesh': the grain of a cell is its material id, the physical volume of
+   *   an imported Gmsh mesh.
+   *
+   * The phase of a grain is a material id of the Grains entries (its E, nu,
+   * density) and, in pairs, selects the interface type (Interfaces/Interface
+   * types). With Phase volume fractions given, reinit() draws each grain's
+   * phase and writes it into the material id of the grain's cells; without,
+   * the cells keep the material ids of the mesh.
+   *
+   * Everything here is a function of the cells' keys, vertices and material
+   * ids and of the seeds, so that it is the same on any number of ranks.
    */
   class GrainMap
   {
   public:
     using CellIterator = dealii::DoFHandler<3>::active_cell_iterator;
 
-    std::uint64_t
-    grain_id(const CellIterator &cell) const
+    enum class Model
     {
-      return partition_independent_key(cell);
+      cells,
+      voronoi,
+      mesh
+    };
+
+    struct Parameters
+    {
+      Model         model            = Model::cells;
+      unsigned int  number_of_grains = 0; // voronoi: 0 means from the size
+      double        mean_grain_size  = 0; // m, equivalent sphere diameter
+      double        regularity       = 0; // minimum seed distance / size
+      std::uint64_t voronoi_seed     = 1;
+      std::vector<double> phase_fractions; // empty: phases from the mesh
+      std::uint64_t       phase_seed = 1;
+
+      static void
+      declare_parameters(dealii::ParameterHandler &prm);
+      /** Reads subsection Grains; throws InputError naming an entry. */
+      void
+      parse_parameters(dealii::ParameterHandler &prm);
+    };
+
+    /** Figures of the grain structure, the same on every partition. */
+    struct Statistics
+    {
+      /** Grains that hold at least one cell. */
+      unsigned long long n_grains        = 0;
+      double             specimen_volume = 0; // m^3
+      /** Equivalent sphere diameter of the mean grain volume (m). */
+      double mean_grain_size = 0;
+      /** Mean over the grains of their equivalent sphere diameters (m). */
+      double mean_equivalent_diameter = 0;
+      /** Coefficient of variation of the grain volumes. */
+      double volume_variation = 0;
+      /** Volume fraction of each phase (material id), as realised. */
+      std::vector<double> phase_volume_fractions;
+    };
+
+    /**
+     * Assigns the grains (and, with fractions, the phases) of the locally
+     * owned and ghost cells of @p mesh; sets their material ids to the
+     * phases. Collective.
+     */
+    void
+    reinit(const Parameters                                &parameters,
+           dealii::parallel::distributed::Triangulation<3> &mesh);
+
+    /** The grain of an owned or ghost cell. */
+    template <typename Iterator>
+    std::uint64_t
+    grain_id(const Iterator &cell) const
+    {
+      return grain_of_active_cell.empty()
+               ? partition_independent_key(cell)
+               : grain_of_active_cell[cell->active_cell_index()];
     }
 
+    template <typename IteratorA, typename IteratorB>
     bool
-    same_grain(const CellIterator &a, const CellIterator &b) const
+    same_grain(const IteratorA &a, const IteratorB &b) const
     {
       return grain_id(a) == grain_id(b);
     }
+
+    /** Whether every grain is one cell (no nodes to tie). */
+    bool
+    one_cell_per_grain() const
+    {
+      return grain_of_active_cell.empty();
+    }
+
+    Model
+    model() const
+    {
+      return grain_model;
+    }
+
+    /** Set by reinit(). */
+    const Statistics &
+    statistics() const
+    {
+      return figures;
+    }
+
+    /** The name of @p model in the parameter file. */
+    static std::string
+    model_name(Model model);
+
+  private:
+    /** Draws each grain's phase; sets the cells' material ids. */
+    void
+    assign_phases(const Parameters                                &parameters,
+                  dealii::parallel::distributed::Triangulation<3> &mesh,
+                  const std::vector<std::uint64_t>                &grain_ids,
+                  const std::vector<long long> &grain_volumes);
+
+    Model                      grain_model = Model::cells;
+    std::vector<std::uint64_t> grain_of_active_cell; // empty: cells model
+    Statistics                 figures;
   };
 } // namespace GrainFrac
 

@@ -11,6 +11,7 @@
 #include <grainfrac/core/dof_layout.h>
 #include <grainfrac/core/exact_sum.h>
 #include <grainfrac/grains/elastic_grain_operator.h>
+#include <grainfrac/grains/grain_node_ties.h>
 #include <grainfrac/loading/boundary_load.h>
 
 #include <array>
@@ -62,10 +63,15 @@ namespace GrainFrac
     void
     parse_parameters(dealii::ParameterHandler &prm);
 
-    /** Finds the loaded nodes; checks that the boundary ids exist. */
+    /**
+     * Finds the loaded nodes; checks that the boundary ids exist. A tied
+     * node (@p ties) is prescribed on all its copies if it is on one, so
+     * that its copies keep moving as one.
+     */
     void
     setup(const DofLayout                &layout,
           const ElasticGrainOperator     &grains,
+          const GrainNodeTies            &ties,
           const dealii::Triangulation<3> &mesh,
           const AlignedDoubles           &initial_velocity);
 

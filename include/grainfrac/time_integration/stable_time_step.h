@@ -3,6 +3,7 @@
 
 #include <grainfrac/core/dof_layout.h>
 #include <grainfrac/grains/elastic_grain_operator.h>
+#include <grainfrac/grains/grain_node_ties.h>
 #include <grainfrac/interfaces/interface_set.h>
 
 #include <mpi.h>
@@ -35,7 +36,8 @@ namespace GrainFrac
    * always runs @p iterations times, so that the estimate does not depend on
    * the partition beyond round-off (a convergence test could stop one rank
    * count an iteration earlier than another). The Rayleigh quotient
-   * approaches lambda_max from below.
+   * approaches lambda_max from below. With tied nodes (@p ties) the
+   * iteration runs on the tied system, as the update does.
    */
   /** Relative margin added to the power-method estimate of lambda_max. */
   extern const double eigenvalue_margin;
@@ -44,6 +46,7 @@ namespace GrainFrac
   estimate_stable_time_step(const DofLayout            &layout,
                             const ElasticGrainOperator &grains,
                             const InterfaceSet         &interfaces,
+                            const GrainNodeTies        &ties,
                             MPI_Comm                    communicator,
                             unsigned int                iterations);
 } // namespace GrainFrac

@@ -1,0 +1,125 @@
+#ifndef grainfrac_grains_grain_node_ties_h
+#define grainfrac_grains_grain_node_ties_h
+
+#include <grainfrac/core/dof_layout.h>
+#include <grainfrac/core/simd.h>
+#include <grainfrac/grains/grain_map.h>
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+namespace GrainFrac
+{
+  /**
+   * Continuity inside a grain of many cells: the coincident nodes of the
+   * grain's cells are one node.
+   *
+   * The DG layout keeps a copy of the node in each cell (DofLayout). Tying
+   * makes the copies move as one: every copy gets the group's force, the sum
+   * of the copies' forces, and the group's inverse mass, one over the sum of
+   * their masses, so that the central difference update gives every copy
+   * the same acceleration, bit for bit, and the copies never part. That is
+   * the assembly of a conforming Q1 mesh of the grain, done on the force
+   * vector instead of in the numbering: the kernels stay those of the
+   * one-cell grains, with one pass over the tied nodes added.
+   *
+   * A group lists its members in the order of their cell keys and node
+   * numbers, and is summed in that order, so that its sum is the same on
+   * every rank that holds a member and on any partition. Members in ghost
+   * cells need the owner's force, which the layout's ghost exchange brings
+   * (needs_exchange()).
+   */
+  class GrainNodeTies
+  {
+  public:
+    /**
+     * Finds the groups among the owned and ghost cells of @p layout, which
+     * must hold every ghost cell that shares a node with an owned cell of
+     * its grain (DofLayout::reinit with the grains' share_nodes). Collective.
+     */
+    void
+    reinit(const DofLayout &layout, const GrainMap &grains);
+
+    /** Whether any rank has nodes to tie. */
+    bool
+    active() const
+    {
+      return any_rank_ties;
+    }
+
+    /**
+     * Whether the forces must go through the ghost exchange before they are
+     * summed (some grain is split between ranks).
+     */
+    bool
+    needs_exchange() const
+    {
+      return any_rank_shares;
+    }
+
+    /**
+     * Sets the inverse mass of every tied node to 1 / (group's mass).
+     * @p mass holds the owned cells' masses; the ghost copies' come from
+     * their owners. Collective.
+     */
+    void
+    tie_inverse_mass(const DofLayout      &layout,
+                     const AlignedDoubles &mass,
+                     AlignedDoubles       &inverse_mass) const;
+
+    /**
+     * Marks the components of a group as prescribed where an owned member's
+     * @p inverse_mass is zero (BoundaryConditions prescribes a tied node on
+     * all its copies or on none).
+     */
+    void
+    mark_prescribed(const AlignedDoubles &inverse_mass);
+
+    /** Which values sum_over_groups() replaces. */
+    enum class Components
+    {
+      all,
+      free_only // prescribed ones keep their own value: their reactions
+                // are computed copy by copy
+    };
+
+    /** Replaces each component of every member by the sum over its group. */
+    void
+    sum_over_groups(AlignedDoubles &values,
+                    Components      which = Components::all) const;
+
+    unsigned int
+    n_groups() const
+    {
+      return group_start.empty() ? 0 : group_start.size() - 1;
+    }
+
+    /**
+     * The members of group @p g as the offsets of their x component in the
+     * nodal arrays (the y and z components follow at
+     * DofLayout::component_stride).
+     */
+    std::pair<const std::uint32_t *, const std::uint32_t *>
+    members(const unsigned int g) const
+    {
+      return {member_offsets.data() + group_start[g],
+              member_offsets.data() + group_start[g + 1]};
+    }
+
+    /** The slot and node of the x component at @p offset. */
+    static std::pair<unsigned int, unsigned int>
+    slot_and_node(std::size_t offset);
+
+  private:
+    std::vector<std::uint32_t> group_start;
+    std::vector<std::uint32_t> member_offsets;
+    // Bit c set: component c of the group is prescribed.
+    std::vector<std::uint8_t> prescribed_components;
+    std::size_t               owned_end       = 0; // offsets below are owned
+    bool                      any_rank_ties   = false;
+    bool                      any_rank_shares = false;
+  };
+} // namespace GrainFrac
+
+#endif

@@ -1,0 +1,151 @@
+#include <deal.II/base/mpi.h>
+
+#include <grainfrac/core/error.h>
+#include <grainfrac/grains/grain_node_ties.h>
+
+#include <algorithm>
+#include <tuple>
+
+namespace GrainFrac
+{
+  std::pair<unsigned int, unsigned int>
+  GrainNodeTies::slot_and_node(const std::size_t offset)
+  {
+    const std::size_t batch     = offset / DofLayout::dofs_per_batch;
+    const std::size_t remainder = offset % DofLayout::dofs_per_batch;
+    return {unsigned(batch * simd_width + remainder % simd_width),
+            unsigned((remainder / simd_width) % DofLayout::nodes_per_cell)};
+  }
+
+  void
+  GrainNodeTies::reinit(const DofLayout &layout, const GrainMap &grains)
+  {
+    group_start.clear();
+    member_offsets.clear();
+    prescribed_components.clear();
+    owned_end =
+      std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
+    bool shares = false;
+    if (!grains.one_cell_per_grain())
+      {
+        require(layout.vector_size() < (std::size_t(1) << 32),
+                "GrainNodeTies: more than 2^32 nodal values on one rank.");
+        // (grain, vertex, cell key, node, offset) of every node copy.
+        using Copy = std::tuple<std::uint64_t,
+                                unsigned int,
+                                std::uint64_t,
+                                unsigned int,
+                                std::uint32_t>;
+        std::vector<Copy> copies;
+        copies.reserve(std::size_t(layout.n_slots()) * 8);
+        for (unsigned int s = 0; s < layout.n_slots(); ++s)
+          if (!layout.is_padding(s))
+            {
+              const auto &cell = layout.cell(s);
+              for (unsigned int n = 0; n < DofLayout::nodes_per_cell; ++n)
+                copies.emplace_back(grains.grain_id(cell),
+                                    cell->vertex_index(n),
+                                    layout.cell_key(s),
+                                    n,
+                                    layout.offset(s, 0, n));
+            }
+        std::sort(copies.begin(), copies.end());
+
+        group_start.push_back(0);
+        for (std::size_t first = 0; first < copies.size();)
+          {
+            std::size_t end   = first + 1;
+            const auto  grain = std::get<0>(copies[first]);
+            const auto  node  = std::get<1>(copies[first]);
+            while (end < copies.size() && std::get<0>(copies[end]) == grain &&
+                   std::get<1>(copies[end]) == node)
+              ++end;
+            bool any_owned = false, any_ghost = false;
+            for (std::size_t i = first; i < end; ++i)
+              (std::get<4>(copies[i]) < owned_end ? any_owned : any_ghost) =
+                true;
+            if (end - first > 1 && any_owned)
+              {
+                for (std::size_t i = first; i < end; ++i)
+                  member_offsets.push_back(std::get<4>(copies[i]));
+                group_start.push_back(member_offsets.size());
+                shares = shares || any_ghost;
+              }
+            first = end;
+          }
+        if (group_start.size() == 1)
+          group_start.clear();
+      }
+    const MPI_Comm communicator = layout.get_communicator();
+    any_rank_ties =
+      dealii::Utilities::MPI::max(n_groups() > 0 ? 1 : 0, communicator) > 0;
+    any_rank_shares =
+      dealii::Utilities::MPI::max(shares ? 1 : 0, communicator) > 0;
+  }
+
+  void
+  GrainNodeTies::tie_inverse_mass(const DofLayout      &layout,
+                                  const AlignedDoubles &owned_mass,
+                                  AlignedDoubles       &inverse_mass) const
+  {
+    AlignedDoubles mass = owned_mass;
+    if (needs_exchange())
+      {
+        layout.exchange_ghosts_start(mass);
+        layout.exchange_ghosts_finish(mass);
+      }
+    for (unsigned int g = 0; g < n_groups(); ++g)
+      {
+        const auto [first, end] = members(g);
+        for (unsigned int c = 0; c < DofLayout::n_components; ++c)
+          {
+            const std::size_t shift = c * DofLayout::component_stride;
+            double            total = 0;
+            for (const std::uint32_t *m = first; m != end; ++m)
+              total += mass[*m + shift];
+            for (const std::uint32_t *m = first; m != end; ++m)
+              inverse_mass[*m + shift] = total > 0 ? 1. / total : 0.;
+          }
+      }
+  }
+
+  void
+  GrainNodeTies::mark_prescribed(const AlignedDoubles &inverse_mass)
+  {
+    prescribed_components.assign(n_groups(), 0);
+    for (unsigned int g = 0; g < n_groups(); ++g)
+      {
+        const auto [first, end] = members(g);
+        for (const std::uint32_t *m = first; m != end; ++m)
+          if (*m < owned_end)
+            for (unsigned int c = 0; c < DofLayout::n_components; ++c)
+              if (inverse_mass[*m + c * DofLayout::component_stride] == 0.)
+                prescribed_components[g] |= 1u << c;
+      }
+  }
+
+  void
+  GrainNodeTies::sum_over_groups(AlignedDoubles  &values,
+                                 const Components which) const
+  {
+    double *const __restrict x         = values.data();
+    const std::uint32_t *const offsets = member_offsets.data();
+    const bool                 skip_prescribed =
+      which == Components::free_only && !prescribed_components.empty();
+    for (unsigned int g = 0; g < n_groups(); ++g)
+      {
+        const std::uint32_t first = group_start[g], end = group_start[g + 1];
+        for (unsigned int c = 0; c < DofLayout::n_components; ++c)
+          {
+            if (skip_prescribed && (prescribed_components[g] >> c & 1u))
+              continue;
+            const std::size_t shift = c * DofLayout::component_stride;
+            double            total = 0;
+            for (std::uint32_t m = first; m < end; ++m)
+              total += x[offsets[m] + shift];
+            for (std::uint32_t m = first; m < end; ++m)
+              x[offsets[m] + shift] = total;
+          }
+      }
+  }
+} // namespace GrainFrac
