@@ -12,7 +12,7 @@ deal_ii_setup_target(grainfrac-unit-tests)
 
 foreach(unit_test patch_test pulse_shapes parameter_defaults face_orientation
                   cohesive_law interface_types batch_versus_point
-                  weibull_field exact_sum mass_lumping)
+                  weibull_field exact_sum mass_lumping grain_ties)
   add_test(NAME unit/${unit_test} COMMAND grainfrac-unit-tests ${unit_test})
 endforeach()
 
@@ -24,13 +24,20 @@ set(GRAINFRAC_TEST_ENVIRONMENT
   "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
   "OMPI_MCA_rmaps_base_oversubscribe=1")
 
+# The grain structure on two ranks against the one a rank builds alone.
+add_test(NAME unit/voronoi_partition
+  COMMAND ${GRAINFRAC_MPIEXEC} -np 2 $<TARGET_FILE:grainfrac-unit-tests>
+          voronoi_partition)
+set_tests_properties(unit/voronoi_partition PROPERTIES
+  ENVIRONMENT "${GRAINFRAC_TEST_ENVIRONMENT}")
+
 foreach(case wave_in_bar energy_conservation stability mpi_consistency
              parameter_files bad_input user_plugin static_reaction
              fracture_energy initial_crack weibull_partition dynamic_break
              traction_separation brazilian_test brazilian_disc
              compression_test spalling_test spalling_bar crack_tip
              heterogeneity_study uniaxial_compression restart input_fuzz
-             named_instances benchmark_operators)
+             named_instances benchmark_operators grain_structure)
   add_test(NAME run/${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${case}.py)
   set_tests_properties(run/${case} PROPERTIES

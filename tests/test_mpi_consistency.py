@@ -4,7 +4,7 @@ summary.json but the timings and the rank count. Every node sums its forces
 in an order its cell fixes, and every global sum is exact (ExactSum), so
 that nothing is left to the partition.
 
-Four runs, each reduced to seconds:
+Five runs, each reduced to seconds:
 - a Weibull bar (lambda = 3, 4,000 grains) pushed together and sheared at
   one end: damage, tensile and shear cracks, penalty contact and Coulomb
   friction, the case in which a point on its onset surface would tip either
@@ -12,7 +12,9 @@ Four runs, each reduced to seconds:
 - the elastic default case;
 - the prism of randomly perturbed grains of uniaxial_compression_irregular.prm
   (general, non-affine cells, mass damping);
-- the Brazilian disc of brazilian_disc.prm (curved boundary, arc loads)."""
+- the Brazilian disc of brazilian_disc.prm (curved boundary, arc loads);
+- the sheared bar again, of 150 Voronoi grains of two phases (grains of
+  many cells split between the ranks)."""
 
 import os
 
@@ -72,3 +74,18 @@ identical_on_ranks("brazilian_disc.prm",
                    ["Time stepping/Maximum number of steps=400",
                     "Output/Write solution=false", "Output/Write cracks=false"],
                    "Brazilian disc")
+# Voronoi grains of many cells split between the ranks: the tied nodes of a
+# grain sum their copies' forces across the partition.
+voronoi = identical_on_ranks(
+    "pulled_bar_weibull.prm",
+    ["End time=2.5e-5",
+     "Output/Write solution=false",
+     "Grains/Grain model=voronoi",
+     "Grains/Number of grains=150",
+     "Grains/Phase volume fractions=0.7, 0.3",
+     "Boundary conditions/velocity/Components=x, y",
+     "Boundary conditions/velocity/Velocity=-1; 6; 0"],
+    "sheared bar of Voronoi grains")
+check(voronoi["shear_cracks"][-1] + voronoi["tensile_cracks"][-1] > 0,
+      "sheared bar of Voronoi grains: %d shear and %d tensile cracks" % (
+          voronoi["shear_cracks"][-1], voronoi["tensile_cracks"][-1]))

@@ -4,7 +4,7 @@
 //   grainfrac-unit-tests patch_test | pulse_shapes | parameter_defaults |
 //                        face_orientation | cohesive_law | interface_types |
 //                        batch_versus_point | weibull_field | exact_sum |
-//                        mass_lumping
+//                        mass_lumping | grain_ties | voronoi_partition
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
@@ -28,6 +28,8 @@
 #include <grainfrac/core/simulator.h>
 #include <grainfrac/core/trilinear_geometry.h>
 #include <grainfrac/grains/elastic_grain_operator.h>
+#include <grainfrac/grains/grain_map.h>
+#include <grainfrac/grains/grain_node_ties.h>
 #include <grainfrac/interfaces/interface_set.h>
 #include <grainfrac/interfaces/mixed_mode_cohesive_law.h>
 #include <grainfrac/loading/pulse_shape.h>
@@ -40,6 +42,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <set>
 #include <sstream>
 
 using namespace GrainFrac;
@@ -63,8 +66,10 @@ namespace
     dealii::FESystem<3>                             fe;
     dealii::DoFHandler<3>                           dofs;
     GrainMaterials                                  materials;
+    GrainMap                                        grain_map;
     DofLayout                                       layout;
     ElasticGrainOperator                            grains;
+    GrainNodeTies                                   ties;
 
     explicit Assembly(const bool                       distorted,
                       const std::vector<unsigned int> &cells = {4, 3, 3},
@@ -91,10 +96,23 @@ namespace
       build(coarse, with_grains);
     }
 
+    /** The mesh @p coarse with the grain structure of @p grain_parameters. */
+    Assembly(const dealii::Triangulation<3> &coarse,
+             const GrainMap::Parameters     &grain_parameters)
+        : mesh(MPI_COMM_WORLD)
+        , fe(dealii::FE_DGQ<3>(1), 3)
+    {
+      build(coarse, true, &grain_parameters);
+    }
+
     void
-    build(const dealii::Triangulation<3> &coarse, const bool with_grains)
+    build(const dealii::Triangulation<3> &coarse,
+          const bool                      with_grains,
+          const GrainMap::Parameters     *grain_parameters = nullptr)
     {
       mesh.copy_triangulation(coarse);
+      if (grain_parameters != nullptr)
+        grain_map.reinit(*grain_parameters, mesh);
       dofs.reinit(mesh);
       dofs.distribute_dofs(fe);
 
@@ -106,11 +124,19 @@ namespace
       prm.leave_subsection();
       materials.parse_parameters(prm);
 
+      DofLayout::SharesNodes shares_nodes;
+      if (!grain_map.one_cell_per_grain())
+        shares_nodes = [this](const DofLayout::CellIterator &a,
+                              const DofLayout::CellIterator &b) {
+          return grain_map.same_grain(a, b);
+        };
       layout.reinit(dofs,
                     ElasticGrainOperator::classify_cells(dofs),
-                    ElasticGrainOperator::n_categories);
+                    ElasticGrainOperator::n_categories,
+                    shares_nodes);
       if (with_grains)
         grains.reinit(layout, materials);
+      ties.reinit(layout, grain_map);
     }
 
     /** Sets u(x) at every node of every owned cell. */
@@ -1121,6 +1147,324 @@ namespace
           "a sum that doubles hold exactly: ExactSum gives the same value");
   }
 
+
+  /**
+   * Continuity inside grains of many cells (GrainNodeTies).
+   *
+   * A bar of n_grains slabs along x, each slab a grain of 3 x 3 x 3 cells
+   * (a `mesh' grain model: material id = slab), in uniaxial strain: inside
+   * the grains u_x = eps x, and each of the n_grains - 1 interfaces opens
+   * by delta = sigma / k_t, sigma = (lambda + 2 mu) eps. This is the exact
+   * static solution of grains in series with n_grains - 1 interface layers:
+   * with the copies of each grain node tied, every node off the end faces
+   * carries zero force, and the end force gives the compliance
+   * (L / M + (n_grains - 1) / k_t) / A. Without ties (each cell its own
+   * grain, the same field) the inner nodes are not in equilibrium: the test
+   * can tell.
+   *
+   * Then the patch test on a Voronoi structure of a distorted mesh: a linear
+   * field gives the exact stress in every cell and no force at any node
+   * inside a grain, and the tied copies carry one mass.
+   */
+  void
+  grain_ties()
+  {
+    const unsigned int n_grains = 4, cells_per_grain = 3;
+    const double       length = 0.04, width = 0.01, k_t = 4e14;
+    const double       E = 50e9, nu = 0.2;
+    const double       lambda = E * nu / ((1 + nu) * (1 - 2 * nu)),
+                 mu = E / (2 * (1 + nu)), M = lambda + 2 * mu;
+    const double eps = 1e-4, sigma = M * eps, delta = sigma / k_t;
+    const double grain_length = length / n_grains;
+
+    dealii::Triangulation<3> coarse;
+    dealii::GridGenerator::subdivided_hyper_rectangle(
+      coarse,
+      {n_grains * cells_per_grain, cells_per_grain, cells_per_grain},
+      dealii::Point<3>(0, 0, 0),
+      dealii::Point<3>(length, width, width));
+    for (const auto &cell : coarse.active_cell_iterators())
+      cell->set_material_id(
+        static_cast<unsigned int>(cell->center()[0] / grain_length));
+
+    dealii::ParameterHandler prm;
+    InterfaceSet::StiffnessParameters::declare_parameters(prm);
+    prm.set("Normal stiffness", std::to_string(k_t));
+    prm.set("Shear stiffness", std::to_string(k_t));
+    InterfaceSet::StiffnessParameters stiffness;
+    stiffness.parse_parameters(prm);
+
+    for (const bool tied : {true, false})
+      {
+        GrainMap::Parameters grain_parameters;
+        grain_parameters.model =
+          tied ? GrainMap::Model::mesh : GrainMap::Model::cells;
+        Assembly     assembly(coarse, grain_parameters);
+        const auto  &layout = assembly.layout;
+        InterfaceSet interfaces;
+        interfaces.reinit(layout,
+                          assembly.grains,
+                          assembly.materials,
+                          assembly.grain_map,
+                          stiffness);
+        // The field, copy by copy: a copy in grain g is shifted by g delta.
+        AlignedDoubles u = layout.make_vector();
+        for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+          if (!layout.is_padding(s))
+            {
+              const auto        &cell = layout.cell(s);
+              const unsigned int grain =
+                static_cast<unsigned int>(cell->center()[0] / grain_length);
+              for (unsigned int n = 0; n < 8; ++n)
+                u[layout.offset(s, 0, n)] =
+                  eps * cell->vertex(n)[0] + grain * delta;
+            }
+        AlignedDoubles force = layout.make_vector();
+        assembly.grains.apply(u, force);
+        interfaces.add_initial_stiffness_forces(u, force);
+        // The end force from the copies before they are tied (after, each
+        // copy carries its node's total).
+        double end_force = 0;
+        for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+          if (!layout.is_padding(s))
+            for (unsigned int n = 0; n < 8; ++n)
+              if (layout.cell(s)->vertex(n)[0] > length - 1e-9)
+                end_force += force[layout.offset(s, 0, n)];
+        assembly.ties.sum_over_groups(force);
+
+        const double face_force =
+          sigma * width * width / (cells_per_grain * cells_per_grain);
+        double worst_inner = 0;
+        for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+          if (!layout.is_padding(s))
+            for (unsigned int n = 0; n < 8; ++n)
+              {
+                const double x = layout.cell(s)->vertex(n)[0];
+                if (x > 1e-9 && x < length - 1e-9)
+                  worst_inner =
+                    std::max(worst_inner,
+                             std::abs(force[layout.offset(s, 0, n)]));
+              }
+        if (tied)
+          {
+            check(assembly.ties.n_groups() > 0 &&
+                    interfaces.n_faces() ==
+                      (n_grains - 1) * cells_per_grain * cells_per_grain,
+                  "slab grains: interfaces only between grains (" +
+                    std::to_string(interfaces.n_faces()) + " faces)");
+            check(worst_inner < 1e-9 * face_force,
+                  "tied slab grains: every node off the ends is in "
+                  "equilibrium (largest force " +
+                    to_text(worst_inner / face_force) +
+                    " of a face node's share)");
+            const double end_displacement =
+              eps * length + (n_grains - 1) * delta;
+            // The internal force at the pulled end is the restoring -F.
+            const double compliance = -end_displacement / end_force;
+            const double expected =
+              (length / M + (n_grains - 1) / k_t) / (width * width);
+            check(std::abs(compliance / expected - 1) < 1e-6,
+                  "compliance of " + std::to_string(n_grains) + " grains and " +
+                    std::to_string(n_grains - 1) +
+                    " interface layers: " + to_text(compliance) +
+                    " m/N, expected " + to_text(expected) + " (difference " +
+                    to_text(compliance / expected - 1) + ", limit 1e-6)");
+          }
+        else
+          check(worst_inner > 1e-2 * face_force,
+                "one-cell grains: the same field is not in equilibrium "
+                "(largest inner force " +
+                  to_text(worst_inner / face_force) +
+                  " of a face node's share), so the check above can fail");
+      }
+
+    // Voronoi grains on a distorted mesh: the patch test.
+    dealii::Triangulation<3> distorted;
+    dealii::GridGenerator::subdivided_hyper_rectangle(distorted,
+                                                      {8, 6, 6},
+                                                      dealii::Point<3>(0, 0, 0),
+                                                      {0.04, 0.03, 0.03});
+    dealii::GridTools::distort_random(0.25, distorted, true, 7);
+    GrainMap::Parameters voronoi;
+    voronoi.model            = GrainMap::Model::voronoi;
+    voronoi.number_of_grains = 6;
+    Assembly                      assembly(distorted, voronoi);
+    const auto                   &layout = assembly.layout;
+    dealii::SymmetricTensor<2, 3> strain;
+    strain[0][0] = 1e-4;
+    strain[1][1] = -3e-5;
+    strain[0][1] = 4e-5;
+    strain[1][2] = -1e-5;
+    const dealii::SymmetricTensor<2, 3> exact =
+      lambda * dealii::trace(strain) * dealii::unit_symmetric_tensor<3>() +
+      2 * mu * strain;
+    const auto u = assembly.nodal_field(
+      [&](const dealii::Point<3> &x) { return strain * x; });
+    const auto stresses = assembly.grains.cell_stresses(u);
+    double     worst    = 0;
+    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+      if (!layout.is_padding(s))
+        worst = std::max(worst, (stresses[s] - exact).norm() / exact.norm());
+    check(worst < 1e-10,
+          "Voronoi grains: a linear field gives the exact stress in every "
+          "cell");
+    AlignedDoubles force = layout.make_vector();
+    assembly.grains.apply(u, force);
+    assembly.ties.sum_over_groups(force);
+    // A node is inside its grain if all cells at its vertex are of that
+    // grain and it is off the outer boundary.
+    std::map<unsigned int, std::set<std::uint64_t>> grains_at_vertex;
+    for (const auto &cell : assembly.dofs.active_cell_iterators())
+      for (const unsigned int v : cell->vertex_indices())
+        grains_at_vertex[cell->vertex_index(v)].insert(
+          assembly.grain_map.grain_id(cell));
+    std::set<unsigned int> on_boundary;
+    for (const auto &cell : assembly.dofs.active_cell_iterators())
+      for (const unsigned int f : cell->face_indices())
+        if (cell->at_boundary(f))
+          for (unsigned int v = 0; v < 4; ++v)
+            on_boundary.insert(cell->face(f)->vertex_index(v));
+    double       worst_inside = 0, scale = 0;
+    unsigned int inside_nodes = 0;
+    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+      if (!layout.is_padding(s))
+        for (unsigned int n = 0; n < 8; ++n)
+          {
+            const unsigned int vertex = layout.cell(s)->vertex_index(n);
+            for (unsigned int c = 0; c < 3; ++c)
+              {
+                const double f = std::abs(force[layout.offset(s, c, n)]);
+                scale          = std::max(scale, f);
+                if (grains_at_vertex[vertex].size() == 1 &&
+                    on_boundary.count(vertex) == 0)
+                  {
+                    worst_inside = std::max(worst_inside, f);
+                    inside_nodes += c == 0;
+                  }
+              }
+          }
+    check(inside_nodes > 100 && worst_inside < 1e-10 * scale,
+          "Voronoi grains: no force at the " + std::to_string(inside_nodes) +
+            " node copies inside a grain (largest " +
+            to_text(worst_inside / scale) + " of the largest nodal force)");
+
+    AlignedDoubles inverse_mass = layout.make_vector();
+    const auto    &mass         = assembly.grains.lumped_mass();
+    for (std::size_t i = 0; i < mass.size(); ++i)
+      inverse_mass[i] = mass[i] > 0 ? 1. / mass[i] : 0.;
+    assembly.ties.tie_inverse_mass(layout, mass, inverse_mass);
+    std::size_t tied_nodes = 0;
+    for (unsigned int g = 0; g < assembly.ties.n_groups(); ++g)
+      {
+        const auto [first, end] = assembly.ties.members(g);
+        double total            = 0;
+        for (const std::uint32_t *m = first; m != end; ++m)
+          total += mass[*m];
+        bool same = true;
+        for (const std::uint32_t *m = first; m != end; ++m)
+          same = same && inverse_mass[*m] == inverse_mass[*first];
+        tied_nodes +=
+          same && std::abs(total * inverse_mass[*first] - 1) < 1e-14;
+      }
+    check(tied_nodes == assembly.ties.n_groups(),
+          "every tied node has one inverse mass, one over its copies' sum (" +
+            std::to_string(tied_nodes) + " nodes)");
+  }
+
+  /**
+   * The Voronoi grain structure does not depend on the partition: on all
+   * ranks together, every owned cell has the grain and phase it has when
+   * one rank builds the whole mesh alone (run under mpirun -np 2). The
+   * grains have the requested mean size, and the phases their volume
+   * fractions to within a grain.
+   */
+  void
+  voronoi_partition()
+  {
+    const MPI_Comm           world = MPI_COMM_WORLD;
+    dealii::Triangulation<3> coarse;
+    dealii::GridGenerator::subdivided_hyper_rectangle(coarse,
+                                                      {24, 12, 12},
+                                                      dealii::Point<3>(0, 0, 0),
+                                                      {0.04, 0.02, 0.02});
+    dealii::GridTools::distort_random(0.2, coarse, true, 3);
+
+    double poisson_variation = 0;
+    for (const double regularity : {0., 0.5})
+      {
+        GrainMap::Parameters parameters;
+        parameters.model           = GrainMap::Model::voronoi;
+        parameters.mean_grain_size = 0.006;
+        parameters.regularity      = regularity;
+        parameters.voronoi_seed    = 11;
+        parameters.phase_fractions = {0.6, 0.3, 0.1};
+        parameters.phase_seed      = 5;
+
+        dealii::parallel::distributed::Triangulation<3> shared(world),
+          alone(MPI_COMM_SELF);
+        shared.copy_triangulation(coarse);
+        alone.copy_triangulation(coarse);
+        GrainMap on_ranks, on_one_rank;
+        on_ranks.reinit(parameters, shared);
+        on_one_rank.reinit(parameters, alone);
+
+        unsigned long long compared = 0, differing = 0;
+        for (const auto &cell : shared.active_cell_iterators())
+          if (!cell->is_artificial())
+            {
+              const auto same = alone.create_cell_iterator(cell->id());
+              ++compared;
+              differing +=
+                on_ranks.grain_id(cell) != on_one_rank.grain_id(same) ||
+                cell->material_id() != same->material_id();
+            }
+        compared      = dealii::Utilities::MPI::sum(compared, world);
+        differing     = dealii::Utilities::MPI::sum(differing, world);
+        const auto &a = on_ranks.statistics(), &b = on_one_rank.statistics();
+        const std::string label =
+          "regularity " + to_text(regularity) + ", " +
+          std::to_string(dealii::Utilities::MPI::n_mpi_processes(world)) +
+          " ranks: ";
+        check(differing == 0 && compared >= coarse.n_active_cells(),
+              label + "grain and phase of all " + std::to_string(compared) +
+                " owned and ghost cells as on one rank (" +
+                std::to_string(differing) + " differ)");
+        check(a.n_grains == b.n_grains &&
+                a.mean_equivalent_diameter == b.mean_equivalent_diameter &&
+                a.volume_variation == b.volume_variation &&
+                a.phase_volume_fractions == b.phase_volume_fractions,
+              label + "the same statistics, bit for bit");
+        const double expected_grains =
+          std::round(0.04 * 0.02 * 0.02 / (M_PI / 6 * std::pow(0.006, 3)));
+        check(a.n_grains == expected_grains,
+              label + std::to_string(a.n_grains) + " grains hold cells, " +
+                to_text(expected_grains) + " requested");
+        check(std::abs(a.mean_equivalent_diameter / 0.006 - 1) < 0.05,
+              label + "mean equivalent grain diameter " +
+                to_text(a.mean_equivalent_diameter) +
+                " m, requested 0.006 m (limit 5 %)");
+        // A phase misses its fraction by at most about one grain's volume.
+        const double grain_share = 3. / a.n_grains;
+        bool         fractions   = a.phase_volume_fractions.size() == 3;
+        for (unsigned int p = 0; p < 3 && fractions; ++p)
+          fractions = std::abs(a.phase_volume_fractions[p] -
+                               parameters.phase_fractions[p]) < grain_share;
+        check(fractions,
+              label + "phase volume fractions " +
+                to_text(a.phase_volume_fractions[0]) + ", " +
+                to_text(a.phase_volume_fractions[1]) + ", " +
+                to_text(a.phase_volume_fractions[2]) +
+                " for 0.6, 0.3, 0.1 (within three mean grains)");
+        if (regularity == 0)
+          poisson_variation = a.volume_variation;
+        else
+          check(a.volume_variation < 0.85 * poisson_variation,
+                label + "grain volumes vary by " +
+                  to_text(100 * a.volume_variation) + " %, less than the " +
+                  to_text(100 * poisson_variation) +
+                  " % of the Poisson-Voronoi structure");
+      }
+  }
 } // namespace
 
 int
@@ -1137,14 +1481,17 @@ main(int argc, char **argv)
     {"batch_versus_point", batch_versus_point},
     {"weibull_field", weibull_field},
     {"exact_sum", exact_sum},
-    {"mass_lumping", mass_lumping}};
+    {"mass_lumping", mass_lumping},
+    {"grain_ties", grain_ties},
+    {"voronoi_partition", voronoi_partition}};
   if (argc != 2 || cases.count(argv[1]) == 0)
     {
       std::cerr
         << "usage: grainfrac-unit-tests patch_test|pulse_shapes|"
            "parameter_defaults|face_orientation|cohesive_law|interface_types|"
            "batch_versus_point|"
-           "weibull_field|exact_sum"
+           "weibull_field|exact_sum|mass_lumping|grain_ties|"
+           "voronoi_partition"
         << std::endl;
       return 2;
     }
