@@ -55,6 +55,7 @@ set_source_files_properties(
   ${CMAKE_SOURCE_DIR}/source/interfaces/linear_elastic_law.cc
   ${CMAKE_SOURCE_DIR}/source/interfaces/interface_set.cc
   ${CMAKE_SOURCE_DIR}/source/time_integration/central_difference.cc
+  ${CMAKE_SOURCE_DIR}/source/grains/grain_node_ties.cc
   PROPERTIES COMPILE_OPTIONS "-O3")
 
 add_library(grainfrac_library SHARED ${GRAINFRAC_LIBRARY_SOURCES}

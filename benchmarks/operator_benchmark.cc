@@ -57,6 +57,8 @@
 #include <grainfrac/core/dof_layout.h>
 #include <grainfrac/core/key_hash.h>
 #include <grainfrac/grains/elastic_grain_operator.h>
+#include <grainfrac/grains/grain_map.h>
+#include <grainfrac/grains/grain_node_ties.h>
 #include <grainfrac/interfaces/interface_set.h>
 #include <grainfrac/interfaces/linear_elastic_law.h>
 #include <grainfrac/interfaces/mixed_mode_cohesive_law.h>
@@ -924,6 +926,112 @@ main(int argc, char **argv)
               << extra << "}" << std::endl;
   };
 
+  // Grains of many cells: the same bar as a Voronoi structure of about 27
+  // cells a grain. Its step is today's (grain forces, interfaces, update)
+  // plus the tie of each grain's coincident nodes (GrainNodeTies, with the
+  // force exchange when a grain is split between ranks), and it has fewer
+  // interfaces. Returns its figures against @p one_cell_step, the step of
+  // one-cell grains on the same mesh.
+  const auto time_voronoi_step = [&](const double one_cell_step,
+                                     const double dt) {
+    GrainMap::Parameters voronoi;
+    voronoi.model            = GrainMap::Model::voronoi;
+    voronoi.number_of_grains = std::max(1., std::round(n_cells / 27.));
+    GrainMap grain_map;
+    grain_map.reinit(voronoi, mesh);
+    DofLayout grain_layout;
+    grain_layout.reinit(dofs,
+                        ElasticGrainOperator::classify_cells(dofs),
+                        ElasticGrainOperator::n_categories,
+                        [&](const auto &a, const auto &b) {
+                          return grain_map.same_grain(a, b);
+                        });
+    ElasticGrainOperator grain_operator;
+    grain_operator.reinit(grain_layout, materials);
+    InterfaceSet grain_interfaces;
+    grain_interfaces.reinit(
+      grain_layout, grain_operator, materials, grain_map, stiffness);
+    InterfaceLaws::LinearElasticLaw grain_law;
+    grain_law.initialize(grain_interfaces);
+    GrainNodeTies ties;
+    ties.reinit(grain_layout, grain_map);
+    AlignedDoubles tied_inverse_mass = grain_layout.make_vector();
+    const auto    &mass              = grain_operator.lumped_mass();
+    for (std::size_t i = 0; i < mass.size(); ++i)
+      tied_inverse_mass[i] = mass[i] > 0 ? 1. / mass[i] : 0.;
+    ties.tie_inverse_mass(grain_layout, mass, tied_inverse_mass);
+
+    AlignedDoubles displacement = grain_layout.make_vector(),
+                   velocity     = grain_layout.make_vector(),
+                   grain_force  = grain_layout.make_vector();
+    for (unsigned int s = 0; s < grain_layout.n_owned_slots(); ++s)
+      if (!grain_layout.is_padding(s))
+        for (unsigned int c = 0; c < 3; ++c)
+          for (unsigned int n = 0; n < 8; ++n)
+            displacement[grain_layout.offset(s, c, n)] =
+              1e-6 * hashed_value(24 * grain_layout.cell_key(s) + 8 * c + n);
+    const std::size_t n_owned =
+      std::size_t(grain_layout.n_owned_batches()) * DofLayout::dofs_per_batch;
+    const auto tie = [&]() {
+      if (ties.needs_exchange())
+        {
+          grain_layout.exchange_ghosts_start(grain_force);
+          grain_layout.exchange_ghosts_finish(grain_force);
+        }
+      ties.sum_over_groups(grain_force);
+    };
+    const double step           = per_cell_step(steps, [&]() {
+      grain_layout.exchange_ghosts_start(displacement);
+      grain_operator.apply(displacement, grain_force);
+      grain_law.add_forces(grain_interfaces,
+                           displacement,
+                           grain_force,
+                           0,
+                           grain_interfaces.n_inner_batches());
+      grain_layout.exchange_ghosts_finish(displacement);
+      for (unsigned int direction = 0; direction < 3; ++direction)
+        {
+          const auto [first, end] = grain_interfaces.pass_batches(direction);
+          grain_law.add_forces(grain_interfaces,
+                               displacement,
+                               grain_force,
+                               std::max(first,
+                                        grain_interfaces.n_inner_batches()),
+                               end);
+          grain_interfaces.add_deferred_forces(direction, grain_force);
+        }
+      std::fill(grain_force.begin() + n_owned, grain_force.end(), 0.);
+      tie();
+      integrator.update(grain_layout,
+                        grain_force,
+                        tied_inverse_mass,
+                        mass,
+                        dt,
+                        dt,
+                        velocity,
+                        displacement);
+    });
+    const double tie_time       = per_cell_step(steps, tie);
+    const double interface_time = per_cell_step(steps, [&]() {
+      grain_law.add_all_forces(grain_interfaces, displacement, grain_force);
+    });
+    double       faces          = 0;
+    for (unsigned int b = 0; b < grain_interfaces.n_batches(); ++b)
+      for (unsigned int l = 0; l < simd_width; ++l)
+        faces += grain_interfaces.count_weight(b)[l];
+    faces = dealii::Utilities::MPI::sum(faces, MPI_COMM_WORLD);
+    std::ostringstream figures;
+    figures << ", \"voronoi_grains\": " << grain_map.statistics().n_grains
+            << ", \"voronoi_interfaces\": " << faces
+            << ", \"voronoi_ns_per_cell_step\": " << 1e9 * step
+            << ", \"voronoi_step_over_one_cell_grains\": "
+            << step / one_cell_step
+            << ", \"voronoi_interface_ns_per_cell_step\": "
+            << 1e9 * interface_time
+            << ", \"tie_ns_per_cell_step\": " << 1e9 * tie_time;
+    return figures.str();
+  };
+
   // The elastic case. The time step does not change the cost here.
   double elastic_resident = 0;
   {
@@ -1080,6 +1188,7 @@ main(int argc, char **argv)
           << ", \"fused_speedup\": " << ours.full / fused_time
           << ", \"fused_difference\": " << fused_difference;
       }
+    matrix_free_figures << time_voronoi_step(ours.full, dt);
     const double reference =
       time_dealii_step(std::max(1u, steps / 50),
                        u_dealii,

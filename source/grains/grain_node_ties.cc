@@ -73,6 +73,30 @@ namespace GrainFrac
               }
             first = end;
           }
+        // Groups in the order of their first copy in memory rather than of
+        // their grains (scattered over the specimen): the sum pass then
+        // walks the nodal arrays nearly in order. Each group is summed on
+        // its own, so the order of the groups changes no result.
+        std::vector<std::pair<std::uint32_t, unsigned int>> order;
+        for (unsigned int g = 0; g + 1 < group_start.size(); ++g)
+          order.emplace_back(
+            *std::min_element(member_offsets.begin() + group_start[g],
+                              member_offsets.begin() + group_start[g + 1]),
+            g);
+        std::sort(order.begin(), order.end());
+        std::vector<std::uint32_t> sorted_start = {0}, sorted_members;
+        sorted_members.reserve(member_offsets.size());
+        for (const auto &entry : order)
+          {
+            sorted_members.insert(sorted_members.end(),
+                                  member_offsets.begin() +
+                                    group_start[entry.second],
+                                  member_offsets.begin() +
+                                    group_start[entry.second + 1]);
+            sorted_start.push_back(sorted_members.size());
+          }
+        group_start.swap(sorted_start);
+        member_offsets.swap(sorted_members);
         if (group_start.size() == 1)
           group_start.clear();
       }
@@ -132,19 +156,28 @@ namespace GrainFrac
     const std::uint32_t *const offsets = member_offsets.data();
     const bool                 skip_prescribed =
       which == Components::free_only && !prescribed_components.empty();
+    constexpr std::size_t stride = DofLayout::component_stride;
     for (unsigned int g = 0; g < n_groups(); ++g)
       {
         const std::uint32_t first = group_start[g], end = group_start[g + 1];
-        for (unsigned int c = 0; c < DofLayout::n_components; ++c)
+        const unsigned int  skip =
+          skip_prescribed ? prescribed_components[g] : 0u;
+        // The three components together: one pass over the members' cache
+        // lines instead of three.
+        double total[3] = {0., 0., 0.};
+        for (std::uint32_t m = first; m < end; ++m)
           {
-            if (skip_prescribed && (prescribed_components[g] >> c & 1u))
-              continue;
-            const std::size_t shift = c * DofLayout::component_stride;
-            double            total = 0;
-            for (std::uint32_t m = first; m < end; ++m)
-              total += x[offsets[m] + shift];
-            for (std::uint32_t m = first; m < end; ++m)
-              x[offsets[m] + shift] = total;
+            const double *node = x + offsets[m];
+            total[0] += node[0];
+            total[1] += node[stride];
+            total[2] += node[2 * stride];
+          }
+        for (std::uint32_t m = first; m < end; ++m)
+          {
+            double *node = x + offsets[m];
+            for (unsigned int c = 0; c < 3; ++c)
+              if (!(skip >> c & 1u))
+                node[c * stride] = total[c];
           }
       }
   }
