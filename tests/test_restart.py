@@ -1,7 +1,7 @@
 """Checkpoint and restart: a run stopped and resumed gives the uninterrupted
 run's results bit for bit on the same number of ranks, however it stopped
 (step limit, SIGTERM, kill -9 during the run), also when it resumes on
-another number of ranks. A changed setting and a missing checkpoint are refused by
+another number of ranks, and with Voronoi grains of many cells. A changed setting and a missing checkpoint are refused by
 name."""
 
 import glob
@@ -174,6 +174,19 @@ run(FRACTURE_SETTINGS, moved, resume=True, ranks=2)
 check(summary(moved)["ranks"] == 2, "the resumed run used 2 ranks")
 TIMING = TIMING + ("ranks",)
 same_as(uninterrupted, moved, "np=2 resumed from an np=1 checkpoint")
+
+# 4b. The same with Voronoi grains of many cells (tied nodes, grains split
+# between the ranks after the resume).
+VORONOI = ["Grains/Grain model=voronoi", "Grains/Number of grains=40"]
+voronoi_reference = os.path.join(work, "voronoi_uninterrupted")
+run(FRACTURE_SETTINGS + VORONOI, voronoi_reference)
+voronoi_moved = os.path.join(work, "voronoi_np1_to_np2")
+run(FRACTURE_SETTINGS + VORONOI + ["Checkpointing/Steps between checkpoints=200",
+                                   "Time stepping/Maximum number of steps=400"],
+    voronoi_moved)
+run(FRACTURE_SETTINGS + VORONOI, voronoi_moved, resume=True, ranks=2)
+same_as(voronoi_reference, voronoi_moved,
+        "Voronoi grains: np=2 resumed from an np=1 checkpoint")
 
 # 5. Refused: a changed setting names the entry; no checkpoint is an error.
 refused = run(FRACTURE_SETTINGS + ["Grains/Density=2600"], stopped,

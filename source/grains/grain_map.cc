@@ -56,13 +56,19 @@ namespace GrainFrac
               high[c] = std::max(high[c], box.upper_bound(c));
               mean_extent += box.side_length(c) / (3. * boxes.size());
             }
-        origin            = low;
-        bucket_size       = std::max(mean_extent, 1e-12 * (high - low).norm());
+        origin = low;
+        // About a cell a bucket, but never many more buckets than cells: a
+        // rank's part of the mesh can be thin and its bounding box large.
+        double box_volume = 1;
+        for (unsigned int c = 0; c < 3; ++c)
+          box_volume *= high[c] - low[c];
+        bucket_size       = std::max({mean_extent,
+                                      std::cbrt(box_volume / (8. * cells.size())),
+                                      1e-12 * (high - low).norm()});
         std::size_t total = 1;
         for (unsigned int c = 0; c < 3; ++c)
           {
-            n_buckets[c] =
-              std::min<long>(long((high[c] - low[c]) / bucket_size) + 1, 4096);
+            n_buckets[c] = long((high[c] - low[c]) / bucket_size) + 1;
             total *= n_buckets[c];
           }
         extent_high = high;

@@ -48,14 +48,10 @@ namespace GrainFrac
 
     const std::size_t n_owned =
       std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
-    // A tied node's copies share one value: start from the mass-weighted
-    // mean of the copies, and divide by the group's mass after each product.
-    AlignedDoubles inverse_mass = layout.make_vector();
-    for (std::size_t i = 0; i < mass.size(); ++i)
-      inverse_mass[i] = mass[i] > 0 ? 1. / mass[i] : 0.;
+    // A tied node's copies share one value and the mass of the node, the
+    // sum of theirs: start from the mass-weighted mean of the copies, and
+    // divide by the node's mass after each product.
     const auto tie = [&](AlignedDoubles &values) {
-      if (!ties.active())
-        return;
       if (ties.needs_exchange())
         {
           layout.exchange_ghosts_start(values);
@@ -63,14 +59,15 @@ namespace GrainFrac
         }
       ties.sum_over_groups(values);
     };
+    AlignedDoubles node_mass = mass;
     if (ties.active())
       {
-        ties.tie_inverse_mass(layout, mass, inverse_mass);
+        tie(node_mass);
         for (std::size_t i = 0; i < n_owned; ++i)
           x[i] *= mass[i];
         tie(x);
         for (std::size_t i = 0; i < n_owned; ++i)
-          x[i] *= inverse_mass[i];
+          x[i] = node_mass[i] > 0 ? x[i] / node_mass[i] : 0.;
       }
     double lambda = 0;
     for (unsigned int iteration = 0; iteration < iterations; ++iteration)
@@ -101,11 +98,14 @@ namespace GrainFrac
         limits.last_change = std::abs(new_lambda - lambda) / new_lambda;
         lambda             = new_lambda;
 
-        for (std::size_t i = n_owned; i < kx.size(); ++i)
-          kx[i] = 0.;
-        tie(kx);
+        if (ties.active())
+          {
+            for (std::size_t i = n_owned; i < kx.size(); ++i)
+              kx[i] = 0.;
+            tie(kx);
+          }
         for (std::size_t i = 0; i < n_owned; ++i)
-          x[i] = -kx[i] * inverse_mass[i];
+          x[i] = node_mass[i] > 0 ? -kx[i] / node_mass[i] : 0.;
         // Ghost and padding entries of kx collected forces of other cells;
         // clear them so that the next product starts clean.
         for (std::size_t i = n_owned; i < kx.size(); ++i)
