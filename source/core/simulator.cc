@@ -226,6 +226,7 @@ namespace GrainFrac
     end_phase("mesh");
 
     grain_assignment.reinit(grain_parameters, triangulation);
+    check_grain_structure();
     end_phase("grain structure");
 
     dofs.reinit(triangulation);
@@ -394,6 +395,58 @@ namespace GrainFrac
       }
     pcout << " in all " << setup_total << " s" << std::endl;
     std::cout.unsetf(std::ios_base::floatfield);
+  }
+
+  void
+  Simulator::check_grain_structure() const
+  {
+    // Every rank checks the largest material id of all, so that a missing
+    // material stops all ranks here together.
+    unsigned int largest_id = 0;
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        largest_id = std::max<unsigned int>(largest_id, cell->material_id());
+    largest_id = dealii::Utilities::MPI::max(largest_id, mpi_communicator);
+    require(grain_materials.n_materials() == 1 ||
+              largest_id < grain_materials.n_materials(),
+            "The cells have material ids up to " + std::to_string(largest_id) +
+              " (the phases, or the mesh's tags), but Grains/Young's "
+              "modulus, Poisson's ratio and Density give " +
+              std::to_string(grain_materials.n_materials()) +
+              " materials: give one value, or one per material id from 0 "
+              "to " +
+              std::to_string(largest_id) + ".");
+
+    // Interfaces lie only between grains: a crack box that cuts through a
+    // grain of many cells would lose its faces inside the grain.
+    if (grain_assignment.one_cell_per_grain() ||
+        interface_properties.initial_crack_boxes.empty())
+      return;
+    unsigned long long inside_grains = 0;
+    for (const auto &cell : triangulation.active_cell_iterators())
+      if (cell->is_locally_owned())
+        for (const unsigned int f : cell->face_indices())
+          if (!cell->at_boundary(f) &&
+              grain_assignment.same_grain(cell, cell->neighbor(f)))
+            for (const auto &[low, high] :
+                 interface_properties.initial_crack_boxes)
+              {
+                const dealii::Point<3> centre = cell->face(f)->center();
+                bool                   inside = true;
+                for (unsigned int d = 0; d < 3; ++d)
+                  inside =
+                    inside && centre[d] >= low[d] && centre[d] <= high[d];
+                inside_grains += inside ? 1 : 0;
+              }
+    inside_grains =
+      dealii::Utilities::MPI::sum(inside_grains, mpi_communicator);
+    require(inside_grains == 0,
+            "Interfaces/Initial cracks: the boxes hold " +
+              std::to_string(inside_grains / 2) +
+              " faces inside grains, where Grains/Grain model = " +
+              GrainMap::model_name(grain_assignment.model()) +
+              " has no interfaces to crack. Place the boxes on grain "
+              "boundaries, or use Grain model = cells.");
   }
 
   void

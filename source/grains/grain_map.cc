@@ -220,7 +220,10 @@ namespace GrainFrac
       dealii::Patterns::Anything(),
       "The volume fraction of each mineral phase (dimensionless, summing to "
       "1), separated by commas: `0.35, 0.60, 0.05' makes phases 0, 1 and 2. "
-      "Each grain draws its phase; the phase is the grain's material id, so "
+      "Each grain draws its phase, so that each phase holds its fraction to "
+      "within about a grain (with Grain model = cells, each cell draws its "
+      "phase independently: the fractions hold on average). The phase is "
+      "the grain's material id, so "
       "the Grains entries (one value per material id) give each phase its "
       "properties and Interfaces/Interface types gives each pair of phases "
       "its interface type. Empty: cells keep the material ids of the mesh.");
@@ -361,21 +364,23 @@ namespace GrainFrac
     std::vector<std::uint64_t> grain_ids;
     if (parameters.model == Model::voronoi)
       {
-        const unsigned int n_seeds =
+        // As a double first: a tiny Mean grain size must not wrap around.
+        const double wanted =
           parameters.number_of_grains > 0
-            ? parameters.number_of_grains
+            ? double(parameters.number_of_grains)
             : std::max(1.,
                        std::round(specimen_volume /
                                   (M_PI / 6. *
                                    std::pow(parameters.mean_grain_size, 3))));
-        require(n_seeds <= mesh.n_global_active_cells(),
-                "Grains: " + std::to_string(n_seeds) +
+        require(wanted <= mesh.n_global_active_cells(),
+                "Grains: " + to_text(wanted) +
                   " Voronoi grains need at least as many cells, and the mesh "
                   "has " +
                   std::to_string(mesh.n_global_active_cells()) +
                   "; raise Geometry/Global refinements or lower the number "
                   "of grains (a grain needs about 30 cells or more to have "
                   "a shape).");
+        const unsigned int n_seeds = static_cast<unsigned int>(wanted);
         const double size = equivalent_diameter(specimen_volume / n_seeds);
         VoronoiSeeds seeds;
         seeds.generate(n_seeds,

@@ -25,11 +25,14 @@ namespace GrainFrac
     prescribed_components.clear();
     owned_end =
       std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
-    bool shares = false;
+    bool           shares       = false;
+    const MPI_Comm communicator = layout.get_communicator();
+    require(dealii::Utilities::MPI::max(double(layout.vector_size()),
+                                        communicator) < 4294967296.,
+            "GrainNodeTies: more than 2^32 nodal values on one rank; run on "
+            "more ranks.");
     if (!grains.one_cell_per_grain())
       {
-        require(layout.vector_size() < (std::size_t(1) << 32),
-                "GrainNodeTies: more than 2^32 nodal values on one rank.");
         // (grain, vertex, cell key, node, offset) of every node copy.
         using Copy = std::tuple<std::uint64_t,
                                 unsigned int,
@@ -100,7 +103,6 @@ namespace GrainFrac
         if (group_start.size() == 1)
           group_start.clear();
       }
-    const MPI_Comm communicator = layout.get_communicator();
     any_rank_ties =
       dealii::Utilities::MPI::max(n_groups() > 0 ? 1 : 0, communicator) > 0;
     any_rank_shares =

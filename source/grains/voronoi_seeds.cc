@@ -17,9 +17,11 @@ namespace GrainFrac
               const dealii::Point<3> &origin,
               const double            h)
     {
-      return {{long(std::floor((p[0] - origin[0]) / h)),
-               long(std::floor((p[1] - origin[1]) / h)),
-               long(std::floor((p[2] - origin[2]) / h))}};
+      // Clamped as doubles first: a point far outside must not overflow.
+      const auto coordinate = [&](const unsigned int c) {
+        return long(std::clamp(std::floor((p[c] - origin[c]) / h), -1e9, 1e9));
+      };
+      return {{coordinate(0), coordinate(1), coordinate(2)}};
     }
 
     std::uint64_t
@@ -106,27 +108,22 @@ namespace GrainFrac
               to_text(minimum_distance) + " m after " + std::to_string(next) +
               " candidates; lower Grains/Regularity (random sequential "
               "addition jams near 0.7).");
-    build_buckets();
+    build_buckets(box);
   }
 
   void
-  VoronoiSeeds::build_buckets()
+  VoronoiSeeds::build_buckets(const dealii::BoundingBox<3> &box)
   {
-    dealii::Point<3> low = seeds[0], high = seeds[0];
-    for (const auto &p : seeds)
-      for (unsigned int c = 0; c < 3; ++c)
-        {
-          low[c]  = std::min(low[c], p[c]);
-          high[c] = std::max(high[c], p[c]);
-        }
-    // About one seed a bucket.
-    double volume = 1;
-    for (unsigned int c = 0; c < 3; ++c)
-      volume *= std::max(high[c] - low[c], 1e-300);
-    const double extent =
-      std::max({high[0] - low[0], high[1] - low[1], high[2] - low[2], 1e-300});
-    bucket_size = std::max(std::cbrt(volume / seeds.size()), 1e-3 * extent);
-    origin      = low;
+    // About one seed a bucket over the box the seeds were drawn in.
+    const dealii::Point<3> low  = box.get_boundary_points().first;
+    const dealii::Point<3> high = box.get_boundary_points().second;
+    const double           extent =
+      std::max({high[0] - low[0], high[1] - low[1], high[2] - low[2]});
+    require(extent > 0 && std::isfinite(extent),
+            "Grains: the specimen has no extent to place Voronoi seeds in.");
+    bucket_size =
+      std::max(std::cbrt(box.volume() / seeds.size()), 1e-3 * extent);
+    origin            = low;
     std::size_t total = 1;
     for (unsigned int c = 0; c < 3; ++c)
       {

@@ -226,6 +226,12 @@ namespace GrainFrac
     void
     open_output(const std::string     &used_parameters,
                 const ContinuedOutput &continued);
+    /**
+     * Checks the grain structure against the other input: a material for
+     * every material id, initial cracks only on grain boundaries.
+     */
+    void
+    check_grain_structure() const;
     /** The forces and loads of the current step. */
     void
     compute_step_forces();

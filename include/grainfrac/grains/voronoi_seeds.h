@@ -61,9 +61,12 @@ namespace GrainFrac
     }
 
   private:
-    /** Sorts the seeds into the buckets of the nearest-seed search. */
+    /**
+     * Sorts the seeds into the buckets of the nearest-seed search, over
+     * @p box, which holds them.
+     */
     void
-    build_buckets();
+    build_buckets(const dealii::BoundingBox<3> &box);
 
     std::vector<dealii::Point<3>> seeds;
     dealii::Point<3>              origin;
