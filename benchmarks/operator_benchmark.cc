@@ -563,6 +563,38 @@ namespace
         displacement[i] += dt * velocity[i];
       }
   }
+  /**
+   * The forces of a step as Simulator::compute_forces() computes them: the
+   * grain forces and the inner faces of pass 0 while the ghost values are
+   * in flight, then the passes; the ghost entries cleared.
+   */
+  void
+  compute_step_forces(const DofLayout             &layout,
+                      const ElasticGrainOperator  &grains,
+                      InterfaceLaws::InterfaceLaw &law,
+                      const InterfaceSet          &interfaces,
+                      AlignedDoubles              &displacement,
+                      AlignedDoubles              &force)
+  {
+    layout.exchange_ghosts_start(displacement);
+    grains.apply(displacement, force);
+    law.add_forces(
+      interfaces, displacement, force, 0, interfaces.n_inner_batches());
+    layout.exchange_ghosts_finish(displacement);
+    for (unsigned int direction = 0; direction < 3; ++direction)
+      {
+        const auto [first, end] = interfaces.pass_batches(direction);
+        law.add_forces(interfaces,
+                       displacement,
+                       force,
+                       std::max(first, interfaces.n_inner_batches()),
+                       end);
+        interfaces.add_deferred_forces(direction, force);
+      }
+    const std::size_t n_owned =
+      std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
+    std::fill(force.begin() + n_owned, force.end(), 0.);
+  }
 } // namespace
 
 int
@@ -755,27 +787,8 @@ main(int argc, char **argv)
     const auto interface_forces = [&]() {
       law.add_all_forces(interfaces, displacement, force);
     };
-    // As Simulator::compute_forces(): the grain forces and the inner faces
-    // of pass 0 while the ghost values are in flight, then the passes.
-    const std::size_t n_owned =
-      std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
     const auto step_forces = [&]() {
-      layout.exchange_ghosts_start(displacement);
-      grains.apply(displacement, force);
-      law.add_forces(
-        interfaces, displacement, force, 0, interfaces.n_inner_batches());
-      layout.exchange_ghosts_finish(displacement);
-      for (unsigned int direction = 0; direction < 3; ++direction)
-        {
-          const auto [first, end] = interfaces.pass_batches(direction);
-          law.add_forces(interfaces,
-                         displacement,
-                         force,
-                         std::max(first, interfaces.n_inner_batches()),
-                         end);
-          interfaces.add_deferred_forces(direction, force);
-        }
-      std::fill(force.begin() + n_owned, force.end(), 0.);
+      compute_step_forces(layout, grains, law, interfaces, displacement, force);
     };
     Timings timings;
     timings.full = per_cell_step(steps, [&]() {
@@ -959,7 +972,7 @@ main(int argc, char **argv)
     const auto    &mass              = grain_operator.lumped_mass();
     for (std::size_t i = 0; i < mass.size(); ++i)
       tied_inverse_mass[i] = mass[i] > 0 ? 1. / mass[i] : 0.;
-    ties.tie_inverse_mass(grain_layout, mass, tied_inverse_mass);
+    ties.tie_inverse_mass(mass, tied_inverse_mass);
 
     AlignedDoubles displacement = grain_layout.make_vector(),
                    velocity     = grain_layout.make_vector(),
@@ -970,37 +983,14 @@ main(int argc, char **argv)
           for (unsigned int n = 0; n < 8; ++n)
             displacement[grain_layout.offset(s, c, n)] =
               1e-6 * hashed_value(24 * grain_layout.cell_key(s) + 8 * c + n);
-    const std::size_t n_owned =
-      std::size_t(grain_layout.n_owned_batches()) * DofLayout::dofs_per_batch;
-    const auto tie = [&]() {
-      if (ties.needs_exchange())
-        {
-          grain_layout.exchange_ghosts_start(grain_force);
-          grain_layout.exchange_ghosts_finish(grain_force);
-        }
-      ties.sum_over_groups(grain_force);
-    };
+    const auto   tie            = [&]() { ties.sum_over_groups(grain_force); };
     const double step           = per_cell_step(steps, [&]() {
-      grain_layout.exchange_ghosts_start(displacement);
-      grain_operator.apply(displacement, grain_force);
-      grain_law.add_forces(grain_interfaces,
-                           displacement,
-                           grain_force,
-                           0,
-                           grain_interfaces.n_inner_batches());
-      grain_layout.exchange_ghosts_finish(displacement);
-      for (unsigned int direction = 0; direction < 3; ++direction)
-        {
-          const auto [first, end] = grain_interfaces.pass_batches(direction);
-          grain_law.add_forces(grain_interfaces,
-                               displacement,
-                               grain_force,
-                               std::max(first,
-                                        grain_interfaces.n_inner_batches()),
-                               end);
-          grain_interfaces.add_deferred_forces(direction, grain_force);
-        }
-      std::fill(grain_force.begin() + n_owned, grain_force.end(), 0.);
+      compute_step_forces(grain_layout,
+                          grain_operator,
+                          grain_law,
+                          grain_interfaces,
+                          displacement,
+                          grain_force);
       tie();
       integrator.update(grain_layout,
                         grain_force,

@@ -84,6 +84,12 @@ def peak_time(times, values):
     return times[i], values[i]
 
 
+def pulse_centroid(times, values):
+    """Centroid sum t v / sum v of a pulse: in a linear, lossless,
+    dispersive medium it travels at the zero-frequency group velocity."""
+    return sum(t * v for t, v in zip(times, values)) / sum(values)
+
+
 def all_finite(columns):
     return all(math.isfinite(v) for values in columns.values() for v in values)
 

@@ -2,7 +2,8 @@
 total energy of the grain assembly (kinetic + grain strain + interface)
 up to an oscillation of order (omega dt)^2 that does not drift. A free bar
 with a smooth initial velocity field of zero mean (no rigid motion) is run for 2000 steps; the total
-energy must stay within 0.1 % of its initial value."""
+energy must stay within 0.1 % of its initial value. The same bar of 12
+Voronoi grains of two phases, whose cells share their nodes, is run too."""
 
 from grainfrac_testing import check, history, run, summary
 
@@ -19,23 +20,44 @@ base = [
     "End time=1",
 ]
 steps = 2000
-_, output = run(settings=base + ["Time stepping/Maximum number of steps=%d" % steps])
-h = history(output)
-check(summary(output)["steps"] == steps, "ran %d steps" % steps)
 
-total = [k + u + i for k, u, i in zip(h["kinetic_energy"],
-                                        h["grain_strain_energy"],
-                                        h["interface_energy"])]
-drift = max(abs(e - total[0]) for e in total) / total[0]
-check(drift < 1e-3, "largest change of the total energy over %d steps is "
-      "%.2e of the initial %.4e J (limit 1e-3)" % (steps, drift, total[0]))
-check(max(h["kinetic_energy"]) > 0.5 * total[0] and min(h["kinetic_energy"]) < 0.5 * total[0],
-      "energy moves between kinetic and strain forms (the test is not trivial)")
-# The oscillation of the discrete energy averages out over many periods; a
-# drift would not: the means over the first and the last third must agree.
-third = len(total) // 3
-first_mean = sum(total[:third]) / third
-last_mean = sum(total[-third:]) / third
-check(abs(last_mean - first_mean) / total[0] < 1e-4,
-      "no drift: mean energy of the last third differs from the first third "
-      "by %.2e of the initial energy (limit 1e-4)" % (abs(last_mean - first_mean) / total[0]))
+
+def check_conserved(what, settings):
+    _, output = run(settings=base + settings +
+                    ["Time stepping/Maximum number of steps=%d" % steps])
+    h = history(output)
+    check(summary(output)["steps"] == steps, "%s: ran %d steps" % (what, steps))
+    total = [k + u + i for k, u, i in zip(h["kinetic_energy"],
+                                            h["grain_strain_energy"],
+                                            h["interface_energy"])]
+    drift = max(abs(e - total[0]) for e in total) / total[0]
+    check(drift < 1e-3, "%s: largest change of the total energy over %d "
+          "steps is %.2e of the initial %.4e J (limit 1e-3)"
+          % (what, steps, drift, total[0]))
+    check(max(h["kinetic_energy"]) > 0.5 * total[0] and
+          min(h["kinetic_energy"]) < 0.5 * total[0],
+          "%s: energy moves between kinetic and strain forms (the test is "
+          "not trivial)" % what)
+    # The oscillation of the discrete energy averages out over many periods;
+    # a drift would not: the means over the first and the last third must
+    # agree.
+    third = len(total) // 3
+    first_mean = sum(total[:third]) / third
+    last_mean = sum(total[-third:]) / third
+    check(abs(last_mean - first_mean) / total[0] < 1e-4,
+          "%s: no drift: mean energy of the last third differs from the "
+          "first third by %.2e of the initial energy (limit 1e-4)"
+          % (what, abs(last_mean - first_mean) / total[0]))
+
+
+check_conserved("one-cell grains", [])
+# Grains of many cells: 12 Voronoi grains of two phases (different E and
+# density), their nodes tied (GrainNodeTies).
+check_conserved("Voronoi grains", [
+    "Geometry/box/Cells per direction=40, 8, 8",
+    "Grains/Grain model=voronoi",
+    "Grains/Number of grains=12",
+    "Grains/Phase volume fractions=0.6, 0.4",
+    "Grains/Young's modulus=60e9, 30e9",
+    "Grains/Density=2700, 2900",
+])

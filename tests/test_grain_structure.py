@@ -8,16 +8,15 @@ continuous inside a grain, so a grain is a conforming Q1 region.
    leaves the driven end, within 1 %. The same bar of one-cell grains runs at
    c_eff, 3 % slower, because of the interface compliance in series
    (test_wave_in_bar.py): so the check can tell.
-2. Without loads, a free bar of 12 Voronoi grains of two phases (different
-   E and density) conserves its total energy within 0.1 % over 2000 steps.
-3. The requested mean grain size is met: the mean equivalent sphere diameter
+2. The requested mean grain size is met: the mean equivalent sphere diameter
    of the grains is within 5 % of Grains/Mean grain size, and summary.json
    reports the grains and interfaces."""
 
 import math
 
-from grainfrac_testing import (check, history, parameter_file, run, summary,
-                               relative_difference)
+from grainfrac_testing import (check, history, parameter_file,
+                               pulse_centroid, relative_difference, run,
+                               summary)
 
 E, nu, rho = 60e9, 0.25, 2700.0
 length, duration = 0.2, 1e-5
@@ -42,46 +41,13 @@ check(s["grains"] == 1 and s["interfaces"] == 0 and s["cells"] == 5120,
       "one grain of %d cells and %d interfaces" % (s["cells"], s["interfaces"]))
 for name, x in gauges.items():
     velocity = h["gauge_%s_vx" % name]
-    centroid = sum(t * v for t, v in zip(h["time"], velocity)) / sum(velocity)
+    centroid = pulse_centroid(h["time"], velocity)
     travel = centroid - 0.5 * duration
     check(relative_difference(travel, x / c_p) < 0.01,
           "one grain: pulse centroid reaches gauge %s (x = %g m) after "
           "%.4e s, expected %.4e s from c_p = %.1f m/s (one-cell grains: "
           "%.4e s from c_eff = %.1f m/s)"
           % (name, x, travel, x / c_p, c_p, x / c_eff, c_eff))
-
-steps = 2000
-_, output = run(settings=[
-    "Geometry/Model=box",
-    "Geometry/box/Lengths=0.1, 0.02, 0.02",
-    "Geometry/box/Cells per direction=40, 8, 8",
-    "Grains/Grain model=voronoi",
-    "Grains/Number of grains=12",
-    "Grains/Phase volume fractions=0.6, 0.4",
-    "Grains/Young's modulus=60e9, 30e9",
-    "Grains/Density=2700, 2900",
-    "Initial conditions/Velocity=0.2*cos(pi*x/0.1); 0.1*cos(pi*y/0.02); "
-    "0.05*cos(2*pi*z/0.02)",
-    "Boundary conditions/Active loads=",
-    "Output/Write solution=false",
-    "Output/History interval=0",
-    "Postprocess/List of postprocessors=energy",
-    "End time=1",
-    "Time stepping/Maximum number of steps=%d" % steps,
-])
-h = history(output)
-s = summary(output)
-check(s["grains"] == 12 and s["interfaces"] > 0,
-      "free bar: %d grains, %d interfaces" % (s["grains"], s["interfaces"]))
-total = [k + u + i for k, u, i in zip(h["kinetic_energy"],
-                                        h["grain_strain_energy"],
-                                        h["interface_energy"])]
-drift = max(abs(e - total[0]) for e in total) / total[0]
-check(drift < 1e-3, "Voronoi grains: largest change of the total energy over "
-      "%d steps is %.2e of the initial %.4e J (limit 1e-3)"
-      % (steps, drift, total[0]))
-check(min(h["kinetic_energy"]) < 0.5 * total[0],
-      "energy moves between kinetic and strain forms (the test is not trivial)")
 
 size = 0.004
 _, output = run(settings=[

@@ -19,7 +19,7 @@ act in series with the grains."""
 import math
 
 from grainfrac_testing import (check, history, parameter_file, peak_time,
-                               relative_difference, run)
+                               pulse_centroid, relative_difference, run)
 
 E, nu, rho = 60e9, 0.25, 2700.0
 stiffness_factor = 20.0
@@ -58,7 +58,7 @@ print("c_eff = %.2f m/s, c_p = %.2f m/s" % (c_eff, c_p))
 # free end x = L reaches the far gauge.
 for name, x in gauges.items():
     velocity = h["gauge_%s_vx" % name]
-    centroid = sum(t * v for t, v in zip(h["time"], velocity)) / sum(velocity)
+    centroid = pulse_centroid(h["time"], velocity)
     travel = centroid - 0.5 * duration
     check(relative_difference(travel, x / c_eff) < 0.01,
           "pulse centroid reaches gauge %s (x = %g m) after %.4e s, expected "

@@ -1352,7 +1352,7 @@ namespace
     const auto    &mass         = assembly.grains.lumped_mass();
     for (std::size_t i = 0; i < mass.size(); ++i)
       inverse_mass[i] = mass[i] > 0 ? 1. / mass[i] : 0.;
-    assembly.ties.tie_inverse_mass(layout, mass, inverse_mass);
+    assembly.ties.tie_inverse_mass(mass, inverse_mass);
     std::size_t tied_nodes = 0;
     for (unsigned int g = 0; g < assembly.ties.n_groups(); ++g)
       {

@@ -280,7 +280,7 @@ namespace GrainFrac
     inverse_mass     = layout.make_vector();
     for (std::size_t i = 0; i < mass.size(); ++i)
       inverse_mass[i] = mass[i] > 0 ? 1. / mass[i] : 0.;
-    ties.tie_inverse_mass(layout, mass, inverse_mass);
+    ties.tie_inverse_mass(mass, inverse_mass);
     loads.constrain_inverse_mass(inverse_mass);
     ties.mark_prescribed(inverse_mass);
 
@@ -427,17 +427,9 @@ namespace GrainFrac
       if (cell->is_locally_owned())
         for (const unsigned int f : cell->face_indices())
           if (!cell->at_boundary(f) &&
-              grain_assignment.same_grain(cell, cell->neighbor(f)))
-            for (const auto &[low, high] :
-                 interface_properties.initial_crack_boxes)
-              {
-                const dealii::Point<3> centre = cell->face(f)->center();
-                bool                   inside = true;
-                for (unsigned int d = 0; d < 3; ++d)
-                  inside =
-                    inside && centre[d] >= low[d] && centre[d] <= high[d];
-                inside_grains += inside ? 1 : 0;
-              }
+              grain_assignment.same_grain(cell, cell->neighbor(f)) &&
+              interface_properties.in_initial_crack(cell->face(f)->center()))
+            ++inside_grains;
     inside_grains =
       dealii::Utilities::MPI::sum(inside_grains, mpi_communicator);
     require(inside_grains == 0,
@@ -477,14 +469,7 @@ namespace GrainFrac
     // A grain's coincident nodes are one node: each copy gets the sum of
     // the copies' forces, the ghost copies' from their owners.
     if (ties.active())
-      {
-        if (ties.needs_exchange())
-          {
-            layout.exchange_ghosts_start(f);
-            layout.exchange_ghosts_finish(f);
-          }
-        ties.sum_over_groups(f, GrainNodeTies::Components::free_only);
-      }
+      ties.sum_over_groups(f, GrainNodeTies::Components::free_only);
   }
 
   void

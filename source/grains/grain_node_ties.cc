@@ -20,6 +20,7 @@ namespace GrainFrac
   void
   GrainNodeTies::reinit(const DofLayout &layout, const GrainMap &grains)
   {
+    this->layout = &layout;
     group_start.clear();
     member_offsets.clear();
     prescribed_components.clear();
@@ -110,29 +111,17 @@ namespace GrainFrac
   }
 
   void
-  GrainNodeTies::tie_inverse_mass(const DofLayout      &layout,
-                                  const AlignedDoubles &owned_mass,
+  GrainNodeTies::tie_inverse_mass(const AlignedDoubles &mass,
                                   AlignedDoubles       &inverse_mass) const
   {
-    AlignedDoubles mass = owned_mass;
-    if (needs_exchange())
-      {
-        layout.exchange_ghosts_start(mass);
-        layout.exchange_ghosts_finish(mass);
-      }
-    for (unsigned int g = 0; g < n_groups(); ++g)
-      {
-        const auto [first, end] = members(g);
-        for (unsigned int c = 0; c < DofLayout::n_components; ++c)
-          {
-            const std::size_t shift = c * DofLayout::component_stride;
-            double            total = 0;
-            for (const std::uint32_t *m = first; m != end; ++m)
-              total += mass[*m + shift];
-            for (const std::uint32_t *m = first; m != end; ++m)
-              inverse_mass[*m + shift] = total > 0 ? 1. / total : 0.;
-          }
-      }
+    AlignedDoubles node_mass = mass;
+    sum_over_groups(node_mass);
+    for (const std::uint32_t first : member_offsets)
+      for (unsigned int c = 0; c < DofLayout::n_components; ++c)
+        {
+          const std::size_t i = first + c * DofLayout::component_stride;
+          inverse_mass[i]     = node_mass[i] > 0 ? 1. / node_mass[i] : 0.;
+        }
   }
 
   void
@@ -154,6 +143,11 @@ namespace GrainFrac
   GrainNodeTies::sum_over_groups(AlignedDoubles  &values,
                                  const Components which) const
   {
+    if (needs_exchange())
+      {
+        layout->exchange_ghosts_start(values);
+        layout->exchange_ghosts_finish(values);
+      }
     double *const __restrict x         = values.data();
     const std::uint32_t *const offsets = member_offsets.data();
     const bool                 skip_prescribed =

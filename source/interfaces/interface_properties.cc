@@ -177,17 +177,9 @@ namespace GrainFrac
              std::max(face.minus_material, face.plus_material)});
           if (type != settings.type_of_material_pair.end())
             face_types[std::size_t(b) * W + l] = type->second;
-          const auto centre = settings.initial_crack_boxes.empty()
-                                ? dealii::Point<3>()
-                                : interfaces.face_centre(b, l);
-          for (const auto &[low, high] : settings.initial_crack_boxes)
-            {
-              bool inside = true;
-              for (unsigned int d = 0; d < 3; ++d)
-                inside = inside && centre[d] >= low[d] && centre[d] <= high[d];
-              if (inside)
-                cracked_faces[std::size_t(b) * W + l] = 1;
-            }
+          if (!settings.initial_crack_boxes.empty() &&
+              settings.in_initial_crack(interfaces.face_centre(b, l)))
+            cracked_faces[std::size_t(b) * W + l] = 1;
           if (lambda > 0)
             for (unsigned int q = 0; q < points_per_face; ++q)
               {

@@ -51,21 +51,13 @@ namespace GrainFrac
     // A tied node's copies share one value and the mass of the node, the
     // sum of theirs: start from the mass-weighted mean of the copies, and
     // divide by the node's mass after each product.
-    const auto tie = [&](AlignedDoubles &values) {
-      if (ties.needs_exchange())
-        {
-          layout.exchange_ghosts_start(values);
-          layout.exchange_ghosts_finish(values);
-        }
-      ties.sum_over_groups(values);
-    };
     AlignedDoubles node_mass = mass;
     if (ties.active())
       {
-        tie(node_mass);
+        ties.sum_over_groups(node_mass);
         for (std::size_t i = 0; i < n_owned; ++i)
           x[i] *= mass[i];
-        tie(x);
+        ties.sum_over_groups(x);
         for (std::size_t i = 0; i < n_owned; ++i)
           x[i] = node_mass[i] > 0 ? x[i] / node_mass[i] : 0.;
       }
@@ -102,7 +94,7 @@ namespace GrainFrac
           {
             for (std::size_t i = n_owned; i < kx.size(); ++i)
               kx[i] = 0.;
-            tie(kx);
+            ties.sum_over_groups(kx);
           }
         for (std::size_t i = 0; i < n_owned; ++i)
           x[i] = node_mass[i] > 0 ? -kx[i] / node_mass[i] : 0.;

@@ -60,12 +60,10 @@ namespace GrainFrac
 
     /**
      * Sets the inverse mass of every tied node to 1 / (group's mass).
-     * @p mass holds the owned cells' masses; the ghost copies' come from
-     * their owners. Collective.
+     * @p mass holds the owned cells' masses. Collective.
      */
     void
-    tie_inverse_mass(const DofLayout      &layout,
-                     const AlignedDoubles &mass,
+    tie_inverse_mass(const AlignedDoubles &mass,
                      AlignedDoubles       &inverse_mass) const;
 
     /**
@@ -84,7 +82,12 @@ namespace GrainFrac
                 // are computed copy by copy
     };
 
-    /** Replaces each component of every member by the sum over its group. */
+    /**
+     * Replaces each component of every member by the sum over its group,
+     * of the values of the owned cells: the ghost copies' values come from
+     * their owners first (the layout's exchange, when needs_exchange()).
+     * Collective then.
+     */
     void
     sum_over_groups(AlignedDoubles &values,
                     Components      which = Components::all) const;
@@ -112,6 +115,7 @@ namespace GrainFrac
     slot_and_node(std::size_t offset);
 
   private:
+    const DofLayout           *layout = nullptr;
     std::vector<std::uint32_t> group_start;
     std::vector<std::uint32_t> member_offsets;
     // Bit c set: component c of the group is prescribed.

@@ -46,6 +46,21 @@ namespace GrainFrac
       std::vector<std::pair<dealii::Point<3>, dealii::Point<3>>>
         initial_crack_boxes;
 
+      /** Whether @p point (a face centre) lies in an initial-crack box. */
+      bool
+      in_initial_crack(const dealii::Point<3> &point) const
+      {
+        for (const auto &[low, high] : initial_crack_boxes)
+          {
+            bool inside = true;
+            for (unsigned int d = 0; d < 3; ++d)
+              inside = inside && point[d] >= low[d] && point[d] <= high[d];
+            if (inside)
+              return true;
+          }
+        return false;
+      }
+
       /** lambda of the Weibull law; 0: homogeneous (every factor 1). */
       double        homogeneity_index = 0;
       std::uint64_t seed              = 1;
