@@ -38,7 +38,7 @@ foreach(case wave_in_bar energy_conservation stability mpi_consistency
              traction_separation brazilian_test brazilian_disc
              compression_test spalling_test spalling_bar crack_tip
              heterogeneity_study uniaxial_compression restart input_fuzz
-             named_instances benchmark_operators grain_structure granite_gbm)
+             named_instances benchmark_operators grain_structure granite_gbm pre_stress)
   add_test(NAME run/${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${case}.py)
   set_tests_properties(run/${case} PROPERTIES
@@ -59,7 +59,8 @@ set_tests_properties(run/hdf5_output PROPERTIES
 
 set_tests_properties(run/mpi_consistency run/weibull_partition
   run/heterogeneity_study run/spalling_bar run/restart run/input_fuzz
-  run/hdf5_output run/benchmark_operators run/granite_gbm PROPERTIES
+  run/hdf5_output run/benchmark_operators run/granite_gbm run/pre_stress
+  PROPERTIES
   PROCESSORS 2)
 # The example plugins are built the way a user builds them: against GrainFrac
 # installed from this build, out of the source tree.

@@ -10,6 +10,7 @@
 
 #include <dlfcn.h>
 
+#include <algorithm>
 #include <csignal>
 
 #include <filesystem>
@@ -196,8 +197,19 @@ namespace GrainFrac
                          const std::vector<Override> &overrides)
     {
       Simulator::NamedInstances instances;
-      instances.loads          = BoundaryConditions::active_loads(read_ahead(
+      instances.loads = BoundaryConditions::active_loads(read_ahead(
         file_name, overrides, {"Boundary conditions", "Active loads"}));
+      // The held loads of Pre-stress read their subsections of Boundary
+      // conditions too; an instance in both lists is refused later, with
+      // its name.
+      for (const auto &held : BoundaryConditions::active_loads(
+             read_ahead(file_name, overrides, {"Pre-stress", "Active loads"})))
+        if (std::none_of(instances.loads.begin(),
+                         instances.loads.end(),
+                         [&](const PluginInstance &load) {
+                           return load.name == held.name;
+                         }))
+          instances.loads.push_back(held);
       instances.postprocessors = Postprocessors::Manager::listed(read_ahead(
         file_name, overrides, {"Postprocess", "List of postprocessors"}));
       return instances;

@@ -72,6 +72,7 @@ namespace GrainFrac
     prm.leave_subsection();
 
     BoundaryConditions::declare_parameters(prm, instances.loads);
+    StaticSolver::Parameters::declare_parameters(prm);
     Postprocessors::Manager::declare_parameters(prm, instances.postprocessors);
   }
 
@@ -130,7 +131,12 @@ namespace GrainFrac
                                                                prm);
     prm.leave_subsection();
 
-    loads.parse_parameters(prm);
+    pre_stress.parse_parameters(prm);
+    loads.parse_parameters(prm,
+                           pre_stress.enabled
+                             ? BoundaryConditions::active_loads(
+                                 pre_stress.active_loads)
+                             : std::vector<PluginInstance>());
 
     postprocessors.parse_parameters(prm, parameters.output);
   }
@@ -398,6 +404,59 @@ namespace GrainFrac
   }
 
   void
+  Simulator::solve_pre_stress()
+  {
+    StaticSolver solver(
+      dofs, layout, grain_operator, interface_set, ties, loads, *law);
+    pre_stress_report = solver.solve(pre_stress, d);
+    pre_stress_solved = true;
+    loads.start_from(d);
+
+    // The range of the cell stresses, a first look at the pre-stress.
+    const auto stresses = grain_operator.cell_stresses(d);
+    for (unsigned int i = 0; i < 6; ++i)
+      {
+        const auto index =
+          dealii::SymmetricTensor<2, 3>::unrolled_to_component_indices(i);
+        double low  = std::numeric_limits<double>::infinity();
+        double high = -low;
+        for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+          if (!layout.is_padding(s))
+            {
+              low  = std::min(low, stresses[s][index]);
+              high = std::max(high, stresses[s][index]);
+            }
+        pre_stress_minimum[index] =
+          dealii::Utilities::MPI::min(low, mpi_communicator);
+        pre_stress_maximum[index] =
+          dealii::Utilities::MPI::max(high, mpi_communicator);
+      }
+
+    const auto &r = pre_stress_report;
+    pcout << std::scientific << std::setprecision(3)
+          << "  pre-stress: " << r.n_unknowns << " unknowns"
+          << (r.free_rigid_motions > 0
+                ? " (" + std::to_string(r.free_rigid_motions) +
+                    " rigid motions the held loads leave free, held at nodes "
+                    "in the static solve only)"
+                : std::string())
+          << ", " << r.solves << " solve(s), CG + AMG " << r.iterations
+          << " iterations to relative residual " << r.solver_residual
+          << "; explicit step out of balance by " << r.equilibrium_residual
+          << " of the grain forces\n"
+          << "  pre-stress: matrix " << r.matrix_nonzeros << " nonzeros, "
+          << r.matrix_bytes / 1048576. << " MiB; assembly "
+          << r.assembly_seconds << " s, AMG set-up " << r.preconditioner_seconds
+          << " s, CG " << r.solve_seconds << " s\n"
+          << "  pre-stress: interfaces intact; the first would damage at "
+          << (std::isfinite(r.damage_load_factor)
+                ? to_text(r.damage_load_factor) + " times the held loads"
+                : std::string("more than 1000 times the held loads"))
+          << std::endl;
+    std::cout.unsetf(std::ios_base::floatfield);
+  }
+
+  void
   Simulator::check_grain_structure() const
   {
     // Every rank checks the largest material id of all, so that a missing
@@ -567,6 +626,8 @@ namespace GrainFrac
     // message.
     run_collectively(mpi_communicator, [&]() {
       setup();
+      if (pre_stress.enabled && start == Start::fresh)
+        solve_pre_stress();
       postprocessors.initialize(*this);
     });
     parameters_text = used_parameters;
@@ -788,6 +849,59 @@ namespace GrainFrac
       }
   }
 
+  namespace
+  {
+    /** The "pre_stress" entry of summary.json, with its trailing comma. */
+    std::string
+    pre_stress_json(const StaticSolver::Report          &r,
+                    const dealii::SymmetricTensor<2, 3> &minimum,
+                    const dealii::SymmetricTensor<2, 3> &maximum,
+                    const std::vector<std::string>      &load_names)
+    {
+      std::ostringstream json;
+      json << std::setprecision(12);
+      const auto stress = [&](const dealii::SymmetricTensor<2, 3> &t) {
+        std::ostringstream text;
+        text << std::setprecision(12) << "[";
+        for (unsigned int i = 0; i < 6; ++i)
+          text
+            << (i ? ", " : "")
+            << t[dealii::SymmetricTensor<2, 3>::unrolled_to_component_indices(
+                 i)];
+        return text.str() + "]";
+      };
+      json << "  \"pre_stress\": {\n"
+           << "    \"unknowns\": " << r.n_unknowns << ",\n"
+           << "    \"free_rigid_motions\": " << r.free_rigid_motions << ",\n"
+           << "    \"solves\": " << r.solves << ",\n"
+           << "    \"iterations\": " << r.iterations << ",\n"
+           << "    \"total_iterations\": " << r.total_iterations << ",\n"
+           << "    \"solver_residual\": " << r.solver_residual << ",\n"
+           << "    \"equilibrium_residual\": " << r.equilibrium_residual
+           << ",\n"
+           << "    \"damage_load_factor\": "
+           << (std::isfinite(r.damage_load_factor)
+                 ? to_text(r.damage_load_factor)
+                 : std::string("null"))
+           << ",\n"
+           << "    \"matrix_nonzeros\": " << r.matrix_nonzeros << ",\n"
+           << "    \"matrix_bytes\": " << r.matrix_bytes << ",\n"
+           << "    \"assembly_seconds\": " << r.assembly_seconds << ",\n"
+           << "    \"preconditioner_seconds\": " << r.preconditioner_seconds
+           << ",\n"
+           << "    \"solve_seconds\": " << r.solve_seconds << ",\n"
+           << "    \"cell_stress_min\": " << stress(minimum) << ",\n"
+           << "    \"cell_stress_max\": " << stress(maximum) << ",\n"
+           << "    \"reactions\": {";
+      for (std::size_t l = 0; l < load_names.size(); ++l)
+        json << (l ? ",\n" : "\n") << "      \"" << load_names[l] << "\": ["
+             << r.reactions[l][0] << ", " << r.reactions[l][1] << ", "
+             << r.reactions[l][2] << "]";
+      json << "\n    }\n  },\n";
+      return json.str();
+    }
+  } // namespace
+
   void
   Simulator::write_summary(const double wall_time,
                            const double seconds_per_step,
@@ -835,6 +949,11 @@ namespace GrainFrac
           total += phase.second;
         return total;
       }() << ",\n"
+         << (pre_stress_solved ? pre_stress_json(pre_stress_report,
+                                                 pre_stress_minimum,
+                                                 pre_stress_maximum,
+                                                 loads.load_names())
+                               : std::string())
          << "  \"summary\": {";
     const auto &summary = summary_values.values();
     for (std::size_t i = 0; i < summary.size(); ++i)

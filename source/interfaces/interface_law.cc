@@ -47,6 +47,12 @@ namespace GrainFrac
       return {};
     }
 
+    std::vector<double>
+    InterfaceLaw::damage_at(const InterfaceSet &, const AlignedDoubles &) const
+    {
+      return {};
+    }
+
     InterfaceLaw::PointState
     InterfaceLaw::point_state(const unsigned int,
                               const unsigned int,

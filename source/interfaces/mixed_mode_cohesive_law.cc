@@ -796,6 +796,34 @@ namespace GrainFrac
     }
 
     std::vector<double>
+    MixedModeCohesiveLaw::damage_at(const InterfaceSet   &interfaces,
+                                    const AlignedDoubles &u) const
+    {
+      constexpr unsigned int W = simd_width, P = InterfaceSet::points_per_face;
+      std::vector<double> result(std::size_t(interfaces.n_batches()) * P * W);
+      InterfaceKernel::visit_points(
+        interfaces,
+        u,
+        [&](const unsigned int                      batch,
+            const unsigned int                      q,
+            const InterfaceKernel::PointKinematics &point) {
+          for (unsigned int l = 0; l < W; ++l)
+            {
+              double copy[n_state_variables];
+              for (unsigned int v = 0; v < n_state_variables; ++v)
+                copy[v] = state(batch, q, v, l);
+              double traction[3];
+              evaluate_point(point_input(batch, q, l, point),
+                             copy,
+                             1,
+                             traction);
+              result[(std::size_t(batch) * P + q) * W + l] = copy[damage];
+            }
+        });
+      return result;
+    }
+
+    std::vector<double>
     MixedModeCohesiveLaw::face_damage(const InterfaceSet &interfaces) const
     {
       std::vector<double> result(std::size_t(interfaces.n_batches()) *

@@ -7,6 +7,7 @@
 #include <grainfrac/core/trilinear_geometry.h>
 #include <grainfrac/loading/boundary_conditions.h>
 
+#include <algorithm>
 #include <map>
 
 namespace GrainFrac
@@ -43,15 +44,36 @@ namespace GrainFrac
   }
 
   void
-  BoundaryConditions::parse_parameters(dealii::ParameterHandler &prm)
+  BoundaryConditions::parse_parameters(dealii::ParameterHandler          &prm,
+                                       const std::vector<PluginInstance> &held)
   {
     const auto &registry = BoundaryLoads::Registry::instance();
     loads.clear();
     prm.enter_subsection("Boundary conditions");
-    for (const auto &instance : active_loads(prm.get("Active loads")))
+    const auto dynamic = active_loads(prm.get("Active loads"));
+    for (const auto &instance : held)
+      {
+        for (const auto &other : dynamic)
+          require(other.name != instance.name,
+                  "Boundary conditions/Active loads and Pre-stress/Active "
+                  "loads both list `" +
+                    instance.name +
+                    "': a load is either held from the static solution on "
+                    "or acts from t = 0; name it in one list.");
+        ActiveLoad load;
+        load.plugin = registry.create_and_parse(instance, "boundary load", prm);
+        load.held   = true;
+        loads.push_back(std::move(load));
+      }
+    for (const auto &instance : dynamic)
       {
         ActiveLoad load;
         load.plugin = registry.create_and_parse(instance, "boundary load", prm);
+        require(!load.plugin->static_only(),
+                "Boundary conditions/Active loads: `" + instance.name + "' (" +
+                  instance.plugin +
+                  ") is a static load; list it in Pre-stress/Active loads "
+                  "(with Pre-stress/Enabled = true).");
         loads.push_back(std::move(load));
       }
     prm.leave_subsection();
@@ -219,11 +241,79 @@ namespace GrainFrac
                             c,
                             layout.cell(node.first)->vertex(node.second),
                             grains.node_mass(node.first, node.second)};
-              dof.spatial_value     = plugin.velocity(dof.position, c, 0.);
+              dof.spatial_value =
+                load.held ? plugin.static_displacement(dof.position, c)
+                          : plugin.velocity(dof.position, c, 0.);
               dof.previous_velocity = initial_velocity[offset];
               load.dofs.push_back(dof);
             }
       }
+  }
+
+  bool
+  BoundaryConditions::has_held_loads() const
+  {
+    return std::any_of(loads.begin(), loads.end(), [](const ActiveLoad &load) {
+      return load.held;
+    });
+  }
+
+  std::vector<std::pair<std::size_t, double>>
+  BoundaryConditions::held_displacements() const
+  {
+    // For a held kinematic load, spatial_value is the static displacement.
+    std::vector<std::pair<std::size_t, double>> prescribed;
+    for (const auto &load : loads)
+      if (load.held &&
+          load.plugin->kind() == BoundaryLoads::BoundaryLoad::Kind::kinematic)
+        for (const auto &dof : load.dofs)
+          prescribed.emplace_back(dof.offset, dof.spatial_value);
+    return prescribed;
+  }
+
+  void
+  BoundaryConditions::add_held_tractions(AlignedDoubles &force) const
+  {
+    for (const auto &load : loads)
+      {
+        if (!load.held ||
+            load.plugin->kind() != BoundaryLoads::BoundaryLoad::Kind::traction)
+          continue;
+        std::vector<double> nodal(load.dofs.size(), 0.);
+        for (const auto &point : load.points)
+          for (unsigned int v = 0; v < 4; ++v)
+            for (unsigned int c = 0; c < 3; ++c)
+              nodal[point.node[v] + c] +=
+                point.weight[v] * point.spatial_traction[c];
+        for (std::size_t i = 0; i < nodal.size(); ++i)
+          force[load.dofs[i].offset] += nodal[i];
+      }
+  }
+
+  std::vector<dealii::Tensor<1, 3>>
+  BoundaryConditions::held_reactions(const AlignedDoubles &force,
+                                     MPI_Comm              communicator) const
+  {
+    std::vector<ExactSum> sums(3 * loads.size());
+    for (std::size_t l = 0; l < loads.size(); ++l)
+      if (loads[l].held && loads[l].plugin->kind() ==
+                             BoundaryLoads::BoundaryLoad::Kind::kinematic)
+        for (const auto &dof : loads[l].dofs)
+          sums[3 * l + dof.component].add(-force[dof.offset]);
+    const auto totals = sums_over_ranks(sums, communicator);
+    std::vector<dealii::Tensor<1, 3>> reactions(loads.size());
+    for (std::size_t l = 0; l < loads.size(); ++l)
+      for (unsigned int c = 0; c < 3; ++c)
+        reactions[l][c] = totals[3 * l + c];
+    return reactions;
+  }
+
+  void
+  BoundaryConditions::start_from(const AlignedDoubles &displacement)
+  {
+    for (auto &load : loads)
+      for (auto &dof : load.dofs)
+        dof.previous_displacement = displacement[dof.offset];
   }
 
   void
@@ -242,8 +332,10 @@ namespace GrainFrac
       {
         if (load.plugin->kind() != BoundaryLoads::BoundaryLoad::Kind::traction)
           continue;
-        const bool   pointwise = load.plugin->depends_on_time_pointwise();
-        const double factor    = load.plugin->time_factor(time);
+        // A held traction keeps its static value, the spatial part at t = 0.
+        const bool pointwise =
+          !load.held && load.plugin->depends_on_time_pointwise();
+        const double factor = load.held ? 1. : load.plugin->time_factor(time);
         for (auto &dof : load.dofs)
           dof.force = 0;
         for (const auto &point : load.points)
@@ -279,11 +371,16 @@ namespace GrainFrac
           {
             if (kinematic)
               {
+                // A held kinematic load keeps its nodes at the static
+                // solution.
                 const double v =
-                  factor * (pointwise ? load.plugin->velocity(dof.position,
-                                                              dof.component,
-                                                              half_step_time)
-                                      : dof.spatial_value);
+                  load.held
+                    ? 0.
+                    : factor * (pointwise
+                                  ? load.plugin->velocity(dof.position,
+                                                          dof.component,
+                                                          half_step_time)
+                                  : dof.spatial_value);
                 velocity[dof.offset] = v;
                 dof.velocity_before  = dof.previous_velocity;
                 dof.force =

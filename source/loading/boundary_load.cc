@@ -44,6 +44,19 @@ namespace GrainFrac
       return 0.;
     }
 
+    double
+    BoundaryLoad::static_displacement(const dealii::Point<3> &,
+                                      unsigned int) const
+    {
+      return 0.;
+    }
+
+    bool
+    BoundaryLoad::static_only() const
+    {
+      return false;
+    }
+
     dealii::Tensor<1, 3>
     BoundaryLoad::traction(const dealii::Point<3> &,
                            const dealii::Tensor<1, 3> &,

@@ -25,6 +25,7 @@
 #include <grainfrac/output/history_file.h>
 #include <grainfrac/output/summary_values.h>
 #include <grainfrac/postprocess/manager.h>
+#include <grainfrac/statics/static_solver.h>
 #include <grainfrac/time_integration/central_difference.h>
 #include <grainfrac/time_integration/stable_time_step.h>
 
@@ -232,6 +233,12 @@ namespace GrainFrac
      */
     void
     check_grain_structure() const;
+    /**
+     * The static equilibrium under the held loads (Pre-stress), written
+     * into d; the run starts from it.
+     */
+    void
+    solve_pre_stress();
     /** The forces and loads of the current step. */
     void
     compute_step_forces();
@@ -303,6 +310,7 @@ namespace GrainFrac
     std::unique_ptr<InterfaceLaws::InterfaceLaw> law;
     BoundaryConditions                           loads;
     Postprocessors::Manager                      postprocessors;
+    StaticSolver::Parameters                     pre_stress;
     std::string                                  initial_velocity_expression;
 
     // Run control, time stepping, output and checkpoint settings.
@@ -337,6 +345,12 @@ namespace GrainFrac
     double step_time = 0;
     /** Wall time (s) of each phase of setup(), the slowest rank's. */
     std::vector<std::pair<std::string, double>> setup_phases;
+
+    /** What the static solve of this run found, if it ran one. */
+    bool                 pre_stress_solved = false;
+    StaticSolver::Report pre_stress_report;
+    /** Smallest and largest cell stress of the static solution (Pa). */
+    dealii::SymmetricTensor<2, 3> pre_stress_minimum, pre_stress_maximum;
 
     std::unique_ptr<HistoryFile> history;
     SummaryValues                summary_values;

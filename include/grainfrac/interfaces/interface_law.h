@@ -97,6 +97,16 @@ namespace GrainFrac
       point_tractions(const InterfaceSet   &interfaces,
                       const AlignedDoubles &u) const;
 
+      /**
+       * The damage (0 intact ... 1 broken) every integration point would
+       * have at @p u from its state as it is, without advancing it: entry
+       * (batch * points_per_face + q) * simd_width + lane. The static problem
+       * of Pre-stress checks its solution with it. Empty (the default) for
+       * laws without damage.
+       */
+      virtual std::vector<double>
+      damage_at(const InterfaceSet &interfaces, const AlignedDoubles &u) const;
+
       /** What cracks.pvd shows of an integration point. */
       struct PointState
       {

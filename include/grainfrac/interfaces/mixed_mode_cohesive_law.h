@@ -113,6 +113,11 @@ namespace GrainFrac
       point_tractions(const InterfaceSet   &interfaces,
                       const AlignedDoubles &u) const override;
 
+      /** evaluate_point() on a copy of each point's state. */
+      std::vector<double>
+      damage_at(const InterfaceSet   &interfaces,
+                const AlignedDoubles &u) const override;
+
       PointState
       point_state(const unsigned int batch,
                   const unsigned int q,

@@ -40,6 +40,12 @@ namespace GrainFrac
    * A component that several loads constrain belongs to the first of them in
    * "Active loads".
    *
+   * The loads of Pre-stress/Active loads (held loads) come first: the
+   * static problem applies them (StaticSolver), and the explicit run holds
+   * them at that value, tractions at their full value (no pulse, the
+   * expression at t = 0), kinematic loads at zero velocity; the loads of
+   * Boundary conditions/Active loads act from t = 0 on.
+   *
    * A load of "Active loads" is a registered load, named after it and read
    * from the subsection of its name (`velocity'), or a named instance of
    * one (`top: velocity'), read from the subsection of the instance's name,
@@ -60,8 +66,14 @@ namespace GrainFrac
     declare_parameters(dealii::ParameterHandler          &prm,
                        const std::vector<PluginInstance> &instances = {});
 
+    /**
+     * Reads the loads of "Active loads" and, before them, the held loads
+     * @p held (Pre-stress/Active loads), from the subsections of
+     * Boundary conditions; a load may not be in both lists.
+     */
     void
-    parse_parameters(dealii::ParameterHandler &prm);
+    parse_parameters(dealii::ParameterHandler          &prm,
+                     const std::vector<PluginInstance> &held = {});
 
     /**
      * Finds the loaded nodes; checks that the boundary ids exist. A tied
@@ -74,6 +86,40 @@ namespace GrainFrac
           const GrainNodeTies            &ties,
           const dealii::Triangulation<3> &mesh,
           const AlignedDoubles           &initial_velocity);
+
+    // --- the static problem of Pre-stress ----------------------------------
+
+    /** Whether any held load is active. */
+    bool
+    has_held_loads() const;
+
+    /**
+     * The owned components the held kinematic loads prescribe, as layout
+     * offsets, and the static displacement of each (m).
+     */
+    std::vector<std::pair<std::size_t, double>>
+    held_displacements() const;
+
+    /** Adds the nodal forces of the held tractions to @p force (N). */
+    void
+    add_held_tractions(AlignedDoubles &force) const;
+
+    /**
+     * The force each held kinematic load exerts at equilibrium, the sum of
+     * -@p force over its components (@p force the nodal force without the
+     * reactions), summed exactly over the ranks; zero for the other loads.
+     * Collective.
+     */
+    std::vector<dealii::Tensor<1, 3>>
+    held_reactions(const AlignedDoubles &force, MPI_Comm communicator) const;
+
+    /**
+     * Starts the accounts of work from @p displacement (the static
+     * solution), so that the work the loads did to reach it is not counted
+     * as work of the first step.
+     */
+    void
+    start_from(const AlignedDoubles &displacement);
 
     /** Zeroes the inverse mass of every prescribed component. */
     void
@@ -188,6 +234,7 @@ namespace GrainFrac
     struct ActiveLoad
     {
       std::unique_ptr<BoundaryLoads::BoundaryLoad> plugin;
+      bool                                         held = false;
       std::vector<LoadedDof>                       dofs;
       std::vector<TractionPoint>                   points;
       ExactSum                                     work; // J, this rank

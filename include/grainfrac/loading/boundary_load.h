@@ -53,6 +53,23 @@ namespace GrainFrac
                unsigned int            component,
                double                  time) const;
 
+      /**
+       * For kinematic loads: the displacement component (m) the load holds
+       * at a boundary node in the static problem of Pre-stress (a load that
+       * prescribes a velocity holds its nodes where they are: 0, the
+       * default).
+       */
+      virtual double
+      static_displacement(const dealii::Point<3> &position,
+                          unsigned int            component) const;
+
+      /**
+       * Whether the load only makes sense applied statically and held
+       * (Pre-stress/Active loads), as a prescribed displacement does.
+       */
+      virtual bool
+      static_only() const;
+
       /** For traction loads: the traction at a point of the surface (Pa). */
       virtual dealii::Tensor<1, 3>
       traction(const dealii::Point<3>     &position,
