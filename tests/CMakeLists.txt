@@ -38,7 +38,8 @@ foreach(case wave_in_bar energy_conservation stability mpi_consistency
              traction_separation brazilian_test brazilian_disc
              compression_test spalling_test spalling_bar crack_tip
              heterogeneity_study uniaxial_compression restart input_fuzz
-             named_instances benchmark_operators grain_structure granite_gbm pre_stress)
+             named_instances benchmark_operators grain_structure granite_gbm pre_stress
+             triaxial_compression)
   add_test(NAME run/${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${case}.py)
   set_tests_properties(run/${case} PROPERTIES
