@@ -41,7 +41,10 @@ def case(cells, voronoi):
     ]
     if voronoi:
         settings += ["Grains/Grain model=voronoi",
-                     "Grains/Mean grain size=%g" % (0.02 / cells * 3)]
+                     "Grains/Mean grain size=%g" % (0.02 / cells * 3),
+                     # Planar boundaries do not carry a hydrostatic
+                     # pressure exactly (doc/pre_stress.md).
+                     "Grains/Grain boundaries=cell faces"]
     return settings
 
 
