@@ -248,7 +248,8 @@ check(code == 1 and "unknown entries variatons" in text,
 expected_runs = {"brazilian_heterogeneity.json": 93,
                  "spalling_heterogeneity.json": 93,
                  "spalling_strength_model.json": 82,
-                 "granite_grain_size.json": 9}
+                 "granite_grain_size.json": 9,
+                 "triaxial_confinement.json": 5}
 from grainfrac_testing import run  # noqa: E402
 
 studies = os.path.join(os.path.dirname(parameter_file("x")), "studies")

@@ -767,47 +767,19 @@ namespace GrainFrac
       return input;
     }
 
-    std::vector<double>
-    MixedModeCohesiveLaw::point_tractions(const InterfaceSet   &interfaces,
-                                          const AlignedDoubles &u) const
+    template <typename Visitor>
+    void
+    MixedModeCohesiveLaw::evaluate_state_copies(const InterfaceSet &interfaces,
+                                                const AlignedDoubles &u,
+                                                Visitor &&visitor) const
     {
-      constexpr unsigned int W = simd_width, P = InterfaceSet::points_per_face;
-      std::vector<double> result(std::size_t(interfaces.n_batches()) * P * W *
-                                 3);
       InterfaceKernel::visit_points(
         interfaces,
         u,
         [&](const unsigned int                      batch,
             const unsigned int                      q,
             const InterfaceKernel::PointKinematics &point) {
-          for (unsigned int l = 0; l < W; ++l)
-            {
-              double copy[n_state_variables];
-              for (unsigned int v = 0; v < n_state_variables; ++v)
-                copy[v] = state(batch, q, v, l);
-              evaluate_point(point_input(batch, q, l, point),
-                             copy,
-                             1,
-                             result.data() +
-                               ((std::size_t(batch) * P + q) * W + l) * 3);
-            }
-        });
-      return result;
-    }
-
-    std::vector<double>
-    MixedModeCohesiveLaw::damage_at(const InterfaceSet   &interfaces,
-                                    const AlignedDoubles &u) const
-    {
-      constexpr unsigned int W = simd_width, P = InterfaceSet::points_per_face;
-      std::vector<double> result(std::size_t(interfaces.n_batches()) * P * W);
-      InterfaceKernel::visit_points(
-        interfaces,
-        u,
-        [&](const unsigned int                      batch,
-            const unsigned int                      q,
-            const InterfaceKernel::PointKinematics &point) {
-          for (unsigned int l = 0; l < W; ++l)
+          for (unsigned int l = 0; l < simd_width; ++l)
             {
               double copy[n_state_variables];
               for (unsigned int v = 0; v < n_state_variables; ++v)
@@ -817,9 +789,46 @@ namespace GrainFrac
                              copy,
                              1,
                              traction);
-              result[(std::size_t(batch) * P + q) * W + l] = copy[damage];
+              visitor((std::size_t(batch) * InterfaceSet::points_per_face + q) *
+                          simd_width +
+                        l,
+                      traction,
+                      copy);
             }
         });
+    }
+
+    std::vector<double>
+    MixedModeCohesiveLaw::point_tractions(const InterfaceSet   &interfaces,
+                                          const AlignedDoubles &u) const
+    {
+      std::vector<double> result(std::size_t(interfaces.n_batches()) *
+                                 InterfaceSet::points_per_face * simd_width *
+                                 3);
+      evaluate_state_copies(interfaces,
+                            u,
+                            [&](const std::size_t point,
+                                const double      traction[3],
+                                const double *) {
+                              for (unsigned int c = 0; c < 3; ++c)
+                                result[point * 3 + c] = traction[c];
+                            });
+      return result;
+    }
+
+    std::vector<double>
+    MixedModeCohesiveLaw::damage_at(const InterfaceSet   &interfaces,
+                                    const AlignedDoubles &u) const
+    {
+      std::vector<double> result(std::size_t(interfaces.n_batches()) *
+                                 InterfaceSet::points_per_face * simd_width);
+      evaluate_state_copies(interfaces,
+                            u,
+                            [&](const std::size_t point,
+                                const double *,
+                                const double *state) {
+                              result[point] = state[damage];
+                            });
       return result;
     }
 

@@ -1,5 +1,6 @@
 #include <deal.II/base/utilities.h>
 
+#include <grainfrac/core/axis.h>
 #include <grainfrac/core/error.h>
 #include <grainfrac/loading/boundary_load.h>
 
@@ -17,6 +18,33 @@ namespace GrainFrac
                         "Boundary ids of the surfaces this load acts on, "
                         "separated by commas (see the geometry model for the "
                         "ids it sets).");
+    }
+
+    void
+    BoundaryLoad::declare_components(dealii::ParameterHandler &prm,
+                                     const std::string        &what)
+    {
+      prm.declare_entry("Components",
+                        "x, y, z",
+                        dealii::Patterns::MultipleSelection("x|y|z"),
+                        "The " + what +
+                          " components that are prescribed; the others stay "
+                          "free.");
+    }
+
+    std::array<bool, 3>
+    BoundaryLoad::parse_components(dealii::ParameterHandler &prm,
+                                   const std::string        &what) const
+    {
+      std::array<bool, 3> components = {{false, false, false}};
+      for (const auto &c :
+           dealii::Utilities::split_string_list(prm.get("Components")))
+        components[axis_index(c)] = true;
+      require(components[0] || components[1] || components[2],
+              "Boundary conditions/" + name +
+                "/Components is empty: name the " + what +
+                " components to prescribe (x, y, z).");
+      return components;
     }
 
     void

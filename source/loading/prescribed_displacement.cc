@@ -1,6 +1,5 @@
 #include <deal.II/base/utilities.h>
 
-#include <grainfrac/core/axis.h>
 #include <grainfrac/core/error.h>
 #include <grainfrac/core/expression.h>
 #include <grainfrac/loading/prescribed_displacement.h>
@@ -13,11 +12,7 @@ namespace GrainFrac
     PrescribedDisplacement::declare_parameters(dealii::ParameterHandler &prm)
     {
       declare_boundary_ids(prm);
-      prm.declare_entry("Components",
-                        "x, y, z",
-                        dealii::Patterns::MultipleSelection("x|y|z"),
-                        "The displacement components that are prescribed; "
-                        "the others stay free.");
+      declare_components(prm, "displacement");
       prm.declare_entry("Displacement",
                         "0; 0; 0",
                         dealii::Patterns::Anything(),
@@ -29,14 +24,7 @@ namespace GrainFrac
     PrescribedDisplacement::parse_parameters(dealii::ParameterHandler &prm)
     {
       BoundaryLoad::parse_parameters(prm);
-      components = {{false, false, false}};
-      for (const auto &c :
-           dealii::Utilities::split_string_list(prm.get("Components")))
-        components[axis_index(c)] = true;
-      require(components[0] || components[1] || components[2],
-              "Boundary conditions/" + name +
-                "/Components is empty: name the displacement components to "
-                "prescribe (x, y, z).");
+      components   = parse_components(prm, "displacement");
       displacement = std::make_unique<dealii::FunctionParser<3>>(3);
       initialize_expression(*displacement,
                             "x,y,z",

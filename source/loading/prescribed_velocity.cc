@@ -1,6 +1,5 @@
 #include <deal.II/base/utilities.h>
 
-#include <grainfrac/core/axis.h>
 #include <grainfrac/core/error.h>
 #include <grainfrac/loading/prescribed_velocity.h>
 
@@ -12,11 +11,7 @@ namespace GrainFrac
     PrescribedVelocity::declare_parameters(dealii::ParameterHandler &prm)
     {
       declare_boundary_ids(prm);
-      prm.declare_entry("Components",
-                        "x, y, z",
-                        dealii::Patterns::MultipleSelection("x|y|z"),
-                        "The velocity components that are prescribed; the "
-                        "others stay free.");
+      declare_components(prm, "velocity");
       ExpressionValue::declare_parameters(prm,
                                           "Velocity",
                                           "0; 0; 0",
@@ -27,14 +22,7 @@ namespace GrainFrac
     PrescribedVelocity::parse_parameters(dealii::ParameterHandler &prm)
     {
       BoundaryLoad::parse_parameters(prm);
-      components = {{false, false, false}};
-      for (const auto &c :
-           dealii::Utilities::split_string_list(prm.get("Components")))
-        components[axis_index(c)] = true;
-      require(components[0] || components[1] || components[2],
-              "Boundary conditions/" + name +
-                "/Components is empty: name the velocity components to "
-                "prescribe (x, y, z).");
+      components = parse_components(prm, "velocity");
       value.parse_parameters(prm, "Velocity", "Boundary conditions/" + name);
     }
 

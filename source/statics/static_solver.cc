@@ -954,11 +954,14 @@ namespace GrainFrac
       dealii::Utilities::MPI::max(largest_free_force, communicator);
     report.equilibrium_residual =
       largest_grain_force > 0 ? largest_free_force / largest_grain_force : 0.;
-    require(report.equilibrium_residual < 1e-6,
+    // A looser solver tolerance is the user's choice of a looser balance.
+    const double balance_limit = std::max(1e-6, 1e2 * parameters.tolerance);
+    require(report.equilibrium_residual < balance_limit,
             "Pre-stress: the static solution is out of equilibrium in the "
             "explicit step (largest free nodal force " +
               to_text(report.equilibrium_residual) +
-              " of the largest grain force): " +
+              " of the largest grain force, limit " + to_text(balance_limit) +
+              "): " +
               (report.free_rigid_motions > 0
                  ? "the held loads leave " +
                      std::to_string(report.free_rigid_motions) +

@@ -241,6 +241,18 @@ namespace GrainFrac
       scale_strengths(PointData<Number> &p, Number factor) const;
 
       /**
+       * Calls @p visitor(point, traction, state) with the traction and the
+       * advanced state of evaluate_point() at @p u on a copy of every
+       * point's state (point = (batch * points_per_face + q) * simd_width +
+       * lane): what the law would do, without doing it.
+       */
+      template <typename Visitor>
+      void
+      evaluate_state_copies(const InterfaceSet   &interfaces,
+                            const AlignedDoubles &u,
+                            Visitor             &&visitor) const;
+
+      /**
        * evaluate() on a batch: points that damage, slide or broke. Lanes in
        * @p elastic are overwritten by the elastic path afterwards and
        * dissipate nothing.

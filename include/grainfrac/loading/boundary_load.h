@@ -94,6 +94,19 @@ namespace GrainFrac
         return ids;
       }
 
+      /**
+       * Declares "Components" (which of x, y, z a kinematic load
+       * prescribes) for a plugin's subsection; parse_components() reads it.
+       */
+      static void
+      declare_components(dealii::ParameterHandler &prm,
+                         const std::string        &what);
+
+      /** Reads "Components"; refuses an empty list, naming @p what. */
+      std::array<bool, 3>
+      parse_components(dealii::ParameterHandler &prm,
+                       const std::string        &what) const;
+
       /** Declares "Boundary ids" for a plugin's subsection. */
       static void
       declare_boundary_ids(dealii::ParameterHandler &prm);
