@@ -78,7 +78,8 @@ def main():
                        stdout=subprocess.DEVNULL)
         with open(os.path.join(output, "summary.json")) as stream:
             summary = json.load(stream)
-        s = summary["pre_stress"]
+        with open(os.path.join(output, "pre_stress.json")) as stream:
+            s = json.load(stream)
         total = s["assembly_seconds"] + s["preconditioner_seconds"] + \
             s["solve_seconds"]
         step = summary["step_ns_per_cell_step"] * 1e-9 * summary["cells"]

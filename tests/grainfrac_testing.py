@@ -55,6 +55,12 @@ def summary(output):
         return json.load(stream)
 
 
+def pre_stress(output):
+    """pre_stress.json: the report of the static solve of Pre-stress."""
+    with open(os.path.join(output, "pre_stress.json")) as stream:
+        return json.load(stream)
+
+
 def fail(message):
     print("FAILED: " + message)
     sys.exit(1)

@@ -23,12 +23,8 @@ from grainfrac_testing import PARAMETER_FILES, check, fail, history, run, summar
 BASELINES = os.path.join(os.path.dirname(os.path.abspath(__file__)), "baselines")
 UPDATE = os.environ.get("GRAINFRAC_UPDATE_BASELINES") == "1"
 TOLERANCE = 1e-8
-# Timings, and what of the static solve depends on the machine's libraries
-# rather than on the results (its residuals are below the solver tolerance).
 TIMING = ("wall_time", "ns_per_cell_step", "step_ns_per_cell_step",
-          "setup_time", "assembly_seconds", "preconditioner_seconds",
-          "solve_seconds", "matrix_bytes", "solver_residual",
-          "equilibrium_residual")
+          "setup_time")
 
 
 def read_csv(path):

@@ -17,11 +17,12 @@ solutions and the explicit run that starts from it.
    confining pressure, which leaves two translations and a rotation free
    (held at three nodes in the static solve only). With the pressure held
    and nothing else applied, the kinetic energy of 1,000 explicit steps
-   stays below 1e-6 of the strain energy, on 2 ranks; the static stresses of
-   1 and 2 ranks agree to 1e-7 of p.
+   stays below 1e-6 of the strain energy, on 2 ranks; the range of the
+   static cell stresses (smallest and largest of each component) of 1 and 2
+   ranks agrees to 1e-7 of p.
 """
 
-from grainfrac_testing import check, history, run, summary
+from grainfrac_testing import check, history, pre_stress, run
 
 p = 20e6
 cube = [
@@ -44,7 +45,7 @@ cube = [
 ]
 for ranks in (1, 2):
     _, output = run(settings=cube, ranks=ranks)
-    s = summary(output)["pre_stress"]
+    s = pre_stress(output)
     low, high = s["cell_stress_min"], s["cell_stress_max"]
     error = max(max(abs(v - (-p if i < 3 else 0)) for v in (low[i], high[i]))
                 for i in range(6))
@@ -82,7 +83,7 @@ bar = [
 expected = width * width * u / (length / E + (cells - 1) / k_t)
 for ranks in (1, 2):
     _, output = run(settings=bar, ranks=ranks)
-    force = summary(output)["pre_stress"]["reactions"]["end"][0]
+    force = pre_stress(output)["reactions"]["end"][0]
     check(abs(force - expected) <= 1e-8 * expected,
           "bar of %d grains pulled by %g m, %d rank(s): reaction %.9g N, "
           "series stiffness of grains and %d interfaces %.9g N" % (
@@ -116,7 +117,7 @@ granite = [
 stresses = []
 for ranks in (1, 2):
     _, output = run(settings=granite, ranks=ranks)
-    s = summary(output)["pre_stress"]
+    s = pre_stress(output)
     stresses.append(s["cell_stress_min"] + s["cell_stress_max"])
     check(s["solves"] > 1 and s["free_rigid_motions"] == 3,
           "Voronoi grains, %d rank(s): %d solves until no interface point "

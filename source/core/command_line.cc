@@ -203,7 +203,8 @@ namespace GrainFrac
       // conditions too; an instance in both lists is refused later, with
       // its name.
       for (const auto &held : BoundaryConditions::active_loads(
-             read_ahead(file_name, overrides, {"Pre-stress", "Active loads"})))
+             read_ahead(file_name, overrides, {"Pre-stress", "Active loads"}),
+             "Pre-stress/Active loads"))
         if (std::none_of(instances.loads.begin(),
                          instances.loads.end(),
                          [&](const PluginInstance &load) {

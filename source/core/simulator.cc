@@ -132,11 +132,19 @@ namespace GrainFrac
     prm.leave_subsection();
 
     pre_stress.parse_parameters(prm);
-    loads.parse_parameters(prm,
-                           pre_stress.enabled
-                             ? BoundaryConditions::active_loads(
-                                 pre_stress.active_loads)
-                             : std::vector<PluginInstance>());
+    // The static problem treats every interface as intact and elastic.
+    require(!pre_stress.enabled ||
+              interface_properties.initial_crack_boxes.empty(),
+            "Pre-stress/Enabled = true with Interfaces/Initial cracks: the "
+            "static problem holds every interface intact, and cracked faces "
+            "(contact and friction only) are not in it yet. Remove the "
+            "initial cracks or the pre-stress.");
+    loads.parse_parameters(
+      prm,
+      pre_stress.enabled
+        ? BoundaryConditions::active_loads(pre_stress.active_loads,
+                                           "Pre-stress/Active loads")
+        : std::vector<PluginInstance>());
 
     postprocessors.parse_parameters(prm, parameters.output);
   }
@@ -697,6 +705,58 @@ namespace GrainFrac
           << std::endl;
   }
 
+  namespace
+  {
+    /** pre_stress.json: what the static solve of Pre-stress found. */
+    std::string
+    pre_stress_json(const StaticSolver::Report          &r,
+                    const dealii::SymmetricTensor<2, 3> &minimum,
+                    const dealii::SymmetricTensor<2, 3> &maximum,
+                    const std::vector<std::string>      &load_names)
+    {
+      std::ostringstream json;
+      json << std::setprecision(12);
+      const auto stress = [&](const dealii::SymmetricTensor<2, 3> &t) {
+        std::ostringstream text;
+        text << std::setprecision(12) << "[";
+        for (unsigned int i = 0; i < 6; ++i)
+          text
+            << (i ? ", " : "")
+            << t[dealii::SymmetricTensor<2, 3>::unrolled_to_component_indices(
+                 i)];
+        return text.str() + "]";
+      };
+      json << "{\n"
+           << "  \"unknowns\": " << r.n_unknowns << ",\n"
+           << "  \"free_rigid_motions\": " << r.free_rigid_motions << ",\n"
+           << "  \"solves\": " << r.solves << ",\n"
+           << "  \"iterations\": " << r.iterations << ",\n"
+           << "  \"total_iterations\": " << r.total_iterations << ",\n"
+           << "  \"solver_residual\": " << r.solver_residual << ",\n"
+           << "  \"equilibrium_residual\": " << r.equilibrium_residual << ",\n"
+           << "  \"damage_load_factor\": "
+           << (std::isfinite(r.damage_load_factor)
+                 ? to_text(r.damage_load_factor)
+                 : std::string("null"))
+           << ",\n"
+           << "  \"matrix_nonzeros\": " << r.matrix_nonzeros << ",\n"
+           << "  \"matrix_bytes\": " << r.matrix_bytes << ",\n"
+           << "  \"assembly_seconds\": " << r.assembly_seconds << ",\n"
+           << "  \"preconditioner_seconds\": " << r.preconditioner_seconds
+           << ",\n"
+           << "  \"solve_seconds\": " << r.solve_seconds << ",\n"
+           << "  \"cell_stress_min\": " << stress(minimum) << ",\n"
+           << "  \"cell_stress_max\": " << stress(maximum) << ",\n"
+           << "  \"reactions\": {";
+      for (std::size_t l = 0; l < load_names.size(); ++l)
+        json << (l ? ",\n" : "\n") << "    \"" << load_names[l] << "\": ["
+             << r.reactions[l][0] << ", " << r.reactions[l][1] << ", "
+             << r.reactions[l][2] << "]";
+      json << "\n  }\n}\n";
+      return json.str();
+    }
+  } // namespace
+
   void
   Simulator::open_output(const std::string     &used_parameters,
                          const ContinuedOutput &continued)
@@ -720,6 +780,21 @@ namespace GrainFrac
         interface_set.properties().write_strength_histogram(interface_set,
                                                             directory,
                                                             mpi_communicator);
+      // The static solve's report, once, from the run that solved it: a
+      // resumed run keeps it, and its summary.json stays that of the
+      // uninterrupted run.
+      if (pre_stress_solved &&
+          dealii::Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
+        {
+          std::ofstream file(directory + "/pre_stress.json");
+          file << pre_stress_json(pre_stress_report,
+                                  pre_stress_minimum,
+                                  pre_stress_maximum,
+                                  loads.load_names());
+          require(static_cast<bool>(file),
+                  "Output directory: cannot write to `" + directory +
+                    "/pre_stress.json'.");
+        }
     });
   }
 
@@ -849,58 +924,6 @@ namespace GrainFrac
       }
   }
 
-  namespace
-  {
-    /** The "pre_stress" entry of summary.json, with its trailing comma. */
-    std::string
-    pre_stress_json(const StaticSolver::Report          &r,
-                    const dealii::SymmetricTensor<2, 3> &minimum,
-                    const dealii::SymmetricTensor<2, 3> &maximum,
-                    const std::vector<std::string>      &load_names)
-    {
-      std::ostringstream json;
-      json << std::setprecision(12);
-      const auto stress = [&](const dealii::SymmetricTensor<2, 3> &t) {
-        std::ostringstream text;
-        text << std::setprecision(12) << "[";
-        for (unsigned int i = 0; i < 6; ++i)
-          text
-            << (i ? ", " : "")
-            << t[dealii::SymmetricTensor<2, 3>::unrolled_to_component_indices(
-                 i)];
-        return text.str() + "]";
-      };
-      json << "  \"pre_stress\": {\n"
-           << "    \"unknowns\": " << r.n_unknowns << ",\n"
-           << "    \"free_rigid_motions\": " << r.free_rigid_motions << ",\n"
-           << "    \"solves\": " << r.solves << ",\n"
-           << "    \"iterations\": " << r.iterations << ",\n"
-           << "    \"total_iterations\": " << r.total_iterations << ",\n"
-           << "    \"solver_residual\": " << r.solver_residual << ",\n"
-           << "    \"equilibrium_residual\": " << r.equilibrium_residual
-           << ",\n"
-           << "    \"damage_load_factor\": "
-           << (std::isfinite(r.damage_load_factor)
-                 ? to_text(r.damage_load_factor)
-                 : std::string("null"))
-           << ",\n"
-           << "    \"matrix_nonzeros\": " << r.matrix_nonzeros << ",\n"
-           << "    \"matrix_bytes\": " << r.matrix_bytes << ",\n"
-           << "    \"assembly_seconds\": " << r.assembly_seconds << ",\n"
-           << "    \"preconditioner_seconds\": " << r.preconditioner_seconds
-           << ",\n"
-           << "    \"solve_seconds\": " << r.solve_seconds << ",\n"
-           << "    \"cell_stress_min\": " << stress(minimum) << ",\n"
-           << "    \"cell_stress_max\": " << stress(maximum) << ",\n"
-           << "    \"reactions\": {";
-      for (std::size_t l = 0; l < load_names.size(); ++l)
-        json << (l ? ",\n" : "\n") << "      \"" << load_names[l] << "\": ["
-             << r.reactions[l][0] << ", " << r.reactions[l][1] << ", "
-             << r.reactions[l][2] << "]";
-      json << "\n    }\n  },\n";
-      return json.str();
-    }
-  } // namespace
 
   void
   Simulator::write_summary(const double wall_time,
@@ -949,11 +972,6 @@ namespace GrainFrac
           total += phase.second;
         return total;
       }() << ",\n"
-         << (pre_stress_solved ? pre_stress_json(pre_stress_report,
-                                                 pre_stress_minimum,
-                                                 pre_stress_maximum,
-                                                 loads.load_names())
-                               : std::string())
          << "  \"summary\": {";
     const auto &summary = summary_values.values();
     for (std::size_t i = 0; i < summary.size(); ++i)

@@ -13,10 +13,12 @@
 namespace GrainFrac
 {
   std::vector<PluginInstance>
-  BoundaryConditions::active_loads(const std::string &text)
+  BoundaryConditions::active_loads(const std::string &text,
+                                   const std::string &entry)
   {
-    return BoundaryLoads::Registry::instance().instances(
-      text, "Boundary conditions/Active loads", "boundary load");
+    return BoundaryLoads::Registry::instance().instances(text,
+                                                         entry,
+                                                         "boundary load");
   }
 
   void

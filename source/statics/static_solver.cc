@@ -80,7 +80,10 @@ namespace GrainFrac
     tolerance      = prm.get_double("Solver tolerance");
     max_iterations = prm.get_integer("Maximum iterations");
     prm.leave_subsection();
-    require(!enabled || !BoundaryConditions::active_loads(active_loads).empty(),
+    require(!enabled ||
+              !BoundaryConditions::active_loads(active_loads,
+                                                "Pre-stress/Active loads")
+                 .empty(),
             "Pre-stress/Active loads is empty, but Pre-stress/Enabled is "
             "true: name the loads to apply statically.");
   }
@@ -447,6 +450,11 @@ namespace GrainFrac
     constexpr unsigned int W = simd_width, P = InterfaceSet::points_per_face;
     DamageCheck            check;
     const auto             damage = law.damage_at(interfaces, displacement);
+    require(!law.has_damage() || !damage.empty(),
+            "Pre-stress: the interface law `" + law.name +
+              "' damages interfaces but does not say how much a state would "
+              "(InterfaceLaw::damage_at()), which the static solve needs to "
+              "check that the pre-load leaves them intact.");
     if (damage.empty())
       return check;
     for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
@@ -801,7 +809,11 @@ namespace GrainFrac
 
         phase             = Clock::now();
         const double norm = rhs.l2_norm();
-        solution          = 0;
+        require(std::isfinite(norm),
+                "Pre-stress: the held loads are not finite at some node (an "
+                "expression of Traction or Displacement in their subsections "
+                "of Boundary conditions evaluates to inf or nan there).");
+        solution = 0;
         if (norm > 0)
           {
             dealii::SolverControl control(parameters.max_iterations,
@@ -849,7 +861,8 @@ namespace GrainFrac
         const auto   sides   = compressed_points(displacement);
         unsigned int changes = 0;
         for (std::size_t i = 0; i < sides.size(); ++i)
-          changes += sides[i] != compressed[i];
+          changes += sides[i] != compressed[i] &&
+                     interfaces.count_weight(i / (P * W))[i % W] > 0;
         changes    = dealii::Utilities::MPI::sum(changes, communicator);
         compressed = sides;
         if (changes == 0)

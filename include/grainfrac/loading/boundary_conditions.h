@@ -54,9 +54,13 @@ namespace GrainFrac
   class BoundaryConditions
   {
   public:
-    /** The entries of an "Active loads" text; checks their names. */
+    /**
+     * The entries of an "Active loads" text; checks their names, naming
+     * @p entry in messages.
+     */
     static std::vector<PluginInstance>
-    active_loads(const std::string &text);
+    active_loads(const std::string &text,
+                 const std::string &entry = "Boundary conditions/Active loads");
 
     /**
      * Declares "Active loads", a subsection per registered load, and one

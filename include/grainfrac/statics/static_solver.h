@@ -33,7 +33,7 @@ namespace GrainFrac
    * unknown through AffineConstraints (copy = the copy of the lowest cell
    * key), the held kinematic loads are inhomogeneous constraints, and the
    * system is solved with CG and Trilinos ML algebraic multigrid (smoothed
-   * aggregation with the three translations as near-null space).
+   * aggregation with the six rigid motions as near-null space).
    *
    * Rigid motions that the held kinematic loads leave free (a specimen on
    * a roller under confining pressure: two translations and a rotation)
