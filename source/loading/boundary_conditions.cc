@@ -252,14 +252,6 @@ namespace GrainFrac
       }
   }
 
-  bool
-  BoundaryConditions::has_held_loads() const
-  {
-    return std::any_of(loads.begin(), loads.end(), [](const ActiveLoad &load) {
-      return load.held;
-    });
-  }
-
   std::vector<std::pair<std::size_t, double>>
   BoundaryConditions::held_displacements() const
   {

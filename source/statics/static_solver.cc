@@ -4,8 +4,6 @@
 
 #include <deal.II/dofs/dof_tools.h>
 
-#include <deal.II/fe/component_mask.h>
-
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/full_matrix.h>

@@ -93,10 +93,6 @@ namespace GrainFrac
 
     // --- the static problem of Pre-stress ----------------------------------
 
-    /** Whether any held load is active. */
-    bool
-    has_held_loads() const;
-
     /**
      * The owned components the held kinematic loads prescribe, as layout
      * offsets, and the static displacement of each (m).
