@@ -194,26 +194,85 @@ namespace GrainFrac
     }
 
     /**
-     * Of the points (d, x, y, z) of all ranks, the one with the largest d,
-     * ties broken by the smallest x, y, z: the same choice on any
-     * partition. Collective.
+     * Whether the point (d, x, y, z) @p candidate comes before @p best: a
+     * larger d, ties broken by the smaller x, y, z, so that the choice does
+     * not depend on the order the points are seen in.
      */
+    bool
+    farther(const std::array<double, 4> &candidate,
+            const std::array<double, 4> &best)
+    {
+      return candidate[0] > best[0] ||
+             (candidate[0] == best[0] &&
+              std::lexicographical_compare(candidate.begin() + 1,
+                                           candidate.end(),
+                                           best.begin() + 1,
+                                           best.end()));
+    }
+
+    /** Of the points (d, x, y, z) of all ranks, the farthest(). Collective. */
     std::array<double, 4>
     farthest_point(const std::array<double, 4> &local, MPI_Comm communicator)
     {
       const auto all = dealii::Utilities::MPI::all_gather(communicator, local);
       std::array<double, 4> best = all[0];
       for (const auto &candidate : all)
-        if (candidate[0] > best[0] ||
-            (candidate[0] == best[0] &&
-             std::lexicographical_compare(candidate.begin() + 1,
-                                          candidate.end(),
-                                          best.begin() + 1,
-                                          best.end())))
+        if (farther(candidate, best))
           best = candidate;
       return best;
     }
+
+    /**
+     * The six rigid motions at component @p c of a node at @p x: the three
+     * translations, then the rotations e_a x (x - centre) / size about the
+     * three axes, scaled to be of the order of the translations.
+     */
+    std::array<double, 6>
+    rigid_motions_at(const dealii::Point<3> &x,
+                     const unsigned int      c,
+                     const dealii::Point<3> &centre,
+                     const double            size)
+    {
+      const dealii::Tensor<1, 3> r = (x - centre) / size;
+      std::array<double, 6>      row{};
+      row[c] = 1;
+      for (unsigned int a = 0; a < 3; ++a)
+        {
+          dealii::Tensor<1, 3> axis;
+          axis[a]    = 1;
+          row[3 + a] = dealii::cross_product_3d(axis, r)[c];
+        }
+      return row;
+    }
   } // namespace
+
+  std::pair<dealii::Point<3>, double>
+  StaticSolver::specimen_frame() const
+  {
+    // The bounding box: minima and maxima are exact, so the frame is the
+    // same on any partition (a mean of the vertices would not be).
+    const MPI_Comm   communicator = layout.get_communicator();
+    dealii::Point<3> low, high;
+    for (unsigned int c = 0; c < 3; ++c)
+      {
+        low[c]  = std::numeric_limits<double>::max();
+        high[c] = -low[c];
+      }
+    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+      if (!layout.is_padding(s))
+        for (unsigned int n = 0; n < 8; ++n)
+          for (unsigned int c = 0; c < 3; ++c)
+            {
+              low[c]  = std::min(low[c], layout.cell(s)->vertex(n)[c]);
+              high[c] = std::max(high[c], layout.cell(s)->vertex(n)[c]);
+            }
+    for (unsigned int c = 0; c < 3; ++c)
+      {
+        low[c]  = dealii::Utilities::MPI::min(low[c], communicator);
+        high[c] = dealii::Utilities::MPI::max(high[c], communicator);
+      }
+    return {0.5 * (low + high), std::max(low.distance(high), 1e-300)};
+  }
 
   AlignedDoubles
   StaticSolver::pin_free_rigid_motions(const AlignedDoubles &held,
@@ -223,42 +282,10 @@ namespace GrainFrac
     AlignedDoubles pinned       = layout.make_vector();
     n_free                      = 0;
 
-    // Centre and size of the specimen, for well-scaled rotations.
-    double sums[4] = {0, 0, 0, 0};
-    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
-      if (!layout.is_padding(s))
-        for (unsigned int n = 0; n < 8; ++n)
-          {
-            for (unsigned int c = 0; c < 3; ++c)
-              sums[c] += layout.cell(s)->vertex(n)[c];
-            sums[3] += 1;
-          }
-    dealii::Utilities::MPI::sum(dealii::ArrayView<const double>(sums, 4),
-                                communicator,
-                                dealii::ArrayView<double>(sums, 4));
-    const dealii::Point<3> centre(sums[0] / sums[3],
-                                  sums[1] / sums[3],
-                                  sums[2] / sums[3]);
-    double                 size = 0;
-    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
-      if (!layout.is_padding(s))
-        for (unsigned int n = 0; n < 8; ++n)
-          size = std::max(size, layout.cell(s)->vertex(n).distance(centre));
-    size = dealii::Utilities::MPI::max(size, communicator);
-
-    // The six rigid motions at component c of a node at x.
+    const auto             frame  = specimen_frame();
+    const dealii::Point<3> centre = frame.first;
     const auto rigid = [&](const dealii::Point<3> &x, const unsigned int c) {
-      const dealii::Tensor<1, 3> r = (x - centre) / size;
-      std::array<double, 6>      row{};
-      row[c] = 1;
-      // Rotation about axis a: e_a x r.
-      for (unsigned int a = 0; a < 3; ++a)
-        {
-          dealii::Tensor<1, 3> axis;
-          axis[a]    = 1;
-          row[3 + a] = dealii::cross_product_3d(axis, r)[c];
-        }
-      return row;
+      return rigid_motions_at(x, c, frame.first, frame.second);
     };
 
     // G = sum over the held components of their rows: its null space is the
@@ -321,12 +348,7 @@ namespace GrainFrac
                     d = (r - (r * axis) * axis).norm();
                   }
                 const std::array<double, 4> candidate = {{d, x[0], x[1], x[2]}};
-                if (candidate[0] > local[0] ||
-                    (candidate[0] == local[0] &&
-                     std::lexicographical_compare(candidate.begin() + 1,
-                                                  candidate.end(),
-                                                  local.begin() + 1,
-                                                  local.end())))
+                if (farther(candidate, local))
                   local = candidate;
               }
         const auto best = farthest_point(local, communicator);
@@ -668,44 +690,19 @@ namespace GrainFrac
     const Epetra_Map  &row_map = matrix.trilinos_matrix().RowMap();
     Epetra_MultiVector rigid_motions(row_map, 6);
     {
-      dealii::Point<3> low, high;
-      for (unsigned int c = 0; c < 3; ++c)
-        {
-          low[c]  = std::numeric_limits<double>::max();
-          high[c] = -low[c];
-        }
+      const auto [centre, size] = specimen_frame();
       for (unsigned int s = 0; s < n_owned; ++s)
         if (!layout.is_padding(s))
           for (unsigned int n = 0; n < 8; ++n)
             for (unsigned int c = 0; c < 3; ++c)
               {
-                low[c]  = std::min(low[c], layout.cell(s)->vertex(n)[c]);
-                high[c] = std::max(high[c], layout.cell(s)->vertex(n)[c]);
+                const int local =
+                  row_map.LID(static_cast<int>(layout.dof_index(s, c, n)));
+                const auto row =
+                  rigid_motions_at(layout.cell(s)->vertex(n), c, centre, size);
+                for (unsigned int k = 0; k < 6; ++k)
+                  rigid_motions[k][local] = row[k];
               }
-      for (unsigned int c = 0; c < 3; ++c)
-        {
-          low[c]  = dealii::Utilities::MPI::min(low[c], communicator);
-          high[c] = dealii::Utilities::MPI::max(high[c], communicator);
-        }
-      const dealii::Point<3> centre = 0.5 * (low + high);
-      const double           size   = std::max(low.distance(high), 1e-300);
-      for (unsigned int s = 0; s < n_owned; ++s)
-        if (!layout.is_padding(s))
-          for (unsigned int n = 0; n < 8; ++n)
-            {
-              const dealii::Tensor<1, 3> r =
-                (layout.cell(s)->vertex(n) - centre) / size;
-              for (unsigned int c = 0; c < 3; ++c)
-                {
-                  const int local =
-                    row_map.LID(static_cast<int>(layout.dof_index(s, c, n)));
-                  rigid_motions[c][local] = 1;
-                  // Rotation about axis a: (e_a x r)_c.
-                  rigid_motions[3][local] = c == 1 ? -r[2] : c == 2 ? r[1] : 0;
-                  rigid_motions[4][local] = c == 0 ? r[2] : c == 2 ? -r[0] : 0;
-                  rigid_motions[5][local] = c == 0 ? -r[1] : c == 1 ? r[0] : 0;
-                }
-            }
     }
 
     dealii::TrilinosWrappers::MPI::Vector rhs(owned, communicator);

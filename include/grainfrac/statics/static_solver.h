@@ -14,6 +14,7 @@
 #include <grainfrac/loading/boundary_conditions.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace GrainFrac
@@ -126,6 +127,13 @@ namespace GrainFrac
      */
     std::vector<char>
     compressed_points(const AlignedDoubles &displacement) const;
+
+    /**
+     * Centre and diagonal of the specimen's bounding box (m), all ranks:
+     * the frame of the rigid motions.
+     */
+    std::pair<dealii::Point<3>, double>
+    specimen_frame() const;
 
     /**
      * The components that remove the rigid motions the held components
