@@ -5,6 +5,7 @@
 //                        face_orientation | cohesive_law | interface_types |
 //                        batch_versus_point | weibull_field | exact_sum |
 //                        mass_lumping | grain_ties | grain_boundary_planes |
+//                        initial_crack_fraction |
 //                        voronoi_partition
 
 #include <deal.II/base/mpi.h>
@@ -135,10 +136,10 @@ namespace
       materials.parse_parameters(prm);
 
       DofLayout::SharesNodes shares_nodes;
-      if (!grain_map.one_cell_per_grain())
+      if (grain_map.ties_nodes())
         shares_nodes = [this](const DofLayout::CellIterator &a,
                               const DofLayout::CellIterator &b) {
-          return grain_map.same_grain(a, b);
+          return grain_map.shares_nodes(a, b);
         };
       layout.reinit(dofs,
                     ElasticGrainOperator::classify_cells(dofs),
@@ -1172,6 +1173,11 @@ namespace
    * grain, the same field) the inner nodes are not in equilibrium: the test
    * can tell.
    *
+   * Breakable grains (Intragranular cracks = true) are the same slabs with
+   * an interface on every face inside them, of the type their material
+   * names: they take the field with every cell layer shifted by delta, so
+   * the compliance is that of n_grains * cells_per_grain - 1 layers.
+   *
    * Then the patch test on a Voronoi structure of a distorted mesh: a linear
    * field gives the exact stress in every cell and no force at any node
    * inside a grain, and the tied copies carry one mass.
@@ -1204,84 +1210,146 @@ namespace
     InterfaceSet::StiffnessParameters stiffness;
     stiffness.parse_parameters(prm);
 
-    for (const bool tied : {true, false})
+    // Boundaries type 1, the faces inside a grain of material m type 2.
+    InterfaceProperties::Parameters types;
+    for (unsigned int m = 0; m < n_grains; ++m)
       {
-        GrainMap::Parameters grain_parameters;
-        grain_parameters.model =
-          tied ? GrainMap::Model::mesh : GrainMap::Model::cells;
-        Assembly           assembly(coarse, grain_parameters);
-        const auto        &layout     = assembly.layout;
-        const InterfaceSet interfaces = assembly.interfaces(stiffness);
-        // The field, copy by copy: a copy in grain g is shifted by g delta.
-        AlignedDoubles u = layout.make_vector();
-        for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
-          if (!layout.is_padding(s))
-            {
-              const auto        &cell = layout.cell(s);
-              const unsigned int grain =
-                static_cast<unsigned int>(cell->center()[0] / grain_length);
-              for (unsigned int n = 0; n < 8; ++n)
-                u[layout.offset(s, 0, n)] =
-                  eps * cell->vertex(n)[0] + grain * delta;
-            }
-        AlignedDoubles force = layout.make_vector();
-        assembly.grains.apply(u, force);
-        interfaces.add_initial_stiffness_forces(u, force);
-        // The end force from the copies before they are tied (after, each
-        // copy carries its node's total).
-        double end_force = 0;
-        for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
-          if (!layout.is_padding(s))
-            for (unsigned int n = 0; n < 8; ++n)
-              if (layout.cell(s)->vertex(n)[0] > length - 1e-9)
-                end_force += force[layout.offset(s, 0, n)];
-        assembly.ties.sum_over_groups(force);
-
-        const double face_force =
-          sigma * width * width / (cells_per_grain * cells_per_grain);
-        double worst_inner = 0;
-        for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
-          if (!layout.is_padding(s))
-            for (unsigned int n = 0; n < 8; ++n)
-              {
-                const double x = layout.cell(s)->vertex(n)[0];
-                if (x > 1e-9 && x < length - 1e-9)
-                  worst_inner =
-                    std::max(worst_inner,
-                             std::abs(force[layout.offset(s, 0, n)]));
-              }
-        if (tied)
-          {
-            check(assembly.ties.n_groups() > 0 &&
-                    interfaces.n_faces() ==
-                      (n_grains - 1) * cells_per_grain * cells_per_grain,
-                  "slab grains: interfaces only between grains (" +
-                    std::to_string(interfaces.n_faces()) + " faces)");
-            check(worst_inner < 1e-9 * face_force,
-                  "tied slab grains: every node off the ends is in "
-                  "equilibrium (largest force " +
-                    to_text(worst_inner / face_force) +
-                    " of a face node's share)");
-            const double end_displacement =
-              eps * length + (n_grains - 1) * delta;
-            // The internal force at the pulled end is the restoring -F.
-            const double compliance = -end_displacement / end_force;
-            const double expected =
-              (length / M + (n_grains - 1) / k_t) / (width * width);
-            check(std::abs(compliance / expected - 1) < 1e-6,
-                  "compliance of " + std::to_string(n_grains) + " grains and " +
-                    std::to_string(n_grains - 1) +
-                    " interface layers: " + to_text(compliance) +
-                    " m/N, expected " + to_text(expected) + " (difference " +
-                    to_text(compliance / expected - 1) + ", limit 1e-6)");
-          }
-        else
-          check(worst_inner > 1e-2 * face_force,
-                "one-cell grains: the same field is not in equilibrium "
-                "(largest inner force " +
-                  to_text(worst_inner / face_force) +
-                  " of a face node's share), so the check above can fail");
+        types.type_inside_material[m] = 2;
+        if (m + 1 < n_grains)
+          types.type_of_material_pair[{m, m + 1}] = 1;
       }
+    const double cell_length = grain_length / cells_per_grain;
+
+    for (const bool slab_grains : {true, false})
+      for (const bool breakable : {false, true})
+        {
+          if (!slab_grains && breakable)
+            continue;
+          GrainMap::Parameters grain_parameters;
+          grain_parameters.model =
+            slab_grains ? GrainMap::Model::mesh : GrainMap::Model::cells;
+          grain_parameters.intragranular_cracks = breakable;
+          Assembly     assembly(coarse, grain_parameters);
+          const auto  &layout = assembly.layout;
+          InterfaceSet interfaces;
+          interfaces.reinit(layout,
+                            assembly.grains,
+                            assembly.materials,
+                            assembly.grain_map,
+                            stiffness,
+                            types);
+          // The field, copy by copy: a copy in grain g is shifted by g delta
+          // (in cell layer i by i delta where grains break).
+          const unsigned int n_layers =
+            breakable ? n_grains * cells_per_grain : n_grains;
+          const double   layer_length = breakable ? cell_length : grain_length;
+          AlignedDoubles u            = layout.make_vector();
+          for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+            if (!layout.is_padding(s))
+              {
+                const auto        &cell = layout.cell(s);
+                const unsigned int layer =
+                  static_cast<unsigned int>(cell->center()[0] / layer_length);
+                for (unsigned int n = 0; n < 8; ++n)
+                  u[layout.offset(s, 0, n)] =
+                    eps * cell->vertex(n)[0] + layer * delta;
+              }
+          AlignedDoubles force = layout.make_vector();
+          assembly.grains.apply(u, force);
+          interfaces.add_initial_stiffness_forces(u, force);
+          // The end force from the copies before they are tied (after, each
+          // copy carries its node's total).
+          double end_force = 0;
+          for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+            if (!layout.is_padding(s))
+              for (unsigned int n = 0; n < 8; ++n)
+                if (layout.cell(s)->vertex(n)[0] > length - 1e-9)
+                  end_force += force[layout.offset(s, 0, n)];
+          assembly.ties.sum_over_groups(force);
+
+          const double face_force =
+            sigma * width * width / (cells_per_grain * cells_per_grain);
+          double worst_inner = 0;
+          for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+            if (!layout.is_padding(s))
+              for (unsigned int n = 0; n < 8; ++n)
+                {
+                  const double x = layout.cell(s)->vertex(n)[0];
+                  if (x > 1e-9 && x < length - 1e-9)
+                    worst_inner =
+                      std::max(worst_inner,
+                               std::abs(force[layout.offset(s, 0, n)]));
+                }
+          const std::string name =
+            breakable ? "breakable slab grains" : "tied slab grains";
+          if (breakable)
+            {
+              // Every inner face: (12 - 1) x 3 x 3 normal to x and
+              // 12 x 3 x 2 normal to each of y and z.
+              const unsigned int n_x  = n_grains * cells_per_grain,
+                                 n_yz = cells_per_grain;
+              const unsigned int inner_faces =
+                (n_x - 1) * n_yz * n_yz + 2 * n_x * n_yz * (n_yz - 1);
+              unsigned int inside = 0, typed = 0;
+              for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+                for (unsigned int l = 0; l < simd_width; ++l)
+                  {
+                    const auto &face = interfaces.face(b, l);
+                    if (face.area == 0)
+                      continue;
+                    const bool same = face.minus_material == face.plus_material;
+                    inside += face.intragranular ? 1 : 0;
+                    typed +=
+                      face.intragranular == same &&
+                          interfaces.properties().type(b, l) == (same ? 2u : 1u)
+                        ? 1
+                        : 0;
+                  }
+              check(assembly.ties.n_groups() == 0 &&
+                      interfaces.n_faces() == inner_faces &&
+                      inside == inner_faces - (n_grains - 1) * n_yz * n_yz &&
+                      typed == inner_faces,
+                    name + ": no ties, an interface on each of the " +
+                      std::to_string(inner_faces) + " inner faces (" +
+                      std::to_string(interfaces.n_faces()) + "), " +
+                      std::to_string(inside) +
+                      " inside grains, each of its type (" +
+                      std::to_string(typed) + ")");
+            }
+          if (slab_grains)
+            {
+              if (!breakable)
+                check(assembly.ties.n_groups() > 0 &&
+                        interfaces.n_faces() ==
+                          (n_grains - 1) * cells_per_grain * cells_per_grain,
+                      "slab grains: interfaces only between grains (" +
+                        std::to_string(interfaces.n_faces()) + " faces)");
+              check(worst_inner < 1e-9 * face_force,
+                    name +
+                      ": every node off the ends is in "
+                      "equilibrium (largest force " +
+                      to_text(worst_inner / face_force) +
+                      " of a face node's share)");
+              const double end_displacement =
+                eps * length + (n_layers - 1) * delta;
+              // The internal force at the pulled end is the restoring -F.
+              const double compliance = -end_displacement / end_force;
+              const double expected =
+                (length / M + (n_layers - 1) / k_t) / (width * width);
+              check(std::abs(compliance / expected - 1) < 1e-6,
+                    name + ": compliance of the bar and " +
+                      std::to_string(n_layers - 1) +
+                      " interface layers: " + to_text(compliance) +
+                      " m/N, expected " + to_text(expected) + " (difference " +
+                      to_text(compliance / expected - 1) + ", limit 1e-6)");
+            }
+          else
+            check(worst_inner > 1e-2 * face_force,
+                  "one-cell grains: the same field is not in equilibrium "
+                  "(largest inner force " +
+                    to_text(worst_inner / face_force) +
+                    " of a face node's share), so the check above can fail");
+        }
 
     // Voronoi grains on a distorted mesh: the patch test.
     dealii::Triangulation<3> distorted;
@@ -1533,6 +1601,85 @@ namespace
    * grains have the requested mean size, and the phases their volume
    * fractions to within a grain.
    */
+  /**
+   * Interfaces/Initial crack fraction: on Voronoi grains of many cells,
+   * every face of a grain boundary starts in the state its boundary drew,
+   * the faces inside breakable grains never start cracked, and the fraction
+   * of cracked boundaries is the one asked for within four standard
+   * deviations of a binomial draw.
+   */
+  void
+  initial_crack_fraction()
+  {
+    dealii::ParameterHandler prm;
+    InterfaceSet::StiffnessParameters::declare_parameters(prm);
+    InterfaceSet::StiffnessParameters stiffness;
+    stiffness.parse_parameters(prm);
+    dealii::Triangulation<3> coarse;
+    dealii::GridGenerator::subdivided_hyper_rectangle(coarse,
+                                                      {16, 16, 16},
+                                                      {0, 0, 0},
+                                                      {0.016, 0.016, 0.016});
+    GrainMap::Parameters voronoi;
+    voronoi.model                = GrainMap::Model::voronoi;
+    voronoi.number_of_grains     = 60;
+    voronoi.voronoi_seed         = 3;
+    voronoi.intragranular_cracks = true;
+    Assembly assembly(coarse, voronoi);
+    for (const double fraction : {0.3, 0.7})
+      {
+        InterfaceProperties::Parameters flaws;
+        flaws.initial_crack_fraction = fraction;
+        flaws.initial_crack_seed     = 11;
+        InterfaceSet interfaces;
+        interfaces.reinit(assembly.layout,
+                          assembly.grains,
+                          assembly.materials,
+                          assembly.grain_map,
+                          stiffness,
+                          flaws);
+        std::map<std::uint64_t, std::set<bool>> states_of_boundary;
+        unsigned int cracked_inside = 0, faces_inside = 0;
+        for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+          for (unsigned int l = 0; l < simd_width; ++l)
+            {
+              const auto &face = interfaces.face(b, l);
+              if (face.area == 0)
+                continue;
+              const bool cracked =
+                interfaces.properties().initially_cracked(b, l);
+              if (face.intragranular)
+                {
+                  ++faces_inside;
+                  cracked_inside += cracked ? 1 : 0;
+                }
+              else
+                states_of_boundary[face.boundary_key].insert(cracked);
+            }
+        unsigned int mixed = 0, cracked_boundaries = 0;
+        for (const auto &[key, states] : states_of_boundary)
+          {
+            mixed += states.size() > 1 ? 1 : 0;
+            cracked_boundaries += states.count(true) > 0 ? 1 : 0;
+          }
+        const double n         = states_of_boundary.size();
+        const double realised  = cracked_boundaries / n;
+        const double deviation = std::sqrt(fraction * (1 - fraction) / n);
+        check(mixed == 0 && cracked_inside == 0 && faces_inside > 0,
+              "fraction " + to_text(fraction) + ": each of " +
+                std::to_string(states_of_boundary.size()) +
+                " boundaries cracked or intact as a whole (" +
+                std::to_string(mixed) + " mixed), none of " +
+                std::to_string(faces_inside) + " faces inside grains " +
+                "cracked (" + std::to_string(cracked_inside) + ")");
+        check(std::abs(realised - fraction) < 4 * deviation,
+              "fraction " + to_text(fraction) + ": " + to_text(realised) +
+                " of the boundaries start cracked " +
+                "(limit 4 binomial standard deviations, " +
+                to_text(4 * deviation) + ")");
+      }
+  }
+
   void
   voronoi_partition()
   {
@@ -1639,6 +1786,7 @@ main(int argc, char **argv)
     {"mass_lumping", mass_lumping},
     {"grain_ties", grain_ties},
     {"grain_boundary_planes", grain_boundary_planes},
+    {"initial_crack_fraction", initial_crack_fraction},
     {"voronoi_partition", voronoi_partition}};
   if (argc != 2 || cases.count(argv[1]) == 0)
     {
@@ -1647,7 +1795,7 @@ main(int argc, char **argv)
            "parameter_defaults|face_orientation|cohesive_law|interface_types|"
            "batch_versus_point|"
            "weibull_field|exact_sum|mass_lumping|grain_ties|"
-           "grain_boundary_planes|voronoi_partition"
+           "grain_boundary_planes|initial_crack_fraction|voronoi_partition"
         << std::endl;
       return 2;
     }

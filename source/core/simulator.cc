@@ -134,8 +134,10 @@ namespace GrainFrac
     pre_stress.parse_parameters(prm);
     // The static problem treats every interface as intact and elastic.
     require(!pre_stress.enabled ||
-              interface_properties.initial_crack_boxes.empty(),
-            "Pre-stress/Enabled = true with Interfaces/Initial cracks: the "
+              (interface_properties.initial_crack_boxes.empty() &&
+               interface_properties.initial_crack_fraction == 0),
+            "Pre-stress/Enabled = true with Interfaces/Initial cracks or "
+            "Initial crack fraction: the "
             "static problem holds every interface intact, and cracked faces "
             "(contact and friction only) are not in it yet. Remove the "
             "initial cracks or the pre-stress.");
@@ -246,10 +248,10 @@ namespace GrainFrac
     dofs.reinit(triangulation);
     dofs.distribute_dofs(fe);
     DofLayout::SharesNodes shares_nodes;
-    if (!grain_assignment.one_cell_per_grain())
+    if (grain_assignment.ties_nodes())
       shares_nodes = [this](const DofLayout::CellIterator &a,
                             const DofLayout::CellIterator &b) {
-        return grain_assignment.same_grain(a, b);
+        return grain_assignment.shares_nodes(a, b);
       };
     layout.reinit(dofs,
                   ElasticGrainOperator::classify_cells(dofs),
@@ -484,9 +486,21 @@ namespace GrainFrac
               "to " +
               std::to_string(largest_id) + ".");
 
+    require(!grain_parameters.intragranular_cracks ||
+              grain_parameters.model != GrainMap::Model::cells,
+            "Grains/Intragranular cracks = true needs grains of many cells "
+            "(Grain model = voronoi or mesh); with Grain model = cells every "
+            "face is already an interface.");
+    require(interface_properties.type_inside_material.empty() ||
+              grain_assignment.has_intragranular_interfaces(),
+            "Interfaces/Intragranular interface types is given, but the "
+            "grains have no interfaces inside them: set Grains/Intragranular "
+            "cracks = true (with Grain model = voronoi or mesh), or leave the "
+            "entry empty.");
+
     // Interfaces lie only between grains: a crack box that cuts through a
     // grain of many cells would lose its faces inside the grain.
-    if (grain_assignment.one_cell_per_grain() ||
+    if (!grain_assignment.ties_nodes() ||
         interface_properties.initial_crack_boxes.empty())
       return;
     unsigned long long inside_grains = 0;
@@ -494,7 +508,7 @@ namespace GrainFrac
       if (cell->is_locally_owned())
         for (const unsigned int f : cell->face_indices())
           if (!cell->at_boundary(f) &&
-              grain_assignment.same_grain(cell, cell->neighbor(f)) &&
+              grain_assignment.shares_nodes(cell, cell->neighbor(f)) &&
               interface_properties.in_initial_crack(cell->face(f)->center()))
             ++inside_grains;
     inside_grains =

@@ -221,6 +221,19 @@ namespace GrainFrac
       "unit area of the plane and its steps do not interlock (the interface "
       "stiffness's h_e still uses the face's own area). `cell faces': each "
       "face by its own normal and area, as with one-cell grains.");
+    prm.declare_entry(
+      "Intragranular cracks",
+      "false",
+      dealii::Patterns::Bool(),
+      "Used with Grain model = voronoi or mesh. false: a grain is one "
+      "continuous body (its cells share their nodes) that only its "
+      "boundaries can crack. true: the grains can break through "
+      "(transgranular cracks): every face between two cells of a grain is "
+      "a cohesive interface too, by its own normal and area, of the type "
+      "Interfaces/Intragranular interface types gives the grain's phase; "
+      "the grain then has the interface compliance inside it that one-cell "
+      "grains have (stiffness factor 20: about 5 % per cell), and its "
+      "cracks follow its cell faces.");
     prm.declare_entry("Voronoi seed",
                       "1",
                       dealii::Patterns::Integer(0),
@@ -260,6 +273,7 @@ namespace GrainFrac
     regularity                       = prm.get_double("Regularity");
     voronoi_seed                     = prm.get_integer("Voronoi seed");
     planar_boundaries                = prm.get("Grain boundaries") == "planes";
+    intragranular_cracks             = prm.get_bool("Intragranular cracks");
     phase_seed                       = prm.get_integer("Phase seed");
     const std::string fractions_text = prm.get("Phase volume fractions");
     prm.leave_subsection();
@@ -307,6 +321,7 @@ namespace GrainFrac
   {
     const MPI_Comm communicator = mesh.get_communicator();
     grain_model                 = parameters.model;
+    breakable_grains            = parameters.intragranular_cracks;
     grain_of_active_cell.clear();
     seed_points.clear();
     figures = Statistics();

@@ -32,7 +32,7 @@ namespace GrainFrac
                                         communicator) < 4294967296.,
             "GrainNodeTies: more than 2^32 nodal values on one rank; run on "
             "more ranks.");
-    if (!grains.one_cell_per_grain())
+    if (grains.ties_nodes())
       {
         // (grain, vertex, cell key, node, offset) of every node copy.
         using Copy = std::tuple<std::uint64_t,

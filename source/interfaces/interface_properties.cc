@@ -28,6 +28,16 @@ namespace GrainFrac
       "energies; the order of m1 and m2 does not matter). Pairs not named "
       "are type 0. Empty: every interface is type 0.");
     prm.declare_entry(
+      "Intragranular interface types",
+      "",
+      dealii::Patterns::Anything(),
+      "With Grains/Intragranular cracks = true: the interface type of the "
+      "faces inside a grain, by the grain's material id (its phase), as `m: "
+      "type' separated by commas, e.g. `0: 2, 1: 3' (type indices into the "
+      "law's per-type lists). Materials not named take the type of the pair "
+      "`m-m' of Interface types, the boundary between two grains of the "
+      "material.");
+    prm.declare_entry(
       "Initial cracks",
       "",
       dealii::Patterns::Anything(),
@@ -36,6 +46,22 @@ namespace GrainFrac
       "z0, x1, y1, z1' (m, two opposite corners) separated by `;'. An "
       "interface belongs to a box when its centre does; a thin box around a "
       "plane makes a crack segment.");
+    prm.declare_entry(
+      "Initial crack fraction",
+      "0",
+      dealii::Patterns::Double(0, 1),
+      "The fraction of grain boundaries that start as cracks (broken: "
+      "contact and friction only), drawn boundary by boundary (all faces of "
+      "a boundary between two grains of many cells together; face by face "
+      "where grains are cells) from Initial crack seed, the same on any "
+      "number of ranks: the pre-existing grain-boundary microcracks of a "
+      "rock (dimensionless, 0 to 1). Faces inside grains are never drawn. "
+      "Adds to the Initial cracks boxes.");
+    prm.declare_entry("Initial crack seed",
+                      "1",
+                      dealii::Patterns::Integer(0),
+                      "Seed of the Initial crack fraction draw "
+                      "(dimensionless integer).");
     prm.enter_subsection("Weibull");
     prm.declare_entry("Homogeneity index",
                       "0",
@@ -104,6 +130,32 @@ namespace GrainFrac
                                std::max(first, second)}] = type;
       }
 
+    type_inside_material.clear();
+    for (const auto &entry : dealii::Utilities::split_string_list(
+           prm.get("Intragranular interface types")))
+      {
+        const auto material_and_type =
+          dealii::Utilities::split_string_list(entry, ':');
+        int material = -1, type = -1;
+        try
+          {
+            if (material_and_type.size() == 2)
+              {
+                material =
+                  dealii::Utilities::string_to_int(material_and_type[0]);
+                type = dealii::Utilities::string_to_int(material_and_type[1]);
+              }
+          }
+        catch (...)
+          {
+            type = -1;
+          }
+        require(material >= 0 && type >= 0 && type < 256,
+                "Interfaces/Intragranular interface types: `" + entry +
+                  "' is not `material: type' with a type from 0 to 255.");
+        type_inside_material[material] = type;
+      }
+
     initial_crack_boxes.clear();
     for (const auto &box :
          dealii::Utilities::split_string_list(prm.get("Initial cracks"), ';'))
@@ -130,6 +182,9 @@ namespace GrainFrac
         initial_crack_boxes.emplace_back(low, high);
       }
 
+    initial_crack_fraction = prm.get_double("Initial crack fraction");
+    initial_crack_seed     = prm.get_integer("Initial crack seed");
+
     prm.enter_subsection("Weibull");
     homogeneity_index = prm.get_double("Homogeneity index");
     seed              = prm.get_integer("Seed");
@@ -144,6 +199,8 @@ namespace GrainFrac
     unsigned int n = 1;
     for (const auto &pair_and_type : type_of_material_pair)
       n = std::max(n, pair_and_type.second + 1);
+    for (const auto &material_and_type : type_inside_material)
+      n = std::max(n, material_and_type.second + 1);
     return n;
   }
 
@@ -172,13 +229,16 @@ namespace GrainFrac
           const auto &face = interfaces.face(b, l);
           if (face.area == 0)
             continue;
-          const auto type = settings.type_of_material_pair.find(
-            {std::min(face.minus_material, face.plus_material),
-             std::max(face.minus_material, face.plus_material)});
-          if (type != settings.type_of_material_pair.end())
-            face_types[std::size_t(b) * W + l] = type->second;
+          face_types[std::size_t(b) * W + l] = settings.type_of(face);
           if (!settings.initial_crack_boxes.empty() &&
               settings.in_initial_crack(interfaces.face_centre(b, l)))
+            cracked_faces[std::size_t(b) * W + l] = 1;
+          // A stream of its own (the seed's complement), so that the flaws
+          // do not correlate with the Weibull strengths of the same seed.
+          if (settings.initial_crack_fraction > 0 && !face.intragranular &&
+              uniform_from_key(~settings.initial_crack_seed,
+                               face.boundary_key) <
+                settings.initial_crack_fraction)
             cracked_faces[std::size_t(b) * W + l] = 1;
           if (lambda > 0)
             for (unsigned int q = 0; q < points_per_face; ++q)

@@ -2,6 +2,7 @@
 
 #include <grainfrac/core/error.h>
 #include <grainfrac/core/gauss_points.h>
+#include <grainfrac/core/key_hash.h>
 #include <grainfrac/core/trilinear_geometry.h>
 #include <grainfrac/interfaces/interface_kernel.h>
 #include <grainfrac/interfaces/interface_set.h>
@@ -109,7 +110,7 @@ namespace GrainFrac
             if (cell->at_boundary(f))
               continue;
             const auto neighbor = cell->neighbor(f);
-            if (grain_map.same_grain(cell, neighbor))
+            if (grain_map.shares_nodes(cell, neighbor))
               continue;
             const unsigned int neighbor_slot = layout.slot(neighbor);
             const bool         this_is_minus =
@@ -193,7 +194,7 @@ namespace GrainFrac
     stiffnesses.assign(std::size_t(batch_count) * 3 * W, 0.);
     counted.assign(std::size_t(batch_count) * W, 0.);
     faces.assign(std::size_t(batch_count) * W,
-                 FaceInfo{0, 0, 0, 0., 0., 0, 0, 0});
+                 FaceInfo{0, 0, 0, 0., 0., 0, 0, 0, 0, false});
     // Lanes without a face get zero weight but a unit normal and unit
     // stiffness, so that a law sees finite input there and its (zero-
     // weighted) traction cannot be NaN.
@@ -244,7 +245,10 @@ namespace GrainFrac
       // carries its area projected on the plane: a uniform jump then gives
       // the plane's traction over the plane's area, and slip along the
       // plane meets no steps.
-      const bool                 planar = grain_map.has_boundary_planes();
+      // A face inside a breakable grain is no part of a plane.
+      const bool intragranular = grain_map.has_intragranular_interfaces() &&
+                                 grain_map.same_grain(minus_cell, plus_cell);
+      const bool planar = grain_map.has_boundary_planes() && !intragranular;
       const dealii::Tensor<1, 3> plane_normal =
         planar ? grain_map.boundary_plane_normal(grain_map.grain_id(minus_cell),
                                                  grain_map.grain_id(plus_cell))
@@ -320,15 +324,29 @@ namespace GrainFrac
             std::min(time_step_limit, 2. / std::sqrt(omega_squared));
         }
 
+      // One key for all faces of a boundary between two grains of many
+      // cells (the order of the grains does not matter), so that what is
+      // drawn per boundary holds for the whole of it; a face of its own
+      // otherwise.
+      const std::uint64_t face_key =
+        8 * layout.cell_key(candidate.minus_slot) + candidate.minus_face;
+      const std::uint64_t minus_grain = grain_map.grain_id(minus_cell),
+                          plus_grain  = grain_map.grain_id(plus_cell);
+      const std::uint64_t boundary_key =
+        grain_map.one_cell_per_grain() || intragranular
+          ? face_key
+          : mix_bits(mix_bits(std::min(minus_grain, plus_grain)) +
+                     std::max(minus_grain, plus_grain));
       faces[index] = FaceInfo{candidate.minus_slot,
                               candidate.plus_slot,
                               candidate.minus_face,
                               area,
                               carried_area,
-                              8 * layout.cell_key(candidate.minus_slot) +
-                                candidate.minus_face,
+                              face_key,
+                              boundary_key,
                               minus_cell->material_id(),
-                              plus_cell->material_id()};
+                              plus_cell->material_id(),
+                              intragranular};
     };
 
     // Padding lanes keep zero weight: they read and add zeros at offset 0,

@@ -14,9 +14,12 @@ namespace GrainFrac
     void
     LinearElasticLaw::initialize(const InterfaceSet &interfaces)
     {
-      require(interfaces.properties().parameters().initial_crack_boxes.empty(),
-              "Interfaces/Initial cracks needs a law that breaks (`cohesive "
-              "mixed mode'); the linear elastic law is unbreakable.");
+      require(
+        interfaces.properties().parameters().initial_crack_boxes.empty() &&
+          interfaces.properties().parameters().initial_crack_fraction == 0,
+        "Interfaces/Initial cracks and Initial crack fraction need a "
+        "law that breaks (`cohesive "
+        "mixed mode'); the linear elastic law is unbreakable.");
     }
 
     std::vector<double>

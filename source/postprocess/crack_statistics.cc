@@ -33,7 +33,11 @@ namespace GrainFrac
                                                {"tensile_cracks",
                                                 counts.tensile_cracks}}
           : std::vector<std::pair<const char *, double>>{};
-      std::vector<ExactSum> local(count_columns.size() + 8);
+      // Grains that can break through: how much of the crack area runs
+      // through them.
+      const bool transgranular =
+        simulator.grain_map().has_intragranular_interfaces();
+      std::vector<ExactSum> local(count_columns.size() + 9);
       for (std::size_t i = 0; i < count_columns.size(); ++i)
         local[i] += count_columns[i].second;
 
@@ -60,6 +64,8 @@ namespace GrainFrac
               if (D >= 1)
                 {
                   *broken_area += area;
+                  if (interfaces.face(b, l).intragranular)
+                    broken_area[8] += area;
                   for (unsigned int d = 0; d < 3; ++d)
                     broken_moment[d] += area * centre[d];
                 }
@@ -71,6 +77,8 @@ namespace GrainFrac
       const double area = global[i], total_weight = global[i + 4];
       const char  *axes[3] = {"x", "y", "z"};
       columns.emplace_back("crack_area", area);
+      if (transgranular)
+        columns.emplace_back("intragranular_crack_area", global[i + 8]);
       for (unsigned int d = 0; d < 3; ++d)
         columns.emplace_back(std::string("crack_centroid_") + axes[d],
                              area > 0 ? global[i + 1 + d] / area : 0.);

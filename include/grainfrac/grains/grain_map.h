@@ -61,7 +61,9 @@ namespace GrainFrac
       double        regularity       = 0; // minimum seed distance / size
       std::uint64_t voronoi_seed     = 1;
       /** voronoi: the interface law works in the plane of the two seeds. */
-      bool                planar_boundaries = true;
+      bool planar_boundaries = true;
+      /** voronoi, mesh: faces inside a grain are interfaces too. */
+      bool                intragranular_cracks = false;
       std::vector<double> phase_fractions; // empty: phases from the mesh
       std::uint64_t       phase_seed = 1;
 
@@ -114,11 +116,42 @@ namespace GrainFrac
       return grain_id(a) == grain_id(b);
     }
 
-    /** Whether every grain is one cell (no nodes to tie). */
+    /** Whether every grain is one cell. */
     bool
     one_cell_per_grain() const
     {
       return grain_of_active_cell.empty();
+    }
+
+    /**
+     * Whether the cells of a grain share their nodes: grains of many cells
+     * that cannot break through (Intragranular cracks = false).
+     */
+    bool
+    ties_nodes() const
+    {
+      return !one_cell_per_grain() && !breakable_grains;
+    }
+
+    /**
+     * Whether cells @p a and @p b share their common nodes, so that no
+     * interface lies between them.
+     */
+    template <typename IteratorA, typename IteratorB>
+    bool
+    shares_nodes(const IteratorA &a, const IteratorB &b) const
+    {
+      return !breakable_grains && same_grain(a, b);
+    }
+
+    /**
+     * Whether the faces inside grains are interfaces (Intragranular cracks
+     * = true with grains of many cells).
+     */
+    bool
+    has_intragranular_interfaces() const
+    {
+      return !one_cell_per_grain() && breakable_grains;
     }
 
     Model
@@ -173,7 +206,8 @@ namespace GrainFrac
                   const std::vector<std::uint64_t>                &grain_ids,
                   const std::vector<long long> &grain_volumes);
 
-    Model                      grain_model = Model::cells;
+    Model                      grain_model      = Model::cells;
+    bool                       breakable_grains = false;
     std::vector<std::uint64_t> grain_of_active_cell; // empty: cells model
     // The Voronoi seeds, indexed by grain id, where boundaries are planes.
     std::vector<dealii::Point<3>> seed_points;

@@ -42,6 +42,26 @@ namespace GrainFrac
       std::map<std::pair<unsigned int, unsigned int>, unsigned int>
         type_of_material_pair;
 
+      /** Material id -> type of the faces inside its grains. */
+      std::map<unsigned int, unsigned int> type_inside_material;
+
+      /** The interface type of a face, from its materials. */
+      template <typename Face>
+      unsigned int
+      type_of(const Face &face) const
+      {
+        if (face.intragranular)
+          {
+            const auto inside = type_inside_material.find(face.minus_material);
+            if (inside != type_inside_material.end())
+              return inside->second;
+          }
+        const auto pair = type_of_material_pair.find(
+          {std::min(face.minus_material, face.plus_material),
+           std::max(face.minus_material, face.plus_material)});
+        return pair == type_of_material_pair.end() ? 0 : pair->second;
+      }
+
       /** Boxes (low and high corner, m) whose faces start broken. */
       std::vector<std::pair<dealii::Point<3>, dealii::Point<3>>>
         initial_crack_boxes;
@@ -60,6 +80,10 @@ namespace GrainFrac
           }
         return false;
       }
+
+      /** The fraction of grain boundaries that start as cracks. */
+      double        initial_crack_fraction = 0;
+      std::uint64_t initial_crack_seed     = 1;
 
       /** lambda of the Weibull law; 0: homogeneous (every factor 1). */
       double        homogeneity_index = 0;

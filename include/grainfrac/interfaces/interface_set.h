@@ -73,9 +73,17 @@ namespace GrainFrac
       double carried_area;
       /** Partition-independent key: minus cell key * 8 + its face number. */
       std::uint64_t key;
+      /**
+       * Partition-independent key of the grain boundary the face is part
+       * of (the same for all its faces); the face's key where grains are
+       * cells and inside grains.
+       */
+      std::uint64_t boundary_key;
       /** Material ids of the two grains. */
       unsigned int minus_material;
       unsigned int plus_material;
+      /** Whether the face lies inside a grain (Intragranular cracks). */
+      bool intragranular;
     };
 
     /**
