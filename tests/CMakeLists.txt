@@ -13,7 +13,8 @@ deal_ii_setup_target(grainfrac-unit-tests)
 foreach(unit_test patch_test pulse_shapes parameter_defaults face_orientation
                   cohesive_law interface_types batch_versus_point
                   weibull_field exact_sum mass_lumping grain_ties
-                  grain_boundary_planes initial_crack_fraction)
+                  grain_boundary_planes initial_crack_fraction
+                  modulus_heterogeneity)
   add_test(NAME unit/${unit_test} COMMAND grainfrac-unit-tests ${unit_test})
 endforeach()
 

@@ -4,7 +4,7 @@ summary.json but the timings and the rank count. Every node sums its forces
 in an order its cell fixes, and every global sum is exact (ExactSum), so
 that nothing is left to the partition.
 
-Five runs, each reduced to seconds:
+Six runs, each reduced to seconds:
 - a Weibull bar (lambda = 3, 4,000 grains) pushed together and sheared at
   one end: damage, tensile and shear cracks, penalty contact and Coulomb
   friction, the case in which a point on its onset surface would tip either
@@ -14,7 +14,10 @@ Five runs, each reduced to seconds:
   (general, non-affine cells, mass damping);
 - the Brazilian disc of brazilian_disc.prm (curved boundary, arc loads);
 - the sheared bar again, of 150 Voronoi grains of two phases (grains of
-  many cells split between the ranks)."""
+  many cells split between the ranks);
+- and of 150 grains that break (Intragranular cracks), with Weibull moduli
+  and a fifth of the boundaries cracked at the start: the draws per grain
+  and per boundary must not depend on the partition either."""
 
 import os
 
@@ -89,3 +92,22 @@ voronoi = identical_on_ranks(
 check(voronoi["shear_cracks"][-1] + voronoi["tensile_cracks"][-1] > 0,
       "sheared bar of Voronoi grains: %d shear and %d tensile cracks" % (
           voronoi["shear_cracks"][-1], voronoi["tensile_cracks"][-1]))
+breakable = identical_on_ranks(
+    "pulled_bar_weibull.prm",
+    ["End time=2.5e-5",
+     "Output/Write solution=false",
+     "Grains/Grain model=voronoi",
+     "Grains/Number of grains=150",
+     "Grains/Intragranular cracks=true",
+     "Grains/Modulus homogeneity index=2",
+     "Interfaces/Initial crack fraction=0.2",
+     "Boundary conditions/velocity/Components=x, y",
+     "Boundary conditions/velocity/Velocity=-1; 6; 0"],
+    "sheared bar of breakable Voronoi grains")
+check(breakable["initial_cracks"][-1] > 0 and
+      breakable["shear_cracks"][-1] + breakable["tensile_cracks"][-1] > 0,
+      "breakable Voronoi grains: %d faces cracked at the start, %d shear and "
+      "%d tensile cracks, %.3e m^2 of them inside grains" % (
+          breakable["initial_cracks"][-1], breakable["shear_cracks"][-1],
+          breakable["tensile_cracks"][-1],
+          breakable["intragranular_crack_area"][-1]))

@@ -12,7 +12,11 @@ by pull-back, 1/2 rho S_w (v_max - v_pullback), within 20 % of t_c. And the
 rate effect with the file's interfaces (G_I = 50 J/m^2): f_td rises with
 P_max = 20, 40, 80 MPa (strain rates 22, 44, 88 1/s). In this model the
 increase comes from the time a cohesive zone takes to break; the brittle
-interfaces above show none (doc/validation.md)."""
+interfaces above show none (doc/validation.md). The local strength, the
+peak mean traction the first spall plane's interfaces carried
+(spall_plane_peak_traction), is t_c itself at every pulse (within 1 %): a
+uniform section breaks at its law's strength, and the rate effect is the
+pull-back's, not the section's."""
 
 import math
 
@@ -62,12 +66,14 @@ _, parallel = run(parameter_file("spalling_bar.prm"), [
     "Output/Write solution=false",
 ], ranks=2)
 h2 = history(parallel)
-names = ["spall_planes"] + ["spall_distance_%d" % k for k in (1, 2, 3)]
+names = ["spall_planes", "spall_plane_peak_traction"] + [
+    "spall_distance_%d" % k for k in (1, 2, 3)]
 check(all(h2[n] == h[n] for n in names),
       "1 and 2 ranks: the same %d spall planes, the first three at %s mm"
       % (h["spall_planes"][-1], ", ".join("%.1f" % (1e3 * h[n][-1])
-                                          for n in names[1:])))
+                                          for n in names[2:])))
 
+local = [h["spall_plane_peak_traction"][-1]]
 rates = []
 for amplitude in (20e6, 40e6, 80e6):
     _, output = run(parameter_file("spalling_bar.prm"), [
@@ -75,6 +81,11 @@ for amplitude in (20e6, 40e6, 80e6):
         "Output/Write solution=false",
     ])
     rates.append(history(output)["pullback_strength"][-1])
+    local.append(history(output)["spall_plane_peak_traction"][-1])
+check(all(abs(f / t_c - 1) < 0.01 for f in local),
+      "local strength of the first spall plane %s MPa (brittle; G_I = 50 "
+      "at 20, 40, 80 MPa), t_c = %.0f MPa" % (
+          ", ".join("%.3f" % (f / 1e6) for f in local), t_c / 1e6))
 check(rates[0] < rates[1] < rates[2],
       "with G_I = 50 J/m^2 f_td rises with the pulse: %s MPa for 20, 40, "
       "80 MPa" % ", ".join("%.1f" % (r / 1e6) for r in rates))

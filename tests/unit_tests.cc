@@ -5,7 +5,7 @@
 //                        face_orientation | cohesive_law | interface_types |
 //                        batch_versus_point | weibull_field | exact_sum |
 //                        mass_lumping | grain_ties | grain_boundary_planes |
-//                        initial_crack_fraction |
+//                        initial_crack_fraction | modulus_heterogeneity |
 //                        voronoi_partition
 
 #include <deal.II/base/mpi.h>
@@ -44,6 +44,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <numeric>
 #include <set>
 #include <sstream>
 
@@ -146,7 +147,14 @@ namespace
                     ElasticGrainOperator::n_categories,
                     shares_nodes);
       if (with_grains)
-        grains.reinit(layout, materials);
+        grains.reinit(layout,
+                      materials,
+                      grain_map.has_modulus_heterogeneity()
+                        ? ElasticGrainOperator::ModulusFactor(
+                            [this](const DofLayout::CellIterator &cell) {
+                              return grain_map.modulus_factor(cell);
+                            })
+                        : ElasticGrainOperator::ModulusFactor());
       ties.reinit(layout, grain_map);
     }
 
@@ -1680,6 +1688,130 @@ namespace
       }
   }
 
+  /**
+   * Grains/Modulus homogeneity index: a column of one-cell grains along x
+   * whose moduli carry Weibull factors f_i, in uniaxial strain. The exact
+   * static field has the strain sigma / (f_i M) in cell i and the opening
+   * sigma / k_i at each interface, with k_i = 20 E_i / h from the harmonic
+   * mean E_i of its two grains' factored moduli: every node off the ends is
+   * then in equilibrium along x, and the end force gives the series
+   * compliance sum h / (f_i M) + sum 1 / k_i. The factors have mean 1 and
+   * the spread of their shape.
+   */
+  void
+  modulus_heterogeneity()
+  {
+    const unsigned int n_cells = 40;
+    const double       length = 0.04, width = 0.001, h = length / n_cells;
+    const double       E = 50e9, nu = 0.2;
+    const double       lambda = E * nu / ((1 + nu) * (1 - 2 * nu)),
+                 mu = E / (2 * (1 + nu)), M = lambda + 2 * mu;
+    const double             sigma = 5e6;
+    dealii::Triangulation<3> coarse;
+    dealii::GridGenerator::subdivided_hyper_rectangle(coarse,
+                                                      {n_cells, 1, 1},
+                                                      {0, 0, 0},
+                                                      {length, width, width});
+    GrainMap::Parameters parameters;
+    parameters.modulus_homogeneity_index = 2;
+    parameters.modulus_seed              = 7;
+    Assembly                 assembly(coarse, parameters);
+    const auto              &layout = assembly.layout;
+    dealii::ParameterHandler prm;
+    InterfaceSet::StiffnessParameters::declare_parameters(prm);
+    InterfaceSet::StiffnessParameters stiffness;
+    stiffness.parse_parameters(prm);
+    const InterfaceSet interfaces = assembly.interfaces(stiffness);
+
+    // The factor of the cell at each position along x.
+    std::vector<double>       factor(n_cells, 0.);
+    std::vector<unsigned int> slot_of_cell(n_cells, 0);
+    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+      if (!layout.is_padding(s))
+        {
+          const unsigned int i =
+            static_cast<unsigned int>(layout.cell(s)->center()[0] / h);
+          factor[i]       = assembly.grains.modulus_factor(s);
+          slot_of_cell[i] = s;
+        }
+    // Node positions of the exact field along x: cell i stretches by
+    // sigma h / (f_i M), interface i (between cells i and i + 1) opens by
+    // sigma / k_i.
+    std::vector<double> left(n_cells, 0.);
+    double              u = 0, expected = 0;
+    for (unsigned int i = 0; i < n_cells; ++i)
+      {
+        left[i] = u;
+        u += sigma * h / (factor[i] * M);
+        expected += h / (factor[i] * M);
+        if (i + 1 < n_cells)
+          {
+            const double E_i = 2 * factor[i] * E * factor[i + 1] * E /
+                               (factor[i] * E + factor[i + 1] * E);
+            const double k_i = stiffness.normal_stiffness_factor * E_i / h;
+            u += sigma / k_i;
+            expected += 1 / k_i;
+          }
+      }
+    AlignedDoubles field = layout.make_vector();
+    for (unsigned int i = 0; i < n_cells; ++i)
+      {
+        const unsigned int s = slot_of_cell[i];
+        for (unsigned int n = 0; n < 8; ++n)
+          {
+            const double x = layout.cell(s)->vertex(n)[0] - i * h;
+            field[layout.offset(s, 0, n)] =
+              left[i] + x / h * sigma * h / (factor[i] * M);
+          }
+      }
+    AlignedDoubles force = layout.make_vector();
+    assembly.grains.apply(field, force);
+    interfaces.add_initial_stiffness_forces(field, force);
+    double end_force = 0, worst_inner = 0;
+    for (unsigned int i = 0; i < n_cells; ++i)
+      for (unsigned int n = 0; n < 8; ++n)
+        {
+          const double x = layout.cell(slot_of_cell[i])->vertex(n)[0];
+          const double f = force[layout.offset(slot_of_cell[i], 0, n)];
+          if (x > length - 1e-9)
+            end_force += f;
+          else if (x > 1e-9)
+            worst_inner = std::max(worst_inner, std::abs(f));
+        }
+    const double node_share = sigma * width * width / 4;
+    check(worst_inner < 1e-9 * node_share,
+          "Weibull moduli (factors " +
+            to_text(*std::min_element(factor.begin(), factor.end())) + " to " +
+            to_text(*std::max_element(factor.begin(), factor.end())) +
+            "): every node off the ends is in equilibrium (largest force " +
+            to_text(worst_inner / node_share) + " of a node's share)");
+    const double compliance = -u / end_force;
+    check(std::abs(compliance / (expected / (width * width)) - 1) < 1e-9,
+          "series compliance of the grains and interfaces with their own "
+          "moduli: " +
+            to_text(compliance) + " m/N, expected " +
+            to_text(expected / (width * width)) + " (limit 1e-9)");
+
+    // The factors over many grains: mean 1, coefficient of variation of a
+    // Weibull law of shape 2, sqrt(Gamma(2) / Gamma(1.5)^2 - 1) = 0.523.
+    const unsigned int  n = 20000;
+    std::vector<double> draws(n);
+    for (unsigned int k = 0; k < n; ++k)
+      draws[k] = assembly.grain_map.modulus_factor_of_grain(k);
+    const double mean     = std::accumulate(draws.begin(), draws.end(), 0.) / n;
+    double       variance = 0;
+    for (const double d : draws)
+      variance += (d - mean) * (d - mean) / (n - 1);
+    const double cv = std::sqrt(variance) / mean;
+    check(std::abs(mean - 1) < 4 * 0.523 / std::sqrt(double(n)) &&
+            std::abs(cv - 0.523) < 0.02,
+          "modulus factors of " + std::to_string(n) + " grains: mean " +
+            to_text(mean) + " (limit 1 +- " +
+            to_text(4 * 0.523 / std::sqrt(double(n))) +
+            "), coefficient of variation " + to_text(cv) +
+            " (Weibull shape 2: 0.523 +- 0.02)");
+  }
+
   void
   voronoi_partition()
   {
@@ -1787,6 +1919,7 @@ main(int argc, char **argv)
     {"grain_ties", grain_ties},
     {"grain_boundary_planes", grain_boundary_planes},
     {"initial_crack_fraction", initial_crack_fraction},
+    {"modulus_heterogeneity", modulus_heterogeneity},
     {"voronoi_partition", voronoi_partition}};
   if (argc != 2 || cases.count(argv[1]) == 0)
     {
@@ -1795,7 +1928,8 @@ main(int argc, char **argv)
            "parameter_defaults|face_orientation|cohesive_law|interface_types|"
            "batch_versus_point|"
            "weibull_field|exact_sum|mass_lumping|grain_ties|"
-           "grain_boundary_planes|initial_crack_fraction|voronoi_partition"
+           "grain_boundary_planes|initial_crack_fraction|"
+           "modulus_heterogeneity|voronoi_partition"
         << std::endl;
       return 2;
     }

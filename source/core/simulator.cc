@@ -257,7 +257,14 @@ namespace GrainFrac
                   ElasticGrainOperator::classify_cells(dofs),
                   ElasticGrainOperator::n_categories,
                   shares_nodes);
-    grain_operator.reinit(layout, grain_materials);
+    grain_operator.reinit(layout,
+                          grain_materials,
+                          grain_assignment.has_modulus_heterogeneity()
+                            ? ElasticGrainOperator::ModulusFactor(
+                                [this](const DofLayout::CellIterator &cell) {
+                                  return grain_assignment.modulus_factor(cell);
+                                })
+                            : ElasticGrainOperator::ModulusFactor());
     ties.reinit(layout, grain_assignment);
     end_phase("layout and grains");
     interface_set.reinit(layout,
@@ -304,7 +311,11 @@ namespace GrainFrac
     for (unsigned int m = 0; m < grain_materials.n_materials(); ++m)
       local_speed =
         std::max(local_speed, grain_materials.material(m).p_wave_speed());
-    max_wave_speed = local_speed;
+    max_wave_speed =
+      local_speed *
+      std::sqrt(
+        dealii::Utilities::MPI::max(grain_operator.largest_modulus_factor(),
+                                    mpi_communicator));
     end_phase("fields and loads");
 
     limits =

@@ -167,7 +167,8 @@ namespace GrainFrac
 
   void
   ElasticGrainOperator::reinit(const DofLayout      &dof_layout,
-                               const GrainMaterials &materials)
+                               const GrainMaterials &materials,
+                               const ModulusFactor  &modulus_factor)
   {
     layout                                = &dof_layout;
     const unsigned int W                  = simd_width;
@@ -186,6 +187,9 @@ namespace GrainFrac
     mass = layout->make_vector();
     node_masses.assign(std::size_t(layout->n_slots()) * 8, 0.);
     volumes.assign(layout->n_slots(), 0.);
+    modulus_factors.clear();
+    if (modulus_factor)
+      modulus_factors.assign(layout->n_slots(), 1.);
     bulk_time_step_limit = std::numeric_limits<double>::max();
 
     // The first unusable cell this rank sees; every rank learns of it below,
@@ -200,6 +204,8 @@ namespace GrainFrac
         const auto         x        = cell_vertices(cell);
         const auto        &material = materials.material(cell->material_id());
         const unsigned int b = s / W, lane = s % W;
+        if (modulus_factor)
+          modulus_factors[s] = modulus_factor(cell);
 
         double     volume    = 0;
         const auto jacobians = gauss_jacobians(x);
@@ -259,17 +265,27 @@ namespace GrainFrac
 
         if (s < layout->n_owned_slots())
           {
-            lambda[b * W + lane] = material.lame_lambda();
-            mu[b * W + lane]     = material.shear_modulus();
-            bulk_time_step_limit = std::min(bulk_time_step_limit,
-                                            characteristic_length(x, volume) /
-                                              material.p_wave_speed());
+            const double factor  = this->modulus_factor(s);
+            lambda[b * W + lane] = factor * material.lame_lambda();
+            mu[b * W + lane]     = factor * material.shear_modulus();
+            bulk_time_step_limit =
+              std::min(bulk_time_step_limit,
+                       characteristic_length(x, volume) /
+                         (std::sqrt(factor) * material.p_wave_speed()));
           }
       }
     for (const auto &message :
          dealii::Utilities::MPI::all_gather(layout->get_communicator(),
                                             problem))
       require(message.empty(), message);
+  }
+
+  double
+  ElasticGrainOperator::largest_modulus_factor() const
+  {
+    return modulus_factors.empty() ? 1.
+                                   : *std::max_element(modulus_factors.begin(),
+                                                       modulus_factors.end());
   }
 
   template <bool affine, bool with_stress, bool with_energy>

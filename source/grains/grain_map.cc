@@ -234,6 +234,20 @@ namespace GrainFrac
       "the grain then has the interface compliance inside it that one-cell "
       "grains have (stiffness factor 20: about 5 % per cell), and its "
       "cracks follow its cell faces.");
+    prm.declare_entry(
+      "Modulus homogeneity index",
+      "0",
+      dealii::Patterns::Double(0),
+      "Heterogeneous stiffness: the Weibull shape m of a factor on each "
+      "grain's moduli (E, hence both Lame parameters; dimensionless), drawn "
+      "per grain with mean 1 from its id and Modulus seed, the same on any "
+      "number of ranks, and at least 0.01. The interfaces' stiffness "
+      "follows the moduli of their two grains. 0: every grain has its "
+      "material's moduli.");
+    prm.declare_entry("Modulus seed",
+                      "1",
+                      dealii::Patterns::Integer(0),
+                      "Seed of the modulus factors (dimensionless integer).");
     prm.declare_entry("Voronoi seed",
                       "1",
                       dealii::Patterns::Integer(0),
@@ -264,17 +278,19 @@ namespace GrainFrac
   GrainMap::Parameters::parse_parameters(dealii::ParameterHandler &prm)
   {
     prm.enter_subsection("Grains");
-    const std::string name           = prm.get("Grain model");
-    model                            = name == "voronoi" ? Model::voronoi
-                                       : name == "mesh"  ? Model::mesh
-                                                         : Model::cells;
-    number_of_grains                 = prm.get_integer("Number of grains");
-    mean_grain_size                  = prm.get_double("Mean grain size");
-    regularity                       = prm.get_double("Regularity");
-    voronoi_seed                     = prm.get_integer("Voronoi seed");
-    planar_boundaries                = prm.get("Grain boundaries") == "planes";
-    intragranular_cracks             = prm.get_bool("Intragranular cracks");
-    phase_seed                       = prm.get_integer("Phase seed");
+    const std::string name    = prm.get("Grain model");
+    model                     = name == "voronoi" ? Model::voronoi
+                                : name == "mesh"  ? Model::mesh
+                                                  : Model::cells;
+    number_of_grains          = prm.get_integer("Number of grains");
+    mean_grain_size           = prm.get_double("Mean grain size");
+    regularity                = prm.get_double("Regularity");
+    voronoi_seed              = prm.get_integer("Voronoi seed");
+    planar_boundaries         = prm.get("Grain boundaries") == "planes";
+    intragranular_cracks      = prm.get_bool("Intragranular cracks");
+    modulus_homogeneity_index = prm.get_double("Modulus homogeneity index");
+    modulus_seed              = prm.get_integer("Modulus seed");
+    phase_seed                = prm.get_integer("Phase seed");
     const std::string fractions_text = prm.get("Phase volume fractions");
     prm.leave_subsection();
 
@@ -322,6 +338,8 @@ namespace GrainFrac
     const MPI_Comm communicator = mesh.get_communicator();
     grain_model                 = parameters.model;
     breakable_grains            = parameters.intragranular_cracks;
+    modulus_shape               = parameters.modulus_homogeneity_index;
+    modulus_seed                = parameters.modulus_seed;
     grain_of_active_cell.clear();
     seed_points.clear();
     figures = Statistics();
@@ -543,5 +561,21 @@ namespace GrainFrac
     for (const long long volume : phase_volume)
       figures.phase_volume_fractions.push_back(double(volume) /
                                                double(std::max(total, 1LL)));
+  }
+
+  double
+  GrainMap::modulus_factor_of_grain(const std::uint64_t grain) const
+  {
+    if (modulus_shape <= 0)
+      return 1.;
+    // A stream of its own: the grain's id is mixed with a tag, so that the
+    // factors do not correlate with the phases or Weibull strengths drawn
+    // from the same seed.
+    const double uniform =
+      uniform_from_key(modulus_seed, mix_bits(grain ^ 0x6d6f64756c75734bULL));
+    const double mean_one = 1. / std::tgamma(1 + 1 / modulus_shape);
+    return std::max(0.01,
+                    mean_one *
+                      std::pow(-std::log1p(-uniform), 1 / modulus_shape));
   }
 } // namespace GrainFrac

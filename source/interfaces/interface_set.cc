@@ -290,10 +290,16 @@ namespace GrainFrac
       const auto  harmonic_mean = [](const double a, const double b) {
         return 2 * a * b / (a + b);
       };
-      const double youngs_modulus = harmonic_mean(minus_material.youngs_modulus,
-                                                  plus_material.youngs_modulus);
-      const double shear_modulus = harmonic_mean(minus_material.shear_modulus(),
-                                                 plus_material.shear_modulus());
+      // The moduli of the two grains as they are, heterogeneous stiffness
+      // included, so that the penalty keeps its ratio to the grains.
+      const double minus_factor = grains.modulus_factor(candidate.minus_slot),
+                   plus_factor  = grains.modulus_factor(candidate.plus_slot);
+      const double youngs_modulus =
+        harmonic_mean(minus_factor * minus_material.youngs_modulus,
+                      plus_factor * plus_material.youngs_modulus);
+      const double shear_modulus =
+        harmonic_mean(minus_factor * minus_material.shear_modulus(),
+                      plus_factor * plus_material.shear_modulus());
       const double h = std::min(grains.cell_volume(candidate.minus_slot),
                                 grains.cell_volume(candidate.plus_slot)) /
                        area;

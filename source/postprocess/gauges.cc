@@ -176,8 +176,10 @@ namespace GrainFrac
                   }
               const auto &material = simulator.materials().material(
                 layout.cell(gauge.slot)->material_id());
-              const double lambda = material.lame_lambda(),
-                           mu     = material.shear_modulus();
+              const double factor =
+                simulator.grains().modulus_factor(gauge.slot);
+              const double lambda = factor * material.lame_lambda(),
+                           mu     = factor * material.shear_modulus();
               const double trace  = dealii::trace(gradient);
               for (unsigned int i = 0; i < 6; ++i)
                 {

@@ -165,6 +165,7 @@ namespace GrainFrac
             local_areas[index] += interfaces.face(b, l).carried_area;
           }
       section_areas = sums_over_ranks(local_areas, communicator);
+      section_peak_traction.assign(section_positions.size(), 0.);
     }
 
     void
@@ -212,6 +213,43 @@ namespace GrainFrac
             }
       const auto broken =
         sums_over_ranks(local_broken, simulator.communicator());
+
+      // The local strength: the mean normal traction over each section's
+      // interfaces (tension positive), whose peak over time is what the
+      // section carried before it broke.
+      const auto tractions =
+        law_has_damage
+          ? law.point_tractions(interfaces, simulator.displacement())
+          : std::vector<double>();
+      if (!tractions.empty())
+        {
+          std::vector<ExactSum> local_force(section_positions.size());
+          for (std::size_t i = 0; i < face_section.size(); ++i)
+            if (face_section[i] >= 0)
+              {
+                const unsigned int b = i / simd_width, l = i % simd_width;
+                for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
+                  {
+                    const double *t =
+                      tractions.data() +
+                      ((std::size_t(b) * InterfaceSet::points_per_face + q) *
+                         simd_width +
+                       l) *
+                        3;
+                    double normal_traction = 0;
+                    for (unsigned int c = 0; c < 3; ++c)
+                      normal_traction +=
+                        t[c] * interfaces.normal(b, q)[c * simd_width + l];
+                    local_force[face_section[i]] +=
+                      normal_traction * interfaces.jxw(b, q)[l];
+                  }
+              }
+          const auto force =
+            sums_over_ranks(local_force, simulator.communicator());
+          for (unsigned int k = 0; k < section_positions.size(); ++k)
+            section_peak_traction[k] =
+              std::max(section_peak_traction[k], force[k] / section_areas[k]);
+        }
       std::vector<unsigned int> new_planes;
       for (unsigned int k = 0; k < section_positions.size(); ++k)
         if (broken[k] >= spall_threshold * section_areas[k] &&
@@ -230,6 +268,10 @@ namespace GrainFrac
                           new_planes.begin(),
                           new_planes.end());
       columns.emplace_back("spall_planes", double(spall_planes.size()));
+      columns.emplace_back("spall_plane_peak_traction",
+                           spall_planes.empty()
+                             ? 0.
+                             : section_peak_traction[spall_planes.front()]);
       for (unsigned int k = 0; k < n_reported_planes; ++k)
         columns.emplace_back("spall_distance_" + std::to_string(k + 1),
                              k < spall_planes.size() ? distance(spall_planes[k])
@@ -242,7 +284,8 @@ namespace GrainFrac
       state["peak_velocity"]     = exact_text(peak_velocity);
       state["pullback_velocity"] = exact_text(pullback_velocity);
       std::vector<double> planes(spall_planes.begin(), spall_planes.end());
-      state["spall_planes"] = exact_text(planes);
+      state["spall_planes"]          = exact_text(planes);
+      state["section_peak_traction"] = exact_text(section_peak_traction);
     }
 
     void
@@ -256,13 +299,22 @@ namespace GrainFrac
       for (const double plane :
            exact_values(saved_entry(state, "spall_planes"), "spall_planes"))
         spall_planes.push_back(static_cast<unsigned int>(plane));
+      const auto peaks =
+        exact_values(saved_entry(state, "section_peak_traction"),
+                     "section_peak_traction");
+      require(peaks.size() == section_peak_traction.size(),
+              "The checkpoint's spalling test has " +
+                std::to_string(peaks.size()) + " sections, the bar " +
+                std::to_string(section_peak_traction.size()) + ".");
+      section_peak_traction = peaks;
     }
 
     SummaryKind
     SpallingTest::summary_kind(const std::string &column) const
     {
       // The pull-back drop restarts at every new velocity peak: its largest
-      // value is the pull-back of the test. Planes and distances only grow.
+      // value is the pull-back of the test. Planes, distances and the first
+      // plane's peak traction are final once the first plane forms.
       return column == "free_surface_velocity" ||
                  column == "pullback_velocity_drop" ||
                  column == "pullback_strength"
@@ -281,4 +333,6 @@ GRAINFRAC_REGISTER_POSTPROCESSOR(
   "(Pa), the dynamic tensile strength by pull-back; spall_planes, the number "
   "of cross-sections normal to the axis with at least the given share of "
   "their area broken, and spall_distance_<k> (m), the distance from the free "
-  "end of the k-th plane to form (0 until it does).")
+  "end of the k-th plane to form (0 until it does); "
+  "spall_plane_peak_traction (Pa), the local strength: the largest mean "
+  "normal traction the interfaces of the first spall plane carried.")

@@ -7,6 +7,7 @@
 #include <grainfrac/core/exact_sum.h>
 #include <grainfrac/grains/grain_materials.h>
 
+#include <functional>
 #include <vector>
 
 namespace GrainFrac
@@ -34,8 +35,17 @@ namespace GrainFrac
     static std::vector<unsigned int>
     classify_cells(const dealii::DoFHandler<3> &dof_handler);
 
+    /**
+     * The factor on the moduli (E and so both Lame parameters) of a cell:
+     * heterogeneous stiffness (GrainMap::modulus_factor()). Empty: 1.
+     */
+    using ModulusFactor =
+      std::function<double(const DofLayout::CellIterator &)>;
+
     void
-    reinit(const DofLayout &layout, const GrainMaterials &materials);
+    reinit(const DofLayout      &layout,
+           const GrainMaterials &materials,
+           const ModulusFactor  &modulus_factor = {});
 
     /** force = -K u on the owned cells (ghost slots are not written). */
     void
@@ -58,6 +68,17 @@ namespace GrainFrac
     {
       return mass;
     }
+
+    /** The factor on the moduli of slot @p s (owned or ghost; 1 if none). */
+    double
+    modulus_factor(const unsigned int s) const
+    {
+      return modulus_factors.empty() ? 1. : modulus_factors[s];
+    }
+
+    /** The largest factor on the moduli of this rank's slots. */
+    double
+    largest_modulus_factor() const;
 
     /** The paper's bulk stable step, min over owned cells of h_e / c_p (s). */
     double
@@ -112,6 +133,7 @@ namespace GrainFrac
     AlignedDoubles           mass;
     std::vector<double>      node_masses;
     std::vector<double>      volumes;
+    std::vector<double>      modulus_factors; // per slot; empty: all 1
     double                   bulk_time_step_limit = 0;
   };
 } // namespace GrainFrac

@@ -63,7 +63,10 @@ namespace GrainFrac
       /** voronoi: the interface law works in the plane of the two seeds. */
       bool planar_boundaries = true;
       /** voronoi, mesh: faces inside a grain are interfaces too. */
-      bool                intragranular_cracks = false;
+      bool intragranular_cracks = false;
+      /** Weibull shape of the grains' modulus factors; 0: homogeneous. */
+      double              modulus_homogeneity_index = 0;
+      std::uint64_t       modulus_seed              = 1;
       std::vector<double> phase_fractions; // empty: phases from the mesh
       std::uint64_t       phase_seed = 1;
 
@@ -154,6 +157,29 @@ namespace GrainFrac
       return !one_cell_per_grain() && breakable_grains;
     }
 
+    /** Whether the grains' moduli vary (Modulus homogeneity index > 0). */
+    bool
+    has_modulus_heterogeneity() const
+    {
+      return modulus_shape > 0;
+    }
+
+    /**
+     * The factor on the moduli (E, hence both Lame parameters) of the grain
+     * of an owned or ghost cell: Weibull-distributed with shape Modulus
+     * homogeneity index and mean 1, drawn from the grain's id and Modulus
+     * seed (the same on any partition), at least 0.01.
+     */
+    template <typename Iterator>
+    double
+    modulus_factor(const Iterator &cell) const
+    {
+      return modulus_factor_of_grain(grain_id(cell));
+    }
+
+    double
+    modulus_factor_of_grain(std::uint64_t grain) const;
+
     Model
     model() const
     {
@@ -208,6 +234,8 @@ namespace GrainFrac
 
     Model                      grain_model      = Model::cells;
     bool                       breakable_grains = false;
+    double                     modulus_shape    = 0;
+    std::uint64_t              modulus_seed     = 1;
     std::vector<std::uint64_t> grain_of_active_cell; // empty: cells model
     // The Voronoi seeds, indexed by grain id, where boundaries are planes.
     std::vector<dealii::Point<3>> seed_points;

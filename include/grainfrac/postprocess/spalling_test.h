@@ -73,6 +73,8 @@ namespace GrainFrac
       std::vector<double>       section_areas;     // over all ranks
       std::vector<int>          face_section;      // per batch lane, -1: none
       std::vector<unsigned int> spall_planes; // sections, in order of forming
+      // The largest mean normal traction each section has carried (Pa).
+      std::vector<double> section_peak_traction;
     };
   } // namespace Postprocessors
 } // namespace GrainFrac
