@@ -112,7 +112,8 @@ def position(lam, lambdas):
 
 
 def draw(axes, data, label, marker):
-    lambdas = list(data)
+    # In the order they are drawn along the axis, homogeneous last.
+    lambdas = sorted(data, key=lambda lam: position(lam, list(data)))
     xs = [position(lam, lambdas) for lam in lambdas]
     axes.errorbar(xs, [data[lam][0] for lam in lambdas],
                   yerr=[data[lam][1] for lam in lambdas], marker=marker,

@@ -254,7 +254,14 @@ expected_runs = {"brazilian_heterogeneity.json": 93,
                  "brazilian_prestress.json": 12,
                  "brazilian_convergence.json": 12,
                  "crack_tip_convergence.json": 3,
-                 "uniaxial_convergence.json": 3}
+                 "uniaxial_convergence.json": 3,
+                 "spalling_dif_dynamic.json": 242,
+                 "spalling_dif_static.json": 121,
+                 "brazilian_dif_dynamic.json": 122,
+                 "brazilian_dif_static.json": 61,
+                 "spalling_stiffness_dynamic.json": 102,
+                 "spalling_stiffness_static.json": 51,
+                 "spalling_convergence.json": 54}
 from grainfrac_testing import run  # noqa: E402
 
 studies = os.path.join(os.path.dirname(parameter_file("x")), "studies")
