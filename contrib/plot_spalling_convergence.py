@@ -12,8 +12,9 @@ parameter_files/studies/spalling_convergence.json: labels pulse_amplitude,
 rise_time, cells ("nx, ny, nz" along a bar of --length m) and
 time_step_factor, and the derived columns spall_distance_theory and
 spall_distance_error. Plots the error in cells of each mesh against the
-theory's distance in cells, one panel per time-step factor, and prints the
-table of errors (mm) with the error in cells beside it.
+theory's distance in cells, one panel per time-step factor (errors beyond
+15 cells at the axis's edge), and prints the table of errors (mm) with the
+error in cells beside it.
 """
 
 import argparse
@@ -24,6 +25,10 @@ import matplotlib
 # A file-only backend, selected before pyplot: no display is needed.
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+
+
+# The error axis's extent (cells).
+LIMIT = 15
 
 
 def main():
@@ -58,15 +63,19 @@ def main():
             chosen = [r for r in rows if r["cells"] == mesh and
                       float(r["time_step_factor"]) == factor]
             h = cell(chosen[0])
+            # Errors beyond the axis (a bar broken at its loaded end) are
+            # drawn at its edge; the table has their values.
             panel.scatter([float(r["spall_distance_theory"]) / h
                            for r in chosen],
-                          [float(r["spall_distance_error"]) / h
-                           for r in chosen],
+                          [max(-LIMIT, min(LIMIT,
+                                           float(r["spall_distance_error"]) /
+                                           h)) for r in chosen],
                           marker=marker, label="%.2f mm cells (%s)" % (
                               1e3 * h, mesh))
         for bound in (-2, 2):
             panel.axhline(bound, color="grey", linestyle="--", linewidth=0.8)
         panel.axhline(0, color="grey", linewidth=0.8)
+        panel.set_ylim(-LIMIT - 1, LIMIT + 1)
         panel.set_xscale("log")
         panel.set_xlabel("1-D theory's distance from the free end (cells)")
         panel.set_title("time-step scale factor %g" % factor)
