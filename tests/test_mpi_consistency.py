@@ -105,7 +105,8 @@ breakable = identical_on_ranks(
      "Boundary conditions/velocity/Velocity=-1; 6; 0"],
     "sheared bar of breakable Voronoi grains")
 check(breakable["initial_cracks"][-1] > 0 and
-      breakable["shear_cracks"][-1] + breakable["tensile_cracks"][-1] > 0,
+      breakable["shear_cracks"][-1] + breakable["tensile_cracks"][-1] > 0 and
+      breakable["intragranular_crack_area"][-1] > 0,
       "breakable Voronoi grains: %d faces cracked at the start, %d shear and "
       "%d tensile cracks, %.3e m^2 of them inside grains" % (
           breakable["initial_cracks"][-1], breakable["shear_cracks"][-1],

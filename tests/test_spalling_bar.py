@@ -14,7 +14,8 @@ P_max = 20, 40, 80 MPa (strain rates 22, 44, 88 1/s). In this model the
 increase comes from the time a cohesive zone takes to break; the brittle
 interfaces above show none (doc/validation.md). The local strength, the
 peak mean traction the first spall plane's interfaces carried
-(spall_plane_peak_traction), is t_c itself at every pulse (within 1 %): a
+(spall_plane_peak_traction), is t_c itself at every pulse (within 2 %, the
+peak being sampled at the history rows): a
 uniform section breaks at its law's strength, and the rate effect is the
 pull-back's, not the section's."""
 
@@ -82,7 +83,9 @@ for amplitude in (20e6, 40e6, 80e6):
     ])
     rates.append(history(output)["pullback_strength"][-1])
     local.append(history(output)["spall_plane_peak_traction"][-1])
-check(all(abs(f / t_c - 1) < 0.01 for f in local),
+# The peak is sampled at the history rows (every 0.2 us); a brittle
+# interface softens to nothing within about one row, so 2 %.
+check(all(abs(f / t_c - 1) < 0.02 for f in local),
       "local strength of the first spall plane %s MPa (brittle; G_I = 50 "
       "at 20, 40, 80 MPa), t_c = %.0f MPa" % (
           ", ".join("%.3f" % (f / 1e6) for f in local), t_c / 1e6))

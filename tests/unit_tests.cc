@@ -1646,7 +1646,13 @@ namespace
                           assembly.grain_map,
                           stiffness,
                           flaws);
-        std::map<std::uint64_t, std::set<bool>> states_of_boundary;
+        // Grouped by the two grains' ids, not by the key the draw uses, so
+        // that a key that split a boundary would show.
+        std::map<std::pair<std::uint64_t, std::uint64_t>, std::set<bool>>
+          states_of_boundary;
+        std::map<std::pair<std::uint64_t, std::uint64_t>,
+                 std::set<std::uint64_t>>
+                     keys_of_boundary;
         unsigned int cracked_inside = 0, faces_inside = 0;
         for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
           for (unsigned int l = 0; l < simd_width; ++l)
@@ -1662,12 +1668,22 @@ namespace
                   cracked_inside += cracked ? 1 : 0;
                 }
               else
-                states_of_boundary[face.boundary_key].insert(cracked);
+                {
+                  const std::uint64_t minus = assembly.grain_map.grain_id(
+                                        assembly.layout.cell(face.minus_slot)),
+                                      plus = assembly.grain_map.grain_id(
+                                        assembly.layout.cell(face.plus_slot));
+                  const auto pair = std::make_pair(std::min(minus, plus),
+                                                   std::max(minus, plus));
+                  states_of_boundary[pair].insert(cracked);
+                  keys_of_boundary[pair].insert(face.boundary_key);
+                }
             }
         unsigned int mixed = 0, cracked_boundaries = 0;
-        for (const auto &[key, states] : states_of_boundary)
+        for (const auto &[pair, states] : states_of_boundary)
           {
-            mixed += states.size() > 1 ? 1 : 0;
+            mixed +=
+              states.size() > 1 || keys_of_boundary[pair].size() > 1 ? 1 : 0;
             cracked_boundaries += states.count(true) > 0 ? 1 : 0;
           }
         const double n         = states_of_boundary.size();
@@ -1676,8 +1692,8 @@ namespace
         check(mixed == 0 && cracked_inside == 0 && faces_inside > 0,
               "fraction " + to_text(fraction) + ": each of " +
                 std::to_string(states_of_boundary.size()) +
-                " boundaries cracked or intact as a whole (" +
-                std::to_string(mixed) + " mixed), none of " +
+                " boundaries one key and cracked or intact as a whole (" +
+                std::to_string(mixed) + " not), none of " +
                 std::to_string(faces_inside) + " faces inside grains " +
                 "cracked (" + std::to_string(cracked_inside) + ")");
         check(std::abs(realised - fraction) < 4 * deviation,

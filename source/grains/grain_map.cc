@@ -232,18 +232,19 @@ namespace GrainFrac
       "a cohesive interface too, by its own normal and area, of the type "
       "Interfaces/Intragranular interface types gives the grain's phase; "
       "the grain then has the interface compliance inside it that one-cell "
-      "grains have (stiffness factor 20: about 5 % per cell), and its "
-      "cracks follow its cell faces.");
+      "grains have (with the default Interfaces/Normal stiffness factor 20, "
+      "1/20 of a cell's compliance per face crossed), and its cracks follow "
+      "its cell faces.");
     prm.declare_entry(
       "Modulus homogeneity index",
       "0",
       dealii::Patterns::Double(0),
-      "Heterogeneous stiffness: the Weibull shape m of a factor on each "
-      "grain's moduli (E, hence both Lame parameters; dimensionless), drawn "
-      "per grain with mean 1 from its id and Modulus seed, the same on any "
-      "number of ranks, and at least 0.01. The interfaces' stiffness "
-      "follows the moduli of their two grains. 0: every grain has its "
-      "material's moduli.");
+      "Heterogeneous stiffness: the Weibull shape m (dimensionless, at "
+      "least 0.1) of a factor on each grain's moduli (E, hence both Lame "
+      "parameters), drawn per grain with mean 1 from its id and Modulus "
+      "seed, the same on any number of ranks, and at least 0.01. The "
+      "interfaces' stiffness follows the moduli of their two grains. 0: "
+      "every grain has its material's moduli.");
     prm.declare_entry("Modulus seed",
                       "1",
                       dealii::Patterns::Integer(0),
@@ -290,7 +291,12 @@ namespace GrainFrac
     intragranular_cracks      = prm.get_bool("Intragranular cracks");
     modulus_homogeneity_index = prm.get_double("Modulus homogeneity index");
     modulus_seed              = prm.get_integer("Modulus seed");
-    phase_seed                = prm.get_integer("Phase seed");
+    require(modulus_homogeneity_index == 0 || modulus_homogeneity_index >= 0.1,
+            "Grains/Modulus homogeneity index = " +
+              to_text(modulus_homogeneity_index) +
+              ": give 0 (homogeneous) or a Weibull shape of at least 0.1 "
+              "(below, almost every factor would be the floor of 0.01).");
+    phase_seed                       = prm.get_integer("Phase seed");
     const std::string fractions_text = prm.get("Phase volume fractions");
     prm.leave_subsection();
 

@@ -105,6 +105,8 @@ GRAINFRAC_REGISTER_POSTPROCESSOR(
   "Counts reported by the interface law: with the cohesive law the numbers of "
   "damaged interfaces and of tensile, shear and initial cracks; the area of "
   "the broken interfaces (m^2; on planar grain boundaries, projected on their "
-  "planes) and its centroid (m), and the centroid of the "
+  "planes) and its centroid (m), with Grains/Intragranular cracks also the "
+  "broken area inside grains, intragranular_crack_area (m^2), and the "
+  "centroid of the "
   "damage, weighted by area times damage (m); centroids are 0 while there is "
   "nothing to weigh.")

@@ -215,13 +215,27 @@ namespace GrainFrac
         sums_over_ranks(local_broken, simulator.communicator());
 
       // The local strength: the mean normal traction over each section's
-      // interfaces (tension positive), whose peak over time is what the
-      // section carried before it broke.
+      // interfaces (tension positive), whose peak over the history rows is
+      // what the section carried before it broke.
       const auto tractions =
         law_has_damage
           ? law.point_tractions(interfaces, simulator.displacement())
           : std::vector<double>();
-      if (!tractions.empty())
+      // Collective: the ranks decide together whether to sum (a rank
+      // without interfaces has no tractions either); a law that reports no
+      // tractions anywhere leaves the local strength at 0.
+      const bool has_sections = std::any_of(face_section.begin(),
+                                            face_section.end(),
+                                            [](int k) { return k >= 0; });
+      const bool reported =
+        dealii::Utilities::MPI::max(tractions.empty() ? 0 : 1,
+                                    simulator.communicator()) > 0;
+      require(!reported || dealii::Utilities::MPI::max(
+                             tractions.empty() && has_sections ? 1 : 0,
+                             simulator.communicator()) == 0,
+              "Postprocess/" + name +
+                ": the interface law reports tractions on some ranks only.");
+      if (reported)
         {
           std::vector<ExactSum> local_force(section_positions.size());
           for (std::size_t i = 0; i < face_section.size(); ++i)
@@ -335,4 +349,6 @@ GRAINFRAC_REGISTER_POSTPROCESSOR(
   "their area broken, and spall_distance_<k> (m), the distance from the free "
   "end of the k-th plane to form (0 until it does); "
   "spall_plane_peak_traction (Pa), the local strength: the largest mean "
-  "normal traction the interfaces of the first spall plane carried.")
+  "normal traction the interfaces of the first spall plane carried, over "
+  "the history rows (Output/History interval sets how closely the peak is "
+  "caught).")
