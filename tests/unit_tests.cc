@@ -147,14 +147,7 @@ namespace
                     ElasticGrainOperator::n_categories,
                     shares_nodes);
       if (with_grains)
-        grains.reinit(layout,
-                      materials,
-                      grain_map.has_modulus_heterogeneity()
-                        ? ElasticGrainOperator::ModulusFactor(
-                            [this](const DofLayout::CellIterator &cell) {
-                              return grain_map.modulus_factor(cell);
-                            })
-                        : ElasticGrainOperator::ModulusFactor());
+        grains.reinit(layout, materials, grain_map.modulus_factors());
       ties.reinit(layout, grain_map);
     }
 

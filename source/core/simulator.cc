@@ -259,12 +259,7 @@ namespace GrainFrac
                   shares_nodes);
     grain_operator.reinit(layout,
                           grain_materials,
-                          grain_assignment.has_modulus_heterogeneity()
-                            ? ElasticGrainOperator::ModulusFactor(
-                                [this](const DofLayout::CellIterator &cell) {
-                                  return grain_assignment.modulus_factor(cell);
-                                })
-                            : ElasticGrainOperator::ModulusFactor());
+                          grain_assignment.modulus_factors());
     ties.reinit(layout, grain_assignment);
     end_phase("layout and grains");
     interface_set.reinit(layout,

@@ -12,6 +12,7 @@
 #include <grainfrac/core/cell_key.h>
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -179,6 +180,18 @@ namespace GrainFrac
 
     double
     modulus_factor_of_grain(std::uint64_t grain) const;
+
+    /**
+     * modulus_factor() as a function of the cell, for
+     * ElasticGrainOperator::reinit(); empty where the moduli do not vary.
+     */
+    std::function<double(const CellIterator &)>
+    modulus_factors() const
+    {
+      if (!has_modulus_heterogeneity())
+        return {};
+      return [this](const CellIterator &cell) { return modulus_factor(cell); };
+    }
 
     Model
     model() const
