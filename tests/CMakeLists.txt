@@ -12,7 +12,7 @@ deal_ii_setup_target(grainfrac-unit-tests)
 
 foreach(unit_test patch_test pulse_shapes parameter_defaults face_orientation
                   cohesive_law interface_types batch_versus_point
-                  weibull_field exact_sum mass_lumping grain_ties
+                  weibull_field exact_sum saved_state_values mass_lumping grain_ties
                   grain_boundary_planes initial_crack_fraction
                   modulus_heterogeneity)
   add_test(NAME unit/${unit_test} COMMAND grainfrac-unit-tests ${unit_test})
@@ -55,6 +55,14 @@ find_program(GRAINFRAC_SYSTEM_PYTHON NAMES python3 PATHS /usr/bin
 add_test(NAME run/hdf5_output
   COMMAND ${GRAINFRAC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_hdf5_output.py)
 set_tests_properties(run/hdf5_output PROPERTIES
+  ENVIRONMENT "${GRAINFRAC_TEST_ENVIRONMENT}"
+  WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+  TIMEOUT 600)
+# The spalling bar against the 1-D chain of contrib/spalling_chain.py, which
+# needs NumPy (Debian's, with python3-h5py).
+add_test(NAME run/spalling_dispersion
+  COMMAND ${GRAINFRAC_SYSTEM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_spalling_dispersion.py)
+set_tests_properties(run/spalling_dispersion PROPERTIES
   ENVIRONMENT "${GRAINFRAC_TEST_ENVIRONMENT}"
   WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
   TIMEOUT 600)

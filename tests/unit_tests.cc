@@ -23,6 +23,7 @@
 #include <deal.II/grid/grid_generator.h>
 #include <deal.II/grid/grid_tools.h>
 
+#include <grainfrac/checkpoint/saved_state.h>
 #include <grainfrac/core/dof_layout.h>
 #include <grainfrac/core/error.h>
 #include <grainfrac/core/exact_sum.h>
@@ -38,10 +39,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <functional>
 #include <iomanip>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <numeric>
@@ -1161,6 +1164,51 @@ namespace
 
 
   /**
+   * A checkpoint keeps every double exactly: exact_text writes 17
+   * significant digits and exact_value reads them back to the same bits,
+   * subnormals included (strtod flags their underflow with ERANGE; a
+   * restart of a wave problem failed on one before the wave's front had
+   * arrived), while text that is not a number, or overflows, is refused
+   * with the entry's name.
+   */
+  void
+  saved_state_values()
+  {
+    const std::vector<double> values = {
+      1. / 3.,
+      -0.,
+      8.1362278265235061e-313,
+      std::numeric_limits<double>::denorm_min(),
+      -std::numeric_limits<double>::min(),
+      std::numeric_limits<double>::max(),
+      HUGE_VAL,
+      6.02214076e23};
+    const auto read = exact_values(exact_text(values), "values");
+    bool       same = read.size() == values.size();
+    for (std::size_t i = 0; same && i < values.size(); ++i)
+      same = std::memcmp(&read[i], &values[i], sizeof(double)) == 0;
+    check(same,
+          "8 doubles (1/3, -0, two subnormals, -DBL_MIN, DBL_MAX, inf, "
+          "N_A) back to the same bits");
+    for (const std::string text : {"1e999", "-1e400", "0.5x", "", "abc"})
+      {
+        std::string message;
+        try
+          {
+            exact_value(text, "summary_values");
+          }
+        catch (const InputError &error)
+          {
+            message = error.what();
+          }
+        check(message.find("`summary_values' holds `" + text + "'") !=
+                std::string::npos,
+              "`" + text + "' is refused, naming the entry");
+      }
+  }
+
+
+  /**
    * Continuity inside grains of many cells (GrainNodeTies).
    *
    * A bar of n_grains slabs along x, each slab a grain of 3 x 3 x 3 cells
@@ -1924,6 +1972,7 @@ main(int argc, char **argv)
     {"batch_versus_point", batch_versus_point},
     {"weibull_field", weibull_field},
     {"exact_sum", exact_sum},
+    {"saved_state_values", saved_state_values},
     {"mass_lumping", mass_lumping},
     {"grain_ties", grain_ties},
     {"grain_boundary_planes", grain_boundary_planes},

@@ -24,7 +24,12 @@ namespace GrainFrac
     char       *end    = nullptr;
     errno              = 0;
     const double value = std::strtod(begin, &end);
-    require(end != begin && *end == '\0' && errno != ERANGE,
+    // strtod also reports ERANGE for a value that underflows into the
+    // subnormal range, which it still returns exactly: a velocity in a wave's
+    // exponentially small precursor ahead of its front can be one. Only an
+    // overflow is not a value.
+    const bool overflow = errno == ERANGE && std::abs(value) == HUGE_VAL;
+    require(end != begin && *end == '\0' && !overflow,
             "checkpoint: `" + what + "' holds `" + text +
               "', which is not a number.");
     return value;
