@@ -14,11 +14,13 @@ time_step_factor, and the derived columns spall_distance_theory and
 spall_distance_error. Plots the error in cells of each mesh against the
 theory's distance in cells, one panel per time-step factor (errors beyond
 15 cells at the axis's edge), and prints the table of errors (mm) with the
-error in cells beside it.
+error in cells beside it; then the same for the first broken faces, read
+from each run's history.csv in the study's runs/ folder beside the table.
 """
 
 import argparse
 import csv
+import os
 import sys
 
 import matplotlib
@@ -109,6 +111,52 @@ def main():
                                                 error / cell(r)))
         print("%.1f | %.0f | %.1f | %s" % (amplitude / arguments.tensile_strength, rise * 1e6,
                                            1e3 * theory, " | ".join(cells)))
+
+    print()
+    print("the first broken faces (their centroid) less theory, mm (cells)")
+    print("P_max / t_c | rise (us) | " + " | ".join(
+        "%s, factor %g" % (m, f) for m in meshes for f in factors))
+    for amplitude, rise in keys:
+        cells = []
+        for mesh in meshes:
+            for factor in factors:
+                match = [r for r in rows
+                         if float(r["pulse_amplitude"]) == amplitude and
+                         float(r["rise_time"]) == rise and
+                         r["cells"] == mesh and
+                         float(r["time_step_factor"]) == factor]
+                first = (first_broken_faces(arguments.table, match[0],
+                                            arguments.length)
+                         if match else None)
+                if first is None:
+                    cells.append("-")
+                    continue
+                error = first - float(match[0]["spall_distance_theory"])
+                cells.append("%+.1f (%+.1f)" % (1e3 * error,
+                                                error / cell(match[0])))
+        print("%.1f | %.0f | %s" % (amplitude / arguments.tensile_strength,
+                                    rise * 1e6, " | ".join(cells)))
+
+
+def first_broken_faces(table, row, length):
+    """Distance from the free end (m) of the centroid of the interfaces
+    that broke first: the first history row with broken faces, through
+    crack_area and crack_centroid_x (A_1 c_1 - A_0 c_0) / (A_1 - A_0). None
+    if the run's history is not beside the table or nothing broke."""
+    path = os.path.join(os.path.dirname(os.path.abspath(table)), "runs",
+                        row["run"], "output", "history.csv")
+    if not os.path.exists(path):
+        return None
+    with open(path) as stream:
+        area, centre = 0.0, 0.0
+        for line in csv.DictReader(stream):
+            new_area, new_centre = float(line["crack_area"]), float(
+                line["crack_centroid_x"])
+            if new_area > 0:
+                return length - (new_area * new_centre - area * centre) / (
+                    new_area - area)
+            area, centre = new_area, new_centre
+    return None
 
 
 if __name__ == "__main__":

@@ -261,6 +261,8 @@ expected_runs = {"brazilian_heterogeneity.json": 93,
                  "brazilian_dif_static.json": 61,
                  "spalling_stiffness_dynamic.json": 102,
                  "spalling_stiffness_static.json": 51,
+                 "spalling_phases_dynamic.json": 102,
+                 "spalling_phases_static.json": 51,
                  "spalling_convergence.json": 54}
 from grainfrac_testing import run  # noqa: E402
 
