@@ -70,6 +70,7 @@ set_tests_properties(run/spalling_dispersion PROPERTIES
 set_tests_properties(run/mpi_consistency run/weibull_partition
   run/heterogeneity_study run/spalling_bar run/restart run/input_fuzz
   run/hdf5_output run/benchmark_operators run/granite_gbm run/pre_stress
+  run/brazilian_test
   PROPERTIES
   PROCESSORS 2)
 # The example plugins are built the way a user builds them: against GrainFrac

@@ -36,14 +36,28 @@ namespace GrainFrac
                         "before that (dimensionless). A heterogeneous disc "
                         "under a dynamic load may dip by a few per cent only "
                         "before the crushed halves carry load again.");
+      prm.declare_entry(
+        "Split crack span",
+        "0",
+        dealii::Patterns::Double(0, 1),
+        "The share of the loaded diameter, about the disc's centre, that "
+        "broken interfaces must span for the disc to count as split even "
+        "if its stress does not drop (dimensionless; 0: only Split drop "
+        "decides). The span is cut into ten stretches along the diameter; "
+        "each must have broken interfaces, within D/10 of the diameter, "
+        "whose area projected on the diameter's plane is half its length "
+        "times the thickness. A disc with weak and strong interfaces can "
+        "split with a dip of its load smaller than any drop that the "
+        "ringing of a dynamic test does not also make.");
     }
 
     void
     BrazilianTest::parse_parameters(dealii::ParameterHandler &prm)
     {
-      load_name   = prm.get("Load");
-      loaded_axis = axis_index(prm.get("Loaded axis"));
-      split_drop  = prm.get_double("Split drop");
+      load_name        = prm.get("Load");
+      loaded_axis      = axis_index(prm.get("Loaded axis"));
+      split_drop       = prm.get_double("Split drop");
+      split_crack_span = prm.get_double("Split crack span");
     }
 
     void
@@ -54,9 +68,74 @@ namespace GrainFrac
                                      "Postprocess/" + name + "/Load");
       // Diameter and thickness: the extent of the mesh across the loaded
       // diameter and along the disc's axis.
-      const auto extent = mesh_extent(simulator);
-      diameter          = extent[loaded_axis];
-      thickness         = extent[2];
+      const auto extent  = mesh_extent(simulator);
+      diameter           = extent[loaded_axis];
+      thickness          = extent[2];
+      perpendicular_axis = loaded_axis == 0 ? 1 : 0;
+      if (split_crack_span > 0)
+        find_split_stretches(simulator);
+    }
+
+    void
+    BrazilianTest::find_split_stretches(const Simulator &simulator)
+    {
+      // The disc's centre: the middle of the mesh's bounding box.
+      const auto [lower, upper] = mesh_bounds(simulator);
+      const double centre_along =
+        0.5 * (lower[loaded_axis] + upper[loaded_axis]);
+      const double centre_across =
+        0.5 * (lower[perpendicular_axis] + upper[perpendicular_axis]);
+      const double span    = split_crack_span * diameter;
+      const double stretch = span / n_split_stretches;
+      stretch_area         = stretch * thickness;
+
+      const auto &interfaces = simulator.interfaces();
+      face_stretch.assign(std::size_t(interfaces.n_batches()) * simd_width, -1);
+      for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+        for (unsigned int l = 0; l < simd_width; ++l)
+          {
+            if (interfaces.count_weight(b)[l] == 0)
+              continue;
+            const auto   centre = interfaces.face_centre(b, l);
+            const double along =
+              centre[loaded_axis] - centre_along + 0.5 * span;
+            if (std::abs(centre[perpendicular_axis] - centre_across) >
+                  0.1 * diameter ||
+                along < 0 || along >= span)
+              continue;
+            face_stretch[std::size_t(b) * simd_width + l] =
+              std::min(int(along / stretch), int(n_split_stretches) - 1);
+          }
+    }
+
+    unsigned int
+    BrazilianTest::crossed_stretches(const Simulator &simulator) const
+    {
+      // Broken area of each stretch, point by point, projected on the
+      // plane of the loaded diameter; initial cracks do not count.
+      const auto           &interfaces = simulator.interfaces();
+      const auto           &law        = simulator.interface_law();
+      std::vector<ExactSum> local(n_split_stretches);
+      if (law.has_damage())
+        for (std::size_t i = 0; i < face_stretch.size(); ++i)
+          if (face_stretch[i] >= 0)
+            {
+              const unsigned int b = i / simd_width, l = i % simd_width;
+              for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
+                {
+                  const auto point = law.point_state(b, q, l);
+                  if (point.damage >= 1 && point.failure_mode != 3)
+                    local[face_stretch[i]] +=
+                      interfaces.jxw(b, q)[l] *
+                      std::abs(interfaces.normal(
+                        b, q)[perpendicular_axis * simd_width + l]);
+                }
+            }
+      const auto   broken  = sums_over_ranks(local, simulator.communicator());
+      unsigned int crossed = 0;
+      for (const double area : broken)
+        crossed += area >= 0.5 * stretch_area ? 1 : 0;
+      return crossed;
     }
 
     void
@@ -87,6 +166,11 @@ namespace GrainFrac
             }
           split = cracks > 0 && stress < (1 - split_drop) * strength;
         }
+      // Broken interfaces across the whole split span split the disc too.
+      const unsigned int crossed =
+        split_crack_span > 0 ? crossed_stretches(simulator) : 0;
+      if (!split && crossed == n_split_stretches)
+        split = true;
       columns.emplace_back("brazilian_load", std::abs(force));
       columns.emplace_back("brazilian_tensile_stress", stress);
       columns.emplace_back("brazilian_strength", strength);
@@ -95,6 +179,9 @@ namespace GrainFrac
       // test, sigma_t over the time to reach it.
       columns.emplace_back("brazilian_strength_time", strength_time);
       columns.emplace_back("brazilian_initial_stress", initial_stress);
+      if (split_crack_span > 0)
+        columns.emplace_back("brazilian_split_span",
+                             double(crossed) / n_split_stretches);
     }
 
     void
@@ -140,4 +227,6 @@ GRAINFRAC_REGISTER_POSTPROCESSOR(
   "1): columns brazilian_tensile_stress, brazilian_load, brazilian_strength, "
   "brazilian_split; the time of that peak, brazilian_strength_time (s); the "
   "stress at t = 0, brazilian_initial_stress (Pa: that of a static pre-load, "
-  "see Pre-stress; without one, near zero). D and t come from the mesh.")
+  "see Pre-stress; without one, near zero). D and t come from the mesh. With "
+  "a Split crack span, brazilian_split_span: the share of its ten stretches "
+  "that broken interfaces cross.")

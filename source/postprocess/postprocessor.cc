@@ -40,9 +40,11 @@ namespace GrainFrac
       return false;
     }
 
-    std::array<double, 3>
-    mesh_extent(const Simulator &simulator)
+    std::pair<dealii::Point<3>, dealii::Point<3>>
+    mesh_bounds(const Simulator &simulator)
     {
+      // The largest coordinate and the largest negated one, in one
+      // reduction.
       std::vector<double> local(6, -std::numeric_limits<double>::max()),
         global(6);
       for (const auto &cell : simulator.mesh().active_cell_iterators())
@@ -54,8 +56,15 @@ namespace GrainFrac
                 local[3 + d] = std::max(local[3 + d], -cell->vertex(v)[d]);
               }
       dealii::Utilities::MPI::max(local, simulator.communicator(), global);
-      return {
-        {global[0] + global[3], global[1] + global[4], global[2] + global[5]}};
+      return {dealii::Point<3>(-global[3], -global[4], -global[5]),
+              dealii::Point<3>(global[0], global[1], global[2])};
+    }
+
+    std::array<double, 3>
+    mesh_extent(const Simulator &simulator)
+    {
+      const auto [lower, upper] = mesh_bounds(simulator);
+      return {{upper[0] - lower[0], upper[1] - lower[1], upper[2] - lower[2]}};
     }
 
     double

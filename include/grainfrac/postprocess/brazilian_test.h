@@ -4,6 +4,7 @@
 #include <grainfrac/postprocess/postprocessor.h>
 
 #include <string>
+#include <vector>
 
 namespace GrainFrac
 {
@@ -45,12 +46,32 @@ namespace GrainFrac
       load_state(const SavedState &state) override;
 
     private:
+      /** The split span's stretches, ten along the loaded diameter. */
+      static constexpr unsigned int n_split_stretches = 10;
+
+      /** Assigns the interface faces near the loaded diameter to the
+       * stretches of the split span; collective. */
+      void
+      find_split_stretches(const Simulator &simulator);
+
+      /** How many stretches broken interfaces cross; collective. */
+      unsigned int
+      crossed_stretches(const Simulator &simulator) const;
+
       std::string  load_name;
-      unsigned int loaded_axis        = 1;
-      double       diameter           = 0;
-      double       thickness          = 0;
-      unsigned int load_index         = 0;
-      double       split_drop         = 0.3;
+      unsigned int loaded_axis      = 1;
+      double       diameter         = 0;
+      double       thickness        = 0;
+      unsigned int load_index       = 0;
+      double       split_drop       = 0.3;
+      double       split_crack_span = 0;
+      /** Which stretch of the split span each interface face lies in
+       * (face-major: batch * simd_width + lane), or -1. */
+      std::vector<int> face_stretch;
+      /** Per stretch: its length along the loaded diameter times the
+       * thickness (m^2), the area a crack across it covers, projected. */
+      double       stretch_area       = 0;
+      unsigned int perpendicular_axis = 0;
       double       strength           = 0;
       double       strength_time      = 0;
       bool         split              = false;

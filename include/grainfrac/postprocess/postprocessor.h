@@ -2,6 +2,7 @@
 #define grainfrac_postprocess_postprocessor_h
 
 #include <deal.II/base/parameter_handler.h>
+#include <deal.II/base/point.h>
 
 #include <grainfrac/core/plugin_base.h>
 #include <grainfrac/core/plugin_registry.h>
@@ -10,6 +11,7 @@
 
 #include <array>
 #include <string>
+#include <utility>
 
 namespace GrainFrac
 {
@@ -69,6 +71,11 @@ namespace GrainFrac
     };
 
     using Registry = PluginRegistry<Postprocessor>;
+
+    /** The smallest and the largest coordinates of the whole mesh (m), its
+     * bounding box; collective. */
+    std::pair<dealii::Point<3>, dealii::Point<3>>
+    mesh_bounds(const Simulator &simulator);
 
     /** The extent of the whole mesh along x, y and z (m); collective. */
     std::array<double, 3>
