@@ -96,15 +96,10 @@ def main():
         theory = None
         for mesh in meshes:
             for factor in factors:
-                match = [r for r in rows
-                         if float(r["pulse_amplitude"]) == amplitude and
-                         float(r["rise_time"]) == rise and
-                         r["cells"] == mesh and
-                         float(r["time_step_factor"]) == factor]
-                if not match:
+                r = run_of(rows, amplitude, rise, mesh, factor)
+                if r is None:
                     cells.append("-")
                     continue
-                r = match[0]
                 theory = float(r["spall_distance_theory"])
                 error = float(r["spall_distance_error"])
                 cells.append("%+.1f (%+.1f)" % (1e3 * error,
@@ -120,42 +115,44 @@ def main():
         cells = []
         for mesh in meshes:
             for factor in factors:
-                match = [r for r in rows
-                         if float(r["pulse_amplitude"]) == amplitude and
-                         float(r["rise_time"]) == rise and
-                         r["cells"] == mesh and
-                         float(r["time_step_factor"]) == factor]
-                first = (first_broken_faces(arguments.table, match[0],
+                r = run_of(rows, amplitude, rise, mesh, factor)
+                first = (first_broken_faces(arguments.table, r,
                                             arguments.length)
-                         if match else None)
+                         if r is not None else None)
                 if first is None:
                     cells.append("-")
                     continue
-                error = first - float(match[0]["spall_distance_theory"])
-                cells.append("%+.1f (%+.1f)" % (1e3 * error,
-                                                error / cell(match[0])))
+                error = first - float(r["spall_distance_theory"])
+                cells.append("%+.1f (%+.1f)" % (1e3 * error, error / cell(r)))
         print("%.1f | %.0f | %s" % (amplitude / arguments.tensile_strength,
                                     rise * 1e6, " | ".join(cells)))
 
 
+def run_of(rows, amplitude, rise, mesh, factor):
+    """The row of the run with that pulse, mesh and time-step factor, or
+    None."""
+    for r in rows:
+        if (float(r["pulse_amplitude"]) == amplitude and
+                float(r["rise_time"]) == rise and r["cells"] == mesh and
+                float(r["time_step_factor"]) == factor):
+            return r
+    return None
+
+
 def first_broken_faces(table, row, length):
     """Distance from the free end (m) of the centroid of the interfaces
-    that broke first: the first history row with broken faces, through
-    crack_area and crack_centroid_x (A_1 c_1 - A_0 c_0) / (A_1 - A_0). None
-    if the run's history is not beside the table or nothing broke."""
+    that broke first: crack_centroid_x at the first history row with a
+    crack area (faces that break in one interval, at two places, share
+    one centroid). None if the run's history is not beside the table or
+    nothing broke."""
     path = os.path.join(os.path.dirname(os.path.abspath(table)), "runs",
                         row["run"], "output", "history.csv")
     if not os.path.exists(path):
         return None
     with open(path) as stream:
-        area, centre = 0.0, 0.0
         for line in csv.DictReader(stream):
-            new_area, new_centre = float(line["crack_area"]), float(
-                line["crack_centroid_x"])
-            if new_area > 0:
-                return length - (new_area * new_centre - area * centre) / (
-                    new_area - area)
-            area, centre = new_area, new_centre
+            if float(line["crack_area"]) > 0:
+                return length - float(line["crack_centroid_x"])
     return None
 
 

@@ -1,6 +1,6 @@
 """The spalling bar as a 1-D chain of grains and interfaces: what the
 lattice's dispersion alone does to the first spall plane (issue 14,
-doc/validation.md, "Dispersion").
+doc/validation.md, "Convergence and dispersion").
 
 A bar of cells of length h along its axis is, for a plane wave, a chain of
 point masses: each grain is a spring E A / h between its two nodes of mass
@@ -175,7 +175,9 @@ def main():
                         help="the pulse's duration T (s)")
     parser.add_argument("--stiffness-factor", type=float, default=20.0,
                         help="k_t h / E (dimensionless)")
-    parser.add_argument("--time-step-factor", type=float, default=0.5)
+    parser.add_argument("--time-step-factor", type=float, default=0.5,
+                        help="the time step over the chain's stable step "
+                        "(dimensionless)")
     parser.add_argument("--map", action="store_true",
                         help="the error in cells against cells per rise")
     arguments = parser.parse_args()

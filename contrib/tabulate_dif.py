@@ -35,8 +35,10 @@ def main():
     parser = argparse.ArgumentParser(
         description=__doc__,
         formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--dynamic", required=True)
-    parser.add_argument("--static", required=True)
+    parser.add_argument("--dynamic", required=True,
+                        help="the dynamic study's table.csv")
+    parser.add_argument("--static", required=True,
+                        help="the quasi-static study's table.csv")
     parser.add_argument("--group", required=True,
                         help="comma-separated labels that define a group")
     parser.add_argument("--tensile-strength", type=float, default=10e6,

@@ -18,7 +18,8 @@ Usage (Debian's python3-scipy and gmsh):
 Run with `Geometry/Model = gmsh', `Grains/Grain model = mesh'. Grain k is
 Gmsh physical volume k (0 to N - 1); the box's faces are physical surfaces
 0 to 5 (x = 0, x = L_x, y = 0, y = L_y, z = 0, z = L_z), as for the `box'
-geometry. The seeds: N = V / (pi d^3 / 6) for the mean grain size d, drawn
+geometry (tag 0, as in parameter_files/ucs_cylinder.geo: Gmsh writes it,
+and deal.II reads it as material and boundary id 0). The seeds: N = V / (pi d^3 / 6) for the mean grain size d, drawn
 uniformly with no two closer than --regularity times d (rejection), then
 --lloyd steps of Lloyd's relaxation (each seed to its cell's centroid).
 """
@@ -343,8 +344,11 @@ def main():
                         help="the box's lengths L_x, L_y, L_z (m)")
     parser.add_argument("--mean-grain-size", type=float, default=0.006,
                         help="d (m)")
-    parser.add_argument("--seed", type=int, default=1)
-    parser.add_argument("--regularity", type=float, default=0.4)
+    parser.add_argument("--seed", type=int, default=1,
+                        help="the seeds' random generator's seed")
+    parser.add_argument("--regularity", type=float, default=0.4,
+                        help="the least distance between seeds over d "
+                        "(dimensionless)")
     parser.add_argument("--lloyd", type=int, default=0,
                         help="steps of Lloyd's relaxation")
     parser.add_argument("--mesh-size", type=float, default=0.002,

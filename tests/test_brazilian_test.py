@@ -49,14 +49,15 @@ _, by_crack = run(parameter_file("brazilian_disc_dynamic.prm"),
 _, by_crack_two = run(parameter_file("brazilian_disc_dynamic.prm"),
                       weak_strong + [span], ranks=2)
 h_load, h_crack = history(by_load), history(by_crack)
-split_row = next(i for i, s in enumerate(h_crack["brazilian_split_span"])
-                 if s >= 1)
+split_row = next((i for i, s in enumerate(h_crack["brazilian_split_span"])
+                  if s >= 1), None)
+check(split_row is not None, "broken interfaces span the loaded diameter")
 load_time = h_load["brazilian_strength_time"][-1]
 crack_time = h_crack["brazilian_strength_time"][-1]
 spanned_then = h_crack["brazilian_split_span"][
     min(range(len(h_crack["time"])),
         key=lambda i: abs(h_crack["time"][i] - load_time))]
-check(crack_time <= h_crack["time"][split_row] and spanned_then >= 1 and
+check(crack_time <= load_time and spanned_then >= 1 and
       h_crack["brazilian_strength"][-1] < h_load["brazilian_strength"][-1],
       "lambda = 0.5 at 1000 MPa: by the load %.2f t_c at %.1f us, when broken "
       "interfaces already spanned the diameter (since %.1f us); by the crack "

@@ -1,6 +1,6 @@
 """Spalling bar: what moves its first spall plane away from 1-D theory
-(issue 14, doc/validation.md, "Dispersion"). With Poisson's ratio 0 the
-bar of parameter_files/spalling_bar.prm has no lateral inertia, and a plane
+(issue 14, doc/validation.md, "Convergence and dispersion"). With
+Poisson's ratio 0 the bar of parameter_files/spalling_bar.prm has no lateral inertia, and a plane
 wave sees GrainFrac's grains and interfaces as the 1-D chain of
 contrib/spalling_chain.py: springs E A / h and k_t A (k_t = 20 E / h)
 between lumped masses rho A h / 2, the same bilinear tension law, the same

@@ -45,10 +45,14 @@ namespace GrainFrac
         "if its stress does not drop (dimensionless; 0: only Split drop "
         "decides). The span is cut into ten stretches along the diameter; "
         "each must have broken interfaces, within D/10 of the diameter, "
-        "whose area projected on the diameter's plane is half its length "
-        "times the thickness. A disc with weak and strong interfaces can "
-        "split with a dip of its load smaller than any drop that the "
-        "ringing of a dynamic test does not also make.");
+        "whose area projected on the diameter's plane is at least half its "
+        "length times the thickness. The broken area is summed, not traced "
+        "as a path: damage spread through the band counts as well. A "
+        "stretch must be at least as long as the interfaces near the "
+        "diameter (the square root of their largest area is the measure), "
+        "else a straight crack could miss one. A disc with weak and strong "
+        "interfaces can split with a dip of its load smaller than any drop "
+        "that the ringing of a dynamic test does not also make.");
     }
 
     void
@@ -89,7 +93,8 @@ namespace GrainFrac
       const double stretch = span / n_split_stretches;
       stretch_area         = stretch * thickness;
 
-      const auto &interfaces = simulator.interfaces();
+      const auto &interfaces        = simulator.interfaces();
+      double      largest_face_area = 0;
       face_stretch.assign(std::size_t(interfaces.n_batches()) * simd_width, -1);
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
         for (unsigned int l = 0; l < simd_width; ++l)
@@ -105,33 +110,30 @@ namespace GrainFrac
               continue;
             face_stretch[std::size_t(b) * simd_width + l] =
               std::min(int(along / stretch), int(n_split_stretches) - 1);
+            largest_face_area =
+              std::max(largest_face_area, interfaces.face(b, l).carried_area);
           }
+      largest_face_area = dealii::Utilities::MPI::max(largest_face_area,
+                                                      simulator.communicator());
+      require(std::sqrt(largest_face_area) <= stretch,
+              "Postprocess/" + name +
+                "/Split crack span = " + to_text(split_crack_span) +
+                ": its ten stretches are " + to_text(stretch) +
+                " m long, shorter than the interfaces near the loaded "
+                "diameter (up to about " +
+                to_text(std::sqrt(largest_face_area)) +
+                " m), so a straight crack could miss one. Raise the span or "
+                "refine the disc.");
     }
 
     unsigned int
     BrazilianTest::crossed_stretches(const Simulator &simulator) const
     {
-      // Broken area of each stretch, point by point, projected on the
-      // plane of the loaded diameter; initial cracks do not count.
-      const auto           &interfaces = simulator.interfaces();
-      const auto           &law        = simulator.interface_law();
-      std::vector<ExactSum> local(n_split_stretches);
-      if (law.has_damage())
-        for (std::size_t i = 0; i < face_stretch.size(); ++i)
-          if (face_stretch[i] >= 0)
-            {
-              const unsigned int b = i / simd_width, l = i % simd_width;
-              for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
-                {
-                  const auto point = law.point_state(b, q, l);
-                  if (point.damage >= 1 && point.failure_mode != 3)
-                    local[face_stretch[i]] +=
-                      interfaces.jxw(b, q)[l] *
-                      std::abs(interfaces.normal(
-                        b, q)[perpendicular_axis * simd_width + l]);
-                }
-            }
-      const auto   broken  = sums_over_ranks(local, simulator.communicator());
+      // Projected on the plane of the loaded diameter.
+      const auto   broken  = broken_area_by_group(simulator,
+                                               face_stretch,
+                                               n_split_stretches,
+                                               perpendicular_axis);
       unsigned int crossed = 0;
       for (const double area : broken)
         crossed += area >= 0.5 * stretch_area ? 1 : 0;

@@ -60,6 +60,37 @@ namespace GrainFrac
               dealii::Point<3>(global[0], global[1], global[2])};
     }
 
+    std::vector<double>
+    broken_area_by_group(const Simulator        &simulator,
+                         const std::vector<int> &face_group,
+                         const unsigned int      n_groups,
+                         const unsigned int      projection_axis)
+    {
+      const auto           &interfaces = simulator.interfaces();
+      const auto           &law        = simulator.interface_law();
+      std::vector<ExactSum> local(n_groups);
+      if (law.has_damage())
+        for (std::size_t i = 0; i < face_group.size(); ++i)
+          if (face_group[i] >= 0)
+            {
+              const unsigned int b = i / simd_width, l = i % simd_width;
+              for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
+                {
+                  const auto point = law.point_state(b, q, l);
+                  // Failure mode 3 marks an initial crack.
+                  if (point.damage < 1 || point.failure_mode == 3)
+                    continue;
+                  double area = interfaces.jxw(b, q)[l];
+                  if (projection_axis < 3)
+                    area *= std::abs(
+                      interfaces.normal(b,
+                                        q)[projection_axis * simd_width + l]);
+                  local[face_group[i]] += area;
+                }
+            }
+      return sums_over_ranks(local, simulator.communicator());
+    }
+
     std::array<double, 3>
     mesh_extent(const Simulator &simulator)
     {

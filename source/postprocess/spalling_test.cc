@@ -196,31 +196,18 @@ namespace GrainFrac
       // share of its face), not counting initial cracks; then the new spall
       // planes in the order they form, those of one interval from the free
       // end inward.
-      const auto           &interfaces = simulator.interfaces();
-      const auto           &law        = simulator.interface_law();
-      std::vector<ExactSum> local_broken(section_positions.size());
-      if (law_has_damage)
-        for (std::size_t i = 0; i < face_section.size(); ++i)
-          if (face_section[i] >= 0)
-            {
-              const unsigned int b = i / simd_width, l = i % simd_width;
-              for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
-                {
-                  const auto point = law.point_state(b, q, l);
-                  if (point.damage >= 1 && point.failure_mode != 3)
-                    local_broken[face_section[i]] += interfaces.jxw(b, q)[l];
-                }
-            }
       const auto broken =
-        sums_over_ranks(local_broken, simulator.communicator());
+        broken_area_by_group(simulator, face_section, section_positions.size());
 
       // The local strength: the mean normal traction over each section's
       // interfaces (tension positive), whose peak over the history rows is
       // what the section carried before it broke.
-      const auto tractions =
+      const auto &interfaces = simulator.interfaces();
+      const auto &law        = simulator.interface_law();
+      const auto  tractions =
         law_has_damage
-          ? law.point_tractions(interfaces, simulator.displacement())
-          : std::vector<double>();
+           ? law.point_tractions(interfaces, simulator.displacement())
+           : std::vector<double>();
       // Collective: the ranks decide together whether to sum (a rank
       // without interfaces has no tractions either); a law that reports no
       // tractions anywhere leaves the local strength at 0.

@@ -20,6 +20,10 @@ namespace GrainFrac
      * sigma_t over that time. Under a static pre-load (Pre-stress) the
      * stress starts from the pre-load's, reported as the initial stress, and
      * the rate of the dynamic part is (sigma_t - initial) over that time.
+     * sigma_t is the peak before the disc splits: when the stress drops by
+     * the Split drop once tensile cracks exist, or, with a Split crack
+     * span, when broken interfaces near the loaded diameter cover every
+     * stretch of that central share of it.
      */
     class BrazilianTest : public Postprocessor
     {
@@ -66,7 +70,7 @@ namespace GrainFrac
       double       split_drop       = 0.3;
       double       split_crack_span = 0;
       /** Which stretch of the split span each interface face lies in
-       * (face-major: batch * simd_width + lane), or -1. */
+       * (batch-major: batch * simd_width + lane), or -1. */
       std::vector<int> face_stretch;
       /** Per stretch: its length along the loaded diameter times the
        * thickness (m^2), the area a crack across it covers, projected. */

@@ -12,6 +12,7 @@
 #include <array>
 #include <string>
 #include <utility>
+#include <vector>
 
 namespace GrainFrac
 {
@@ -76,6 +77,21 @@ namespace GrainFrac
      * bounding box; collective. */
     std::pair<dealii::Point<3>, dealii::Point<3>>
     mesh_bounds(const Simulator &simulator);
+
+    /**
+     * The broken area (m^2) of each of @p n_groups groups of interface
+     * faces: the weights of the integration points with damage 1 that are
+     * not initial cracks, summed exactly over all ranks. @p face_group
+     * holds each face's group (index batch * simd_width + lane), or -1 for
+     * a face in none. With @p projection_axis below 3, each point's area is
+     * projected on the plane normal to that axis. A law without damage
+     * breaks nothing. Collective.
+     */
+    std::vector<double>
+    broken_area_by_group(const Simulator        &simulator,
+                         const std::vector<int> &face_group,
+                         unsigned int            n_groups,
+                         unsigned int            projection_axis = 3);
 
     /** The extent of the whole mesh along x, y and z (m); collective. */
     std::array<double, 3>
