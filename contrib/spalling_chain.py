@@ -9,8 +9,11 @@ k_t = factor E / h, between the facing nodes of two grains, with the
 bilinear tension law of the cohesive mixed-mode law (t_c at t_c / k_t, no
 traction at 2 G_I / t_c, unloading to the origin) and the penalty k_t in
 compression. The chain is integrated by the same central difference as
-GrainFrac, with the time step factor * 2 / omega_max, omega_max^2 =
-2 (k_g + k_i) / m the chain's highest frequency. A triangular pressure
+GrainFrac, with the time step factor * 2 / omega_max, omega_max the chain's
+highest frequency (2 (k_g + k_i) / m squared, with the lumped mass).
+--consistent-fraction beta blends the grains' consistent mass into the
+lumped one, (1 - beta) M_L + beta M_C, a less dispersive mass that stays
+explicit here, since grains share no nodes. A triangular pressure
 pulse enters at x = 0; the far end is free. The first spall plane is the
 first interface to break through.
 
@@ -74,18 +77,53 @@ class Chain:
     A = 1 m^2, so forces are tractions."""
 
     def __init__(self, n, h, modulus, density, strength, energy,
-                 stiffness_factor=20.0, time_step_factor=0.5):
+                 stiffness_factor=20.0, time_step_factor=0.5,
+                 consistent_fraction=0.0):
         self.n, self.h = n, h
-        self.mass = density * h / 2
+        # A grain's 2 x 2 mass block, (1 - beta) lumped + beta consistent:
+        # diagonal m_d, off-diagonal m_o. The grains share no nodes, so the
+        # mass matrix is block diagonal and its inverse is explicit, as a
+        # cell's is in GrainFrac's DG layout.
+        beta = consistent_fraction
+        self.mass_diagonal = density * h * ((1 - beta) / 2 + beta / 3)
+        self.mass_coupling = density * h * beta / 6
         self.grain_stiffness = modulus / h
         self.interface_stiffness = stiffness_factor * modulus / h
         self.strength = strength
         self.opening_at_strength = strength / self.interface_stiffness
         self.opening_at_break = max(2 * energy / strength,
                                     1.0001 * self.opening_at_strength)
-        omega_max = math.sqrt(2 * (self.grain_stiffness +
-                                   self.interface_stiffness) / self.mass)
-        self.time_step = time_step_factor * 2 / omega_max
+        self.time_step = time_step_factor * 2 / self.highest_frequency()
+
+    def highest_frequency(self, grains=16):
+        """omega_max (rad/s): the largest eigenvalue of M^-1 K of a free
+        chain of a few grains, as high as the long chain's."""
+        size = 2 * grains
+        stiffness = np.zeros((size, size))
+        mass = np.zeros((size, size))
+        for g in range(grains):
+            a, b = 2 * g, 2 * g + 1
+            for (i, j), k in (((a, b), self.grain_stiffness),
+                              ((b, b + 1), self.interface_stiffness)):
+                if j >= size:
+                    continue
+                stiffness[i, i] += k
+                stiffness[j, j] += k
+                stiffness[i, j] -= k
+                stiffness[j, i] -= k
+            mass[a, a] = mass[b, b] = self.mass_diagonal
+            mass[a, b] = mass[b, a] = self.mass_coupling
+        eigenvalues = np.linalg.eigvals(np.linalg.solve(mass, stiffness))
+        return math.sqrt(max(eigenvalues.real))
+
+    def inverse_mass(self, force):
+        """M^-1 force, grain by grain."""
+        d, o = self.mass_diagonal, self.mass_coupling
+        determinant = d * d - o * o
+        result = np.empty_like(force)
+        result[0::2] = (d * force[0::2] - o * force[1::2]) / determinant
+        result[1::2] = (d * force[1::2] - o * force[0::2]) / determinant
+        return result
 
     def interface_traction(self, opening, damage):
         """Bilinear tension softening with damage d = 1 - k / k_t on the
@@ -125,7 +163,7 @@ class Chain:
             force[1:-1:2] += traction
             force[2::2] -= traction
             force[0] += pulse(t, amplitude, rise, duration)
-            return force / self.mass
+            return self.inverse_mass(force)
 
         result = {"spall_distance": None, "spall_time": None,
                   "time": [0.0], "free_end_velocity": [0.0]}
@@ -178,6 +216,9 @@ def main():
     parser.add_argument("--time-step-factor", type=float, default=0.5,
                         help="the time step over the chain's stable step "
                         "(dimensionless)")
+    parser.add_argument("--consistent-fraction", type=float, default=0.0,
+                        help="beta of the mass (1 - beta) M_L + beta M_C "
+                        "(dimensionless, 0 to 1)")
     parser.add_argument("--map", action="store_true",
                         help="the error in cells against cells per rise")
     arguments = parser.parse_args()
@@ -191,7 +232,8 @@ def main():
     def chain(cells):
         return Chain(cells, L / cells, E, rho, t_c,
                      arguments.fracture_energy, factor,
-                     arguments.time_step_factor)
+                     arguments.time_step_factor,
+                     arguments.consistent_fraction)
 
     if not arguments.map:
         print("S_w = %.1f m/s" % speed)
@@ -213,7 +255,9 @@ def main():
         return
 
     print("the chain's first plane less theory (cells), time step factor "
-          "%g, stiffness factor %g" % (arguments.time_step_factor, factor))
+          "%g, stiffness factor %g, consistent fraction %g" % (
+              arguments.time_step_factor, factor,
+              arguments.consistent_fraction))
     spans = (2, 4, 8, 15, 30, 60)
     print("P_max / t_c | rise / T | " + " | ".join(
         "%d cells a rise" % s for s in spans))

@@ -14,6 +14,7 @@ with its specimen's static run. Per group it prints, in units of t_c: the
 static strength (static_strength), the pull-back (pullback_strength) and
 the local strength (spall_plane_peak_traction) for each pulse amplitude
 (pulse_amplitude), and both over the specimen's own static strength (DIF).
+With --image it also draws them, group by group, with the intervals.
 """
 
 import argparse
@@ -43,6 +44,9 @@ def main():
                         help="comma-separated labels that define a group")
     parser.add_argument("--tensile-strength", type=float, default=10e6,
                         help="t_c (Pa)")
+    parser.add_argument("--image", default=None,
+                        help="a PNG of the static strength, the pull-back "
+                        "and its DIF per group")
     arguments = parser.parse_args()
     labels = arguments.group.split(",")
     t_c = arguments.tensile_strength
@@ -81,6 +85,63 @@ def main():
             columns.append(" / ".join(cells))
         print("| " + " | ".join(group) + " | %d | " % len(seeds) +
               " | ".join(columns) + " |")
+    if arguments.image:
+        draw(arguments.image, groups, static, specimen, amplitudes, labels,
+             t_c)
+
+
+def draw(image, groups, static, specimen, amplitudes, labels, t_c):
+    """Left: the static strength and the pull-back per pulse; right: the
+    pull-back DIF per pulse; one column of points per group, 95 %
+    intervals."""
+    import matplotlib
+    # A file-only backend, selected before pyplot: no display is needed.
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    def order(group):
+        # By the leading number of each label ("60e9, 60e9, 60e9" -> 60e9).
+        return tuple(float(label.split(",")[0]) for label in group)
+
+    names = sorted(groups, key=order)
+    figure, (left, right) = plt.subplots(1, 2, figsize=(11, 4.2))
+    positions = range(len(names))
+
+    def plot(axes, values_of, label, marker, shift, colour):
+        means, errors = [], []
+        for group in names:
+            mean, interval = mean_and_interval(values_of(group))
+            means.append(mean)
+            errors.append(interval)
+        axes.errorbar([p + shift for p in positions], means, yerr=errors,
+                      fmt=marker, capsize=3, label=label, color=colour)
+
+    plot(left, lambda g: [static[g + (s,)] for s in
+                          sorted({r["seed"] for r in groups[g]})],
+         "static", "s", -0.15, "C0")
+    for k, amplitude in enumerate(amplitudes):
+        def pullback(g, over_static, amplitude=amplitude):
+            return [float(r["pullback_strength"]) / t_c /
+                    (static[specimen(r)] if over_static else 1)
+                    for r in groups[g]
+                    if float(r["pulse_amplitude"]) == amplitude]
+        plot(left, lambda g: pullback(g, False),
+             "pull-back, %g MPa" % (amplitude / 1e6), "o^"[k % 2],
+             0.15 * k, "C%d" % (k + 1))
+        plot(right, lambda g: pullback(g, True),
+             "pull-back DIF, %g MPa" % (amplitude / 1e6), "o^"[k % 2],
+             0.15 * k - 0.075, "C%d" % (k + 1))
+    for axes, ylabel in ((left, "strength / t_c"),
+                         (right, "dynamic / own static strength")):
+        axes.set_xticks(list(positions))
+        axes.set_xticklabels(["\n".join(label.replace(", ", ",\n")
+                                        for label in g) for g in names],
+                             fontsize=7)
+        axes.set_xlabel(" / ".join(labels))
+        axes.set_ylabel(ylabel)
+        axes.grid(alpha=0.3)
+        axes.legend(fontsize=8)
+    figure.tight_layout()
+    figure.savefig(image, dpi=110)
 
 
 if __name__ == "__main__":
