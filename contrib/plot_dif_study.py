@@ -202,15 +202,17 @@ def main():
     for convention, panel in zip(("mean", "scale"), panels):
         for name, marker in (("static", "^"), ("pull-back", "o"),
                              ("local", "s")):
-            amplitudes = [None] if name == "static" else bar_amplitudes
+            # A specimen's static strength once: with the rows of one pulse.
+            amplitudes = bar_amplitudes[:1] if name == "static" else \
+                bar_amplitudes
             for amplitude in amplitudes:
                 data = series(bar, definitions[name], "pulse_amplitude",
                               amplitude, convention)
-                label = name if amplitude is None else \
+                label = name if name == "static" else \
                     "%s, P_max %.0f MPa" % (name, amplitude / 1e6)
                 draw(panel, data, label, marker)
                 verdict("bar %s / t_c, eta_0 %s%s" % (
-                    name, convention, "" if amplitude is None else
+                    name, convention, "" if name == "static" else
                     ", %.0f MPa" % (amplitude / 1e6)), data)
         panel.set_title("spalling bar, eta_0 as the %s" % convention)
         finish(panel, list(data), "strength / t_c")
@@ -218,7 +220,8 @@ def main():
     figure.savefig(arguments.images + "/dif_strengths.png", dpi=110)
 
     figure, panel = plt.subplots(figsize=(6, 4.2))
-    static = series(disc, lambda r, s: s / t_c)
+    static = series(disc, lambda r, s: s / t_c, "pressure_amplitude",
+                    disc_amplitudes[0])
     draw(panel, static, "quasi-static sigma_t / t_c", "^")
     verdict("disc static / t_c", static)
     for amplitude, marker in zip(disc_amplitudes, "os"):
