@@ -5,6 +5,7 @@ import os
 import tempfile
 
 from grainfrac_testing import check, run
+from grainfrac_testing import parameter_file as shipped_file
 
 folder = tempfile.mkdtemp(prefix="grainfrac_bad_input_", dir=os.getcwd())
 typo = os.path.join(folder, "typo.prm")
@@ -94,6 +95,11 @@ cases = [
     ("unknown boundary id", None, ["Boundary conditions/Active loads=fixed",
                                    "Boundary conditions/fixed/Boundary ids=42"],
      ["Boundary ids", "42"]),
+    ("split span of stretches shorter than the interfaces",
+     shipped_file("brazilian_disc.prm"),
+     ["Geometry/brazilian disc/Disc refinements=2",
+      "Postprocess/brazilian test/Split crack span=0.6"],
+     ["Split crack span", "shorter than the interfaces", "refine the disc"]),
 ]
 for label, parameter_file, settings, expected in cases:
     result, output = run(parameter_file, settings + ["End time=1e-6"], expect_success=False)
