@@ -62,6 +62,7 @@
 #include <grainfrac/interfaces/interface_set.h>
 #include <grainfrac/interfaces/linear_elastic_law.h>
 #include <grainfrac/interfaces/mixed_mode_cohesive_law.h>
+#include <grainfrac/time_integration/blended_mass.h>
 #include <grainfrac/time_integration/central_difference.h>
 
 #include "fused_elastic_step.h"
@@ -1179,6 +1180,22 @@ main(int argc, char **argv)
           << ", \"fused_difference\": " << fused_difference;
       }
     matrix_free_figures << time_voronoi_step(ours.full, dt);
+    // The update with the blended mass (Time stepping/Consistent mass
+    // fraction = 0.5) in place of the lumped one: a dense 8 x 8 product per
+    // cell whose block is read once for the three components.
+    {
+      BlendedMass blended;
+      blended.reinit(layout, grains, inverse_mass, 0.5);
+      AlignedDoubles velocity = layout.make_vector(), displacement = u;
+      const double   blended_update = per_cell_step(steps, [&]() {
+        integrator.update(
+          layout, force, blended, dt, dt, velocity, displacement);
+      });
+      matrix_free_figures << ", \"blended_update_ns_per_cell_step\": "
+                          << ns(blended_update)
+                          << ", \"blended_update_over_lumped\": "
+                          << blended_update / ours.update;
+    }
     const double reference =
       time_dealii_step(std::max(1u, steps / 50),
                        u_dealii,

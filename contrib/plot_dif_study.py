@@ -34,6 +34,7 @@ homogeneous specimen beyond the interval.
 import argparse
 import csv
 import math
+import os
 import statistics
 import sys
 
@@ -71,6 +72,41 @@ def read(table):
     if not rows:
         sys.exit("error: %s has no finished runs" % table)
     return rows
+
+
+def require_broken(table, rows, column="force_right_x", remaining=0.9):
+    """Exits naming the quasi-static runs whose end force had not fallen
+    below `remaining' of its peak after the peak: their peak has not
+    passed, and their table value is the force at the end time, not a
+    strength. (A very heterogeneous bar, lambda = 0.5, may keep a share of
+    its load long after its peak as its last bridges break, so the peak's
+    passing is the test, not the break.) A bar of soft grains (a
+    strong phase contrast, Weibull moduli) reaches t_c later than the
+    homogeneous one, and a fixed End time can cut it off before it breaks.
+    The histories are those the study driver keeps beside its table."""
+    unbroken = []
+    for row in rows:
+        history = os.path.join(os.path.dirname(os.path.abspath(table)),
+                               "runs", row["run"], "output", "history.csv")
+        if not os.path.exists(history):
+            sys.exit("error: %s has no history %s to check that the run "
+                     "broke" % (table, history))
+        with open(history) as stream:
+            forces = [float(r[column]) for r in csv.DictReader(stream)]
+        # A broken bar's end force rings about zero (the halves spring
+        # back), so the test is its least value after the peak, not the
+        # last.
+        peak = forces.index(max(forces)) if forces else 0
+        if not forces or min(forces[peak + 1:], default=forces[peak]) > \
+                remaining * forces[peak]:
+            unbroken.append(row["run"])
+    if unbroken:
+        sys.exit("error: %d quasi-static runs of %s had not passed their "
+                 "peak by their end time (the end force stayed above %g of "
+                 "its largest value), so their strength is not known: raise "
+                 "End time and run them again: "
+                 "%s" % (len(unbroken), table, remaining,
+                         ", ".join(unbroken)))
 
 
 def key(row):
@@ -165,8 +201,9 @@ def main():
     arguments = parser.parse_args()
     t_c = arguments.tensile_strength
 
-    bar = joined(read(arguments.bar_dynamic), read(arguments.bar_static),
-                 "static_strength")
+    bar_static = read(arguments.bar_static)
+    require_broken(arguments.bar_static, bar_static)
+    bar = joined(read(arguments.bar_dynamic), bar_static, "static_strength")
     disc = joined(read(arguments.disc_dynamic), read(arguments.disc_static),
                   "brazilian_strength")
     bar_amplitudes = sorted({float(r["pulse_amplitude"]) for r, _ in bar})

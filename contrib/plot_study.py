@@ -7,11 +7,14 @@ Usage:
         --y COLUMN [COLUMN ...] [--group COLUMN] [--where COLUMN=VALUE ...] \
         [--log-x] [--homogeneous COLUMN] [--xlabel TEXT] [--ylabel TEXT] \
         [--title TEXT] [--reference Y] [--group-format FORMAT] \
-        [--group-scale FACTOR] [--bin COLUMN]
+        [--group-scale FACTOR] [--bin COLUMN] [--spread ci95|sd]
 
 Rows with the same x (and group) are one point: the mean, an error bar of
-one standard deviation over them (the seeds, say), and every run as a small
-dot; the means and standard deviations are printed too. --group draws one series per value of a column, --y with several
+the 95 % confidence interval of that mean over them (the seeds, say;
+Student's t), and every run as a small dot; the means, the intervals and
+the standard deviations are printed too. --spread sd draws one standard
+deviation instead, the scatter of single runs rather than the uncertainty
+of the mean. --group draws one series per value of a column, --y with several
 columns one series per column. --where keeps the rows whose column has that
 value (as written in the table). --homogeneous COLUMN names the column
 whose value 0 means homogeneous (the homogeneity index): as x, those runs
@@ -35,6 +38,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import matplotlib.ticker  # noqa: E402
+
+from plot_dif_study import mean_and_interval  # noqa: E402
 
 
 def number(text, column):
@@ -64,6 +69,9 @@ def main():
     parser.add_argument("--group-format")
     parser.add_argument("--group-scale", type=float, default=1.0)
     parser.add_argument("--bin")
+    parser.add_argument("--spread", choices=("ci95", "sd"), default="ci95",
+                        help="error bars: the 95 %% confidence interval of "
+                        "the mean (default) or one standard deviation")
     arguments = parser.parse_args()
 
     with open(arguments.table) as stream:
@@ -142,8 +150,12 @@ def main():
             points.setdefault(key, []).append(number(r[y], y))
             abscissae.setdefault(key, []).append(x)
 
-        def spread(values):
+        def deviation(values):
             return statistics.stdev(values) if len(values) > 1 else 0.
+
+        def spread(values):
+            return deviation(values) if arguments.spread == "sd" \
+                else mean_and_interval(values)[1]
 
         keys = sorted(points,
                       key=lambda k: position(statistics.fmean(abscissae[k])))
@@ -154,10 +166,11 @@ def main():
         where = [position(x) for x in order]
         # The numbers behind the figure, for the report.
         print("%s: %s" % (label, "; ".join(
-            "%s = %s: %.4g +- %.2g (n = %d)" % (
+            "%s = %s: %.4g +- %.2g (95 %% interval; sd %.2g, n = %d)" % (
                 arguments.x, "homogeneous" if position(x) != x else "%g" % x,
-                m, d, len(points[k]))
-            for x, m, d, k in zip(order, means, spreads, keys))))
+                m, mean_and_interval(points[k])[1], deviation(points[k]),
+                len(points[k]))
+            for x, m, k in zip(order, means, keys))))
         for k in keys:
             axes.plot([position(x) for x in abscissae[k]], points[k], ".",
                       color=colour, alpha=0.35, markersize=4)

@@ -22,7 +22,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from plot_dif_study import mean_and_interval, read  # noqa: E402
+from plot_dif_study import mean_and_interval, read, require_broken  # noqa: E402,E501
 
 
 def formatted(values, digits):
@@ -54,8 +54,10 @@ def main():
     def specimen(row):
         return tuple(row[label] for label in labels) + (row["seed"],)
 
+    static_rows = read(arguments.static)
+    require_broken(arguments.static, static_rows)
     static = {specimen(row): float(row["static_strength"]) / t_c
-              for row in read(arguments.static)}
+              for row in static_rows}
     groups = {}
     for row in read(arguments.dynamic):
         if specimen(row) not in static:

@@ -40,7 +40,8 @@ foreach(case wave_in_bar energy_conservation stability mpi_consistency
              compression_test spalling_test spalling_bar crack_tip
              heterogeneity_study uniaxial_compression restart input_fuzz
              named_instances benchmark_operators grain_structure granite_gbm pre_stress
-             triaxial_compression dynamic_pre_stress strength_definitions)
+             triaxial_compression dynamic_pre_stress strength_definitions
+             mineral_phases)
   add_test(NAME run/${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${case}.py)
   set_tests_properties(run/${case} PROPERTIES

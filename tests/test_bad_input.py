@@ -100,6 +100,10 @@ cases = [
      ["Geometry/brazilian disc/Disc refinements=2",
       "Postprocess/brazilian test/Split crack span=0.6"],
      ["Split crack span", "shorter than the interfaces", "refine the disc"]),
+    ("blended mass with grains of many cells",
+     shipped_file("granite_gbm.prm"),
+     ["Time stepping/Consistent mass fraction=0.5"],
+     ["Consistent mass fraction", "grains of one cell"]),
 ]
 for label, parameter_file, settings, expected in cases:
     result, output = run(parameter_file, settings + ["End time=1e-6"], expect_success=False)

@@ -2,8 +2,9 @@
 total energy of the grain assembly (kinetic + grain strain + interface)
 up to an oscillation of order (omega dt)^2 that does not drift. A free bar
 with a smooth initial velocity field of zero mean (no rigid motion) is run for 2000 steps; the total
-energy must stay within 0.1 % of its initial value. The same bar of 12
-Voronoi grains of two phases, whose cells share their nodes, is run too."""
+energy must stay within 0.1 % of its initial value. The same bar with the
+blended mass (half lumped, half consistent) and of 12 Voronoi grains of two
+phases, whose cells share their nodes, is run too."""
 
 from grainfrac_testing import check, history, run, summary
 
@@ -51,6 +52,10 @@ def check_conserved(what, settings):
 
 
 check_conserved("one-cell grains", [])
+# The blended mass: the kinetic energy is 1/2 v^T M v of the same blocks
+# the update inverts.
+check_conserved("one-cell grains, blended mass",
+                ["Time stepping/Consistent mass fraction=0.5"])
 # Grains of many cells: 12 Voronoi grains of two phases (different E and
 # density), their nodes tied (GrainNodeTies).
 check_conserved("Voronoi grains", [

@@ -243,11 +243,11 @@ check(code == 1 and "unknown entries variatons" in text,
       "a mistyped entry is refused by name: " + text.strip().splitlines()[-1])
 
 # The shipped studies expand to the documented number of runs (the two
-# main ones: 6 indices x 5 seeds x 3 loadings + 3 homogeneous), and
+# main ones: 6 indices x 10 seeds x 3 loadings + 3 homogeneous), and
 # grainfrac accepts the settings of the first and the last (10 steps each).
-expected_runs = {"brazilian_heterogeneity.json": 93,
-                 "spalling_heterogeneity.json": 93,
-                 "spalling_strength_model.json": 82,
+expected_runs = {"brazilian_heterogeneity.json": 183,
+                 "spalling_heterogeneity.json": 183,
+                 "spalling_strength_model.json": 162,
                  "granite_grain_size.json": 9,
                  "triaxial_confinement.json": 5,
                  "spalling_prestress.json": 35,

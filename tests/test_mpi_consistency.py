@@ -4,11 +4,13 @@ summary.json but the timings and the rank count. Every node sums its forces
 in an order its cell fixes, and every global sum is exact (ExactSum), so
 that nothing is left to the partition.
 
-Six runs, each reduced to seconds:
+Seven runs, each reduced to seconds:
 - a Weibull bar (lambda = 3, 4,000 grains) pushed together and sheared at
   one end: damage, tensile and shear cracks, penalty contact and Coulomb
   friction, the case in which a point on its onset surface would tip either
   way if the sums were not reproducible;
+- the same with the blended mass (Consistent mass fraction = 0.5), whose
+  cells at the prescribed end have blocks of their own;
 - the elastic default case;
 - the prism of randomly perturbed grains of uniaxial_compression_irregular.prm
   (general, non-affine cells, mass damping);
@@ -65,6 +67,20 @@ check(sheared["shear_cracks"][-1] > 0 and sheared["tensile_cracks"][-1] > 0
       "to %.3e J, friction dissipation %.3e J" % (
           sheared["shear_cracks"][-1], sheared["tensile_cracks"][-1],
           max(sheared["contact_energy"]), sheared["friction_dissipation"][-1]))
+
+# The blended mass (Time stepping/Consistent mass fraction): its blocks are
+# per cell, those of the cells with prescribed components of their own.
+blended = identical_on_ranks(
+    "pulled_bar_weibull.prm",
+    ["End time=2.5e-5",
+     "Output/Write solution=false",
+     "Time stepping/Consistent mass fraction=0.5",
+     "Boundary conditions/velocity/Components=x, y",
+     "Boundary conditions/velocity/Velocity=-1; 6; 0"],
+    "sheared Weibull bar, blended mass")
+check(blended["shear_cracks"][-1] > 0 and blended["tensile_cracks"][-1] > 0,
+      "sheared Weibull bar, blended mass: %d shear and %d tensile cracks" % (
+          blended["shear_cracks"][-1], blended["tensile_cracks"][-1]))
 
 identical_on_ranks("default.prm",
                    ["End time=2.5e-5", "Output/Solution interval=1e-5"],

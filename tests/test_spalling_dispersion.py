@@ -13,7 +13,10 @@ stable step is its own), and the first spall plane of the `spalling test'
 is the chain's first broken interface, within half a cell. So what the
 3-D bar with Poisson's ratio 0 adds to 1-D theory is the lattice's
 dispersion and nothing else; lateral inertia (Poisson's ratio 0.25, the
-file's) is the rest (doc/validation.md)."""
+file's) is the rest (doc/validation.md). With half the consistent mass
+(Time stepping/Consistent mass fraction = 0.5) the bar is the chain of the
+same blended mass too, and the sharp pulse's plane, two cells short with
+the lumped mass, comes within one cell of theory."""
 
 import math
 import os
@@ -32,8 +35,11 @@ length, cells = 0.4, 160
 cell = length / cells
 speed = math.sqrt(E / (rho * (1 + 1 / 20.0)))
 
-for amplitude, rise in ((20e6, 8e-6), (15e6, 4e-6)):
+planes = {}
+for amplitude, rise, beta in ((20e6, 8e-6, 0), (15e6, 4e-6, 0),
+                              (15e6, 4e-6, 0.5)):
     _, output = run(parameter_file("spalling_bar.prm"), [
+        "Time stepping/Consistent mass fraction=%g" % beta,
         "Grains/Poisson's ratio=0",
         "Interfaces/cohesive mixed mode/Mode I fracture energy=%g" % G_I,
         "Interfaces/cohesive mixed mode/Mode II fracture energy=%g" %
@@ -43,7 +49,8 @@ for amplitude, rise in ((20e6, 8e-6), (15e6, 4e-6)):
         "Output/Write solution=false",
     ])
     h = history(output)
-    chain = spalling_chain.Chain(cells, cell, E, rho, t_c, G_I)
+    chain = spalling_chain.Chain(cells, cell, E, rho, t_c, G_I,
+                                 consistent_fraction=beta)
     model = chain.simulate(amplitude, rise, T, h["time"][-1])
     check(model["spall_distance"] is not None, "the chain spalls")
     times = np.array(h["time"])
@@ -53,9 +60,10 @@ for amplitude, rise in ((20e6, 8e-6), (15e6, 4e-6)):
                          model["free_end_velocity"])
     difference = np.abs(velocity - expected).max() / expected.max()
     check(difference < 0.01,
-          "%.0f MPa, %.0f us rise: free-surface velocity against the chain's "
-          "until it spalls at %.1f us: largest difference %.2f %% of its "
-          "%.3f m/s peak" % (amplitude / 1e6, rise * 1e6,
+          "%.0f MPa, %.0f us rise, consistent mass fraction %g: free-surface "
+          "velocity against the chain's until it spalls at %.1f us: largest "
+          "difference %.2f %% of its %.3f m/s peak" % (
+              amplitude / 1e6, rise * 1e6, beta,
                              model["spall_time"] * 1e6, 100 * difference,
                              expected.max()))
     plane = h["spall_distance_1"][-1]
@@ -65,3 +73,11 @@ for amplitude, rise in ((20e6, 8e-6), (15e6, 4e-6)):
           "(1-D theory %.1f mm: %+.1f cells)" % (
               1e3 * plane, 1e3 * model["spall_distance"], 1e3 * theory,
               (plane - theory) / cell))
+    planes[beta] = (plane - theory) / cell
+
+# Half the consistent mass cancels most of the lumped lattice's dispersion:
+# the sharp pulse's plane, two cells short with the lumped mass, comes
+# within one cell of 1-D theory.
+check(abs(planes[0.5]) < 1 and abs(planes[0.5]) < abs(planes[0]) - 1,
+      "15 MPa, 4 us rise: the plane is %+.1f cells from 1-D theory with the "
+      "blended mass, %+.1f with the lumped one" % (planes[0.5], planes[0]))

@@ -50,6 +50,18 @@ namespace GrainFrac
                       "(1/s), for quasi-static loading. Dynamic problems run "
                       "undamped (0).");
     prm.declare_entry(
+      "Consistent mass fraction",
+      "0",
+      dealii::Patterns::Double(0, 1),
+      "beta in the grains' mass M = (1 - beta) M_lumped + beta "
+      "M_consistent (dimensionless, 0 to 1). 0, the default, is the "
+      "paper's lumped mass; 0.5 cancels most of the lumped lattice's "
+      "dispersion of short waves (doc/validation.md: a spall plane within "
+      "1.2 cells of 1-D theory up to 15 cells a rise) for a stable step "
+      "about 0.7 times the lumped one in 3-D. The mass stays explicit, one "
+      "8 x 8 block per cell (1 KB a cell), so it needs grains of one cell "
+      "(Grains/Grain model = cells, the default).");
+    prm.declare_entry(
       "Maximum number of steps",
       "0",
       dealii::Patterns::Integer(0),
@@ -145,6 +157,8 @@ namespace GrainFrac
       prm.get_bool("Allow unstable time step");
     time_stepping.mass_damping_coefficient =
       prm.get_double("Mass damping coefficient");
+    time_stepping.consistent_mass_fraction =
+      prm.get_double("Consistent mass fraction");
     time_stepping.power_iterations = prm.get_integer("Power iterations");
     time_stepping.maximum_steps    = prm.get_integer("Maximum number of steps");
     time_stepping.stability_check_interval =

@@ -301,6 +301,24 @@ namespace GrainFrac
     ties.tie_inverse_mass(mass, inverse_mass);
     loads.constrain_inverse_mass(inverse_mass);
     ties.mark_prescribed(inverse_mass);
+    const double consistent_fraction =
+      parameters.time_stepping.consistent_mass_fraction;
+    if (consistent_fraction > 0 && ties.active())
+      {
+        std::ostringstream message;
+        message << "Time stepping/Consistent mass fraction = "
+                << consistent_fraction
+                << " needs grains of one cell: the blended mass is one block "
+                   "per cell, and the cells of a grain share their nodes. Set "
+                   "it to 0 for grains of many cells.";
+        throw InputError(message.str());
+      }
+    blended_mass.reinit(layout,
+                        grain_operator,
+                        inverse_mass,
+                        consistent_fraction);
+    if (blended_mass.active())
+      blended_scratch = layout.make_vector();
 
     double local_speed = 0;
     for (unsigned int m = 0; m < grain_materials.n_materials(); ++m)
@@ -318,6 +336,7 @@ namespace GrainFrac
                                 grain_operator,
                                 interface_set,
                                 ties,
+                                blended_mass,
                                 mpi_communicator,
                                 parameters.time_stepping.power_iterations);
     end_phase("stable step");
@@ -570,6 +589,14 @@ namespace GrainFrac
       1. / (1 + 0.5 * integrator.damping_coefficient() * dt);
     const std::size_t n =
       std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
+    if (blended_mass.active())
+      {
+        blended_mass.apply_inverse(f, blended_scratch);
+        for (std::size_t i = 0; i < n; ++i)
+          velocity_at_step[i] =
+            damping * (v[i] + half_velocity_step * blended_scratch[i]);
+        return;
+      }
     for (std::size_t i = 0; i < n; ++i)
       velocity_at_step[i] =
         damping * (v[i] + half_velocity_step * inverse_mass[i] * f[i]);
@@ -634,12 +661,20 @@ namespace GrainFrac
   Simulator::kinetic_energy_and_speed(const AlignedDoubles &velocity) const
   {
     using V                    = VectorizedDouble;
-    const double *const mass   = grain_operator.lumped_mass().data();
     const double *const values = velocity.data();
+    // 1/2 v^T M v, with the lumped mass M v is the lumped masses times v.
+    const double *momentum = nullptr;
+    if (blended_mass.active())
+      {
+        blended_mass.apply(velocity, blended_scratch);
+        momentum = blended_scratch.data();
+      }
+    const double *const mass = grain_operator.lumped_mass().data();
     const ExactSum      energy =
       layout.sum_over_owned_cells([&](const std::size_t i) {
         const V velocity_i = load(values + i);
-        return 0.5 * load(mass + i) * velocity_i * velocity_i;
+        return momentum ? 0.5 * load(momentum + i) * velocity_i
+                        : 0.5 * load(mass + i) * velocity_i * velocity_i;
       });
     double local_speed_squared = 0;
     for (unsigned int b = 0; b < layout.n_owned_batches(); ++b)
@@ -860,14 +895,17 @@ namespace GrainFrac
   Simulator::advance_one_step()
   {
     const double velocity_step = step_number == 0 ? 0.5 * dt : dt;
-    const auto   result        = integrator.update(layout,
-                                          f,
-                                          inverse_mass,
-                                          grain_operator.lumped_mass(),
-                                          velocity_step,
-                                          dt,
-                                          v,
-                                          d);
+    const auto   result =
+      blended_mass.active()
+          ? integrator.update(layout, f, blended_mass, velocity_step, dt, v, d)
+          : integrator.update(layout,
+                            f,
+                            inverse_mass,
+                            grain_operator.lumped_mass(),
+                            velocity_step,
+                            dt,
+                            v,
+                            d);
     if (integrator.damping_coefficient() > 0)
       {
         loads.restore_prescribed(dt, d, v);

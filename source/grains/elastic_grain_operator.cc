@@ -280,6 +280,30 @@ namespace GrainFrac
       require(message.empty(), message);
   }
 
+  std::array<double, 64>
+  ElasticGrainOperator::consistent_mass(const unsigned int slot) const
+  {
+    std::array<double, 64> block{};
+    if (layout->is_padding(slot))
+      return block;
+    const auto jacobians = gauss_jacobians(cell_vertices(layout->cell(slot)));
+    // The cell's density from its lumped masses, which integrate it exactly
+    // (reinit() checked the volume positive).
+    double cell_mass = 0;
+    for (unsigned int v = 0; v < 8; ++v)
+      cell_mass += node_mass(slot, v);
+    const double density = cell_mass / volumes[slot];
+    for (unsigned int q = 0; q < 8; ++q)
+      {
+        const double weight = density * dealii::determinant(jacobians[q]) / 8.;
+        for (unsigned int i = 0; i < 8; ++i)
+          for (unsigned int j = 0; j < 8; ++j)
+            block[8 * i + j] += weight * trilinear_shape_value(i, q) *
+                                trilinear_shape_value(j, q);
+      }
+    return block;
+  }
+
   double
   ElasticGrainOperator::largest_modulus_factor() const
   {

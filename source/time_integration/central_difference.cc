@@ -65,4 +65,89 @@ namespace GrainFrac
       }
     return result;
   }
+
+  CentralDifference::UpdateResult
+  CentralDifference::update(const DofLayout      &layout,
+                            const AlignedDoubles &force,
+                            const BlendedMass    &mass,
+                            const double          velocity_step,
+                            const double          displacement_step,
+                            AlignedDoubles       &velocity,
+                            AlignedDoubles       &displacement) const
+  {
+    using V                       = VectorizedDouble;
+    constexpr unsigned int W      = simd_width;
+    constexpr std::size_t  stride = DofLayout::component_stride;
+    const double           c_old  = 1 - 0.5 * alpha * velocity_step;
+    const double           c_new  = 1. / (1 + 0.5 * alpha * velocity_step);
+    const V                keep   = broadcast(c_old * c_new),
+            kick                  = broadcast(velocity_step * c_new),
+            dt_d                  = broadcast(displacement_step),
+            work_factor           = broadcast(alpha * velocity_step);
+    UpdateResult result;
+    for (unsigned int b = 0; b < layout.n_owned_batches(); ++b)
+      {
+        const std::size_t first    = std::size_t(b) * DofLayout::dofs_per_batch;
+        double *__restrict v       = velocity.data() + first;
+        double *__restrict d       = displacement.data() + first;
+        const double *__restrict f = force.data() + first;
+        // Components that share a block (all three, unless one has a
+        // prescribed node in the batch) read it once: the blocks, not the
+        // nodal fields, are most of the memory traffic.
+        const bool shared =
+          mass.inverse_block(b, 0) == mass.inverse_block(b, 1) &&
+          mass.inverse_block(b, 0) == mass.inverse_block(b, 2);
+        V acceleration[3][8] = {};
+        for (unsigned int c = 0; c < 3; ++c)
+          {
+            if (shared && c > 0)
+              break;
+            const double *__restrict invm = mass.inverse_block(b, c);
+            for (unsigned int i = 0; i < 8; ++i)
+              for (unsigned int j = 0; j < 8; ++j)
+                {
+                  const V entry = load(invm + (8 * i + j) * W);
+                  if (shared)
+                    for (unsigned int k = 0; k < 3; ++k)
+                      acceleration[k][i] +=
+                        entry * load(f + k * stride + j * W);
+                  else
+                    acceleration[c][i] += entry * load(f + c * stride + j * W);
+                }
+          }
+        V v_mid[3][8];
+        for (unsigned int c = 0; c < 3; ++c)
+          for (unsigned int i = 0; i < 8; ++i)
+            {
+              const std::size_t k     = c * stride + i * W;
+              const V           v_old = load(v + k);
+              const V v_new = keep * v_old + kick * acceleration[c][i];
+              v_mid[c][i]   = 0.5 * (v_old + v_new);
+              store(v + k, v_new);
+              store(d + k, load(d + k) + dt_d * v_new);
+            }
+        if (alpha == 0)
+          continue;
+        // The damping's power on the free components, v^T M v: their
+        // blocks do not couple them to prescribed ones, whose inverse
+        // diagonal is 0.
+        V dissipated = {};
+        for (unsigned int c = 0; c < 3; ++c)
+          {
+            const double *__restrict m    = mass.block(b, c);
+            const double *__restrict invm = mass.inverse_block(b, c);
+            for (unsigned int i = 0; i < 8; ++i)
+              {
+                V momentum = {};
+                for (unsigned int j = 0; j < 8; ++j)
+                  momentum += load(m + (8 * i + j) * W) * v_mid[c][j];
+                const V free =
+                  load(invm + 9 * i * W) > 0. ? broadcast(1.) : broadcast(0.);
+                dissipated += free * v_mid[c][i] * momentum;
+              }
+          }
+        result.damping_dissipation.add_lanes(work_factor * dissipated);
+      }
+    return result;
+  }
 } // namespace GrainFrac

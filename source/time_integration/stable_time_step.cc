@@ -25,6 +25,7 @@ namespace GrainFrac
                             const ElasticGrainOperator &grains,
                             const InterfaceSet         &interfaces,
                             const GrainNodeTies        &ties,
+                            const BlendedMass          &blended_mass,
                             MPI_Comm                    communicator,
                             const unsigned int          iterations)
   {
@@ -61,15 +62,22 @@ namespace GrainFrac
         for (std::size_t i = 0; i < n_owned; ++i)
           x[i] = node_mass[i] > 0 ? x[i] / node_mass[i] : 0.;
       }
+    // M x, for the mass norm.
+    AlignedDoubles mx;
+    if (blended_mass.active())
+      mx = layout.make_vector();
     double lambda = 0;
     for (unsigned int iteration = 0; iteration < iterations; ++iteration)
       {
         // Normalise in the mass norm: x^T M x = 1. The sums are exact over
         // the cells, so that the step does not depend on the partition.
+        if (blended_mass.active())
+          blended_mass.apply(x, mx);
         const double norm = std::sqrt(
           sum_over_ranks(layout.sum_over_owned_cells([&](const std::size_t i) {
             const auto xi = load(x.data() + i);
-            return load(mass.data() + i) * xi * xi;
+            return blended_mass.active() ? load(mx.data() + i) * xi
+                                         : load(mass.data() + i) * xi * xi;
           }),
                          communicator));
         for (std::size_t i = 0; i < n_owned; ++i)
@@ -96,8 +104,15 @@ namespace GrainFrac
               kx[i] = 0.;
             ties.sum_over_groups(kx);
           }
-        for (std::size_t i = 0; i < n_owned; ++i)
-          x[i] = node_mass[i] > 0 ? -kx[i] / node_mass[i] : 0.;
+        if (blended_mass.active())
+          {
+            blended_mass.apply_inverse(kx, x);
+            for (std::size_t i = 0; i < n_owned; ++i)
+              x[i] = -x[i];
+          }
+        else
+          for (std::size_t i = 0; i < n_owned; ++i)
+            x[i] = node_mass[i] > 0 ? -kx[i] / node_mass[i] : 0.;
         // Ghost and padding entries of kx collected forces of other cells;
         // clear them so that the next product starts clean.
         for (std::size_t i = n_owned; i < kx.size(); ++i)

@@ -29,6 +29,7 @@ namespace GrainFrac
       double       fixed_time_step; // s; 0: C dt_stable
       bool         allow_unstable_step;
       double       mass_damping_coefficient; // 1/s
+      double       consistent_mass_fraction; // 0: lumped mass
       unsigned int maximum_steps;            // 0: no limit
       unsigned int power_iterations;
       unsigned int stability_check_interval; // steps

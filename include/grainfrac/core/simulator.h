@@ -26,6 +26,7 @@
 #include <grainfrac/output/summary_values.h>
 #include <grainfrac/postprocess/manager.h>
 #include <grainfrac/statics/static_solver.h>
+#include <grainfrac/time_integration/blended_mass.h>
 #include <grainfrac/time_integration/central_difference.h>
 #include <grainfrac/time_integration/stable_time_step.h>
 
@@ -332,16 +333,19 @@ namespace GrainFrac
     GrainNodeTies        ties;
     unsigned long long   interface_count = 0;
     CentralDifference    integrator;
+    BlendedMass          blended_mass; // inactive: the lumped mass
     TimeStepLimits       limits;
 
     AlignedDoubles d, v, f, inverse_mass, velocity_at_step;
-    double         dt           = 0;
-    double         current_time = 0;
-    unsigned int   step_number  = 0;
-    ExactSum       local_damping; // J, this rank
-    double         reference_energy       = 0;
-    double         kinetic_energy_at_step = 0;
-    double         max_wave_speed         = 0;
+    // M^{-1} f or M v of the blended mass, between two uses.
+    mutable AlignedDoubles blended_scratch;
+    double                 dt           = 0;
+    double                 current_time = 0;
+    unsigned int           step_number  = 0;
+    ExactSum               local_damping; // J, this rank
+    double                 reference_energy       = 0;
+    double                 kinetic_energy_at_step = 0;
+    double                 max_wave_speed         = 0;
 
     // The periodic actions, each scheduled by its own object.
     PeriodicSchedule                      history_schedule;

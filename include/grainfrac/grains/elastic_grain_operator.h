@@ -7,6 +7,7 @@
 #include <grainfrac/core/exact_sum.h>
 #include <grainfrac/grains/grain_materials.h>
 
+#include <array>
 #include <functional>
 #include <vector>
 
@@ -103,6 +104,15 @@ namespace GrainFrac
     {
       return volumes[slot];
     }
+
+    /**
+     * The consistent mass rho int N_i N_j dV of the cell in @p slot (kg),
+     * row-major 8 x 8 over its nodes, with the 2 x 2 x 2 Gauss points of the
+     * stiffness. Its row sums are the lumped masses (sum_j N_j = 1), so a
+     * blend of the two keeps every node's share of the mass.
+     */
+    std::array<double, 64>
+    consistent_mass(unsigned int slot) const;
 
     /** Lumped mass of one node (kg), also for ghost slots. */
     double

@@ -4,6 +4,7 @@
 #include <grainfrac/core/dof_layout.h>
 #include <grainfrac/core/exact_sum.h>
 #include <grainfrac/core/simd.h>
+#include <grainfrac/time_integration/blended_mass.h>
 
 namespace GrainFrac
 {
@@ -49,6 +50,19 @@ namespace GrainFrac
            const AlignedDoubles &force,
            const AlignedDoubles &inverse_mass,
            const AlignedDoubles &mass,
+           double                velocity_step,
+           double                displacement_step,
+           AlignedDoubles       &velocity,
+           AlignedDoubles       &displacement) const;
+
+    /**
+     * The same step with the blended mass @p mass instead of the lumped one:
+     * M^{-1} f and the damping's power v^T M v per cell, from its blocks.
+     */
+    UpdateResult
+    update(const DofLayout      &layout,
+           const AlignedDoubles &force,
+           const BlendedMass    &mass,
            double                velocity_step,
            double                displacement_step,
            AlignedDoubles       &velocity,

@@ -5,6 +5,7 @@
 #include <grainfrac/grains/elastic_grain_operator.h>
 #include <grainfrac/grains/grain_node_ties.h>
 #include <grainfrac/interfaces/interface_set.h>
+#include <grainfrac/time_integration/blended_mass.h>
 
 #include <mpi.h>
 
@@ -37,7 +38,9 @@ namespace GrainFrac
    * the partition beyond round-off (a convergence test could stop one rank
    * count an iteration earlier than another). The Rayleigh quotient
    * approaches lambda_max from below. With tied nodes (@p ties) the
-   * iteration runs on the tied system, as the update does.
+   * iteration runs on the tied system, as the update does; with an active
+   * @p blended_mass on M^{-1} K of that mass, on the free components (its
+   * inverse is 0 in prescribed ones), as the update does.
    */
   /** Relative margin added to the power-method estimate of lambda_max. */
   extern const double eigenvalue_margin;
@@ -47,6 +50,7 @@ namespace GrainFrac
                             const ElasticGrainOperator &grains,
                             const InterfaceSet         &interfaces,
                             const GrainNodeTies        &ties,
+                            const BlendedMass          &blended_mass,
                             MPI_Comm                    communicator,
                             unsigned int                iterations);
 } // namespace GrainFrac
