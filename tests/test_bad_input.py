@@ -103,7 +103,7 @@ cases = [
     ("blended mass with grains of many cells",
      shipped_file("granite_gbm.prm"),
      ["Time stepping/Consistent mass fraction=0.5"],
-     ["Consistent mass fraction", "grains of one cell"]),
+     ["Consistent mass fraction", "share no nodes"]),
 ]
 for label, parameter_file, settings, expected in cases:
     result, output = run(parameter_file, settings + ["End time=1e-6"], expect_success=False)

@@ -6,15 +6,19 @@ at every history row, and at least one whole cross-section must have
 broken: the fracture dissipation reaches G_I times the section area, and
 the crack statistics count at least the 4 x 4 interfaces of a section as
 tensile cracks. The same bar with Weibull strengths (lambda = 1.5), where
-weak points break within a single step, must close its account as well."""
+weak points break within a single step, must close its account as well,
+and so must the homogeneous bar with the blended mass (Consistent mass
+fraction = 0.5) and mass damping, whose dissipation alpha v^T M v, the
+prescribed end's own mass blocks and the reactions all enter the
+account."""
 
 from grainfrac_testing import check, history, run
 
 G_I, width = 50.0, 0.01
 
 
-def pulled_bar(homogeneity_index):
-    _, output = run(settings=[
+def pulled_bar(homogeneity_index, extra=()):
+    _, output = run(settings=list(extra) + [
         "Interfaces/Law=cohesive mixed mode",
         "Interfaces/Weibull/Homogeneity index=%g" % homogeneity_index,
         "Interfaces/cohesive mixed mode/Mode I fracture energy=%g" % G_I,
@@ -60,3 +64,14 @@ check(worst < 0.01, "with Weibull strengths (lambda = 1.5) the balance error "
 check(heterogeneous["tensile_cracks"][-1] >= 16,
       "the heterogeneous bar breaks too (%d tensile, %d shear cracks)"
       % (heterogeneous["tensile_cracks"][-1], heterogeneous["shear_cracks"][-1]))
+
+# The blended mass under mass damping, with the held and the pulled end
+# prescribed: the damping must take a real share of the work.
+blended = pulled_bar(0, ["Time stepping/Consistent mass fraction=0.5",
+                         "Time stepping/Mass damping coefficient=5e4"])
+worst = max(abs(e) for e in blended["energy_balance_error"][5:])
+check(worst < 0.01, "blended mass with damping: the balance error stays below "
+      "1 %% of the work (largest %.2e)" % worst)
+share = blended["damping_dissipation"][-1] / blended["external_work"][-1]
+check(share > 0.1, "blended mass with damping: the damping dissipated %.1f %% "
+      "of the work" % (100 * share))

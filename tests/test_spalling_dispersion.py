@@ -73,11 +73,12 @@ for amplitude, rise, beta in ((20e6, 8e-6, 0), (15e6, 4e-6, 0),
           "(1-D theory %.1f mm: %+.1f cells)" % (
               1e3 * plane, 1e3 * model["spall_distance"], 1e3 * theory,
               (plane - theory) / cell))
-    planes[beta] = (plane - theory) / cell
+    planes[amplitude, beta] = (plane - theory) / cell
 
 # Half the consistent mass cancels most of the lumped lattice's dispersion:
 # the sharp pulse's plane, two cells short with the lumped mass, comes
 # within one cell of 1-D theory.
-check(abs(planes[0.5]) < 1 and abs(planes[0.5]) < abs(planes[0]) - 1,
+blended, lumped = planes[15e6, 0.5], planes[15e6, 0]
+check(abs(blended) < 1 and abs(blended) < abs(lumped) - 1,
       "15 MPa, 4 us rise: the plane is %+.1f cells from 1-D theory with the "
-      "blended mass, %+.1f with the lumped one" % (planes[0.5], planes[0]))
+      "blended mass, %+.1f with the lumped one" % (blended, lumped))

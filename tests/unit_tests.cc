@@ -36,6 +36,7 @@
 #include <grainfrac/interfaces/interface_set.h>
 #include <grainfrac/interfaces/mixed_mode_cohesive_law.h>
 #include <grainfrac/loading/pulse_shape.h>
+#include <grainfrac/time_integration/blended_mass.h>
 
 #include <algorithm>
 #include <cmath>
@@ -1060,6 +1061,74 @@ namespace
           "the nodal masses sum to the cell's mass rho V");
     check((lumped_moment - moment).norm() < 1e-13 * moment.norm(),
           "and keep its first moment, the centre of mass");
+
+    // The consistent mass of the same cell and the blended mass of
+    // Time stepping/Consistent mass fraction, with node 7's x component
+    // prescribed (its inverse lumped mass 0).
+    const auto consistent = folded->grains.consistent_mass(0);
+    double     row_error = 0, asymmetry = 0, total = 0;
+    for (unsigned int i = 0; i < 8; ++i)
+      {
+        double row = 0;
+        for (unsigned int j = 0; j < 8; ++j)
+          {
+            row += consistent[8 * i + j];
+            asymmetry =
+              std::max(asymmetry,
+                       std::abs(consistent[8 * i + j] - consistent[8 * j + i]));
+          }
+        total += row;
+        row_error =
+          std::max(row_error, std::abs(row - folded->grains.node_mass(0, i)));
+      }
+    check(row_error < 1e-13 * mass && asymmetry < 1e-15 * mass &&
+            std::abs(total - mass) < 1e-13 * mass,
+          "the consistent mass rho int N_i N_j is symmetric, holds the "
+          "cell's mass, and each row sums to the node's lumped mass");
+    AlignedDoubles inverse_lumped = folded->layout.make_vector();
+    for (unsigned int c = 0; c < 3; ++c)
+      for (unsigned int v = 0; v < 8; ++v)
+        inverse_lumped[folded->layout.offset(0, c, v)] =
+          (c == 0 && v == 7) ? 0. : 1. / folded->grains.node_mass(0, v);
+    BlendedMass blended;
+    blended.reinit(folded->layout, folded->grains, inverse_lumped, 0.5);
+    AlignedDoubles ones  = folded->layout.make_vector(),
+                   probe = folded->layout.make_vector(),
+                   mx    = folded->layout.make_vector(),
+                   back  = folded->layout.make_vector();
+    for (unsigned int c = 0; c < 3; ++c)
+      for (unsigned int v = 0; v < 8; ++v)
+        {
+          ones[folded->layout.offset(0, c, v)] = 1.;
+          probe[folded->layout.offset(0, c, v)] =
+            std::sin(1. + 8 * c + v); // any vector
+        }
+    blended.apply(ones, mx);
+    double blended_row_error = 0;
+    for (unsigned int c = 0; c < 3; ++c)
+      for (unsigned int v = 0; v < 8; ++v)
+        blended_row_error =
+          std::max(blended_row_error,
+                   std::abs(mx[folded->layout.offset(0, c, v)] -
+                            folded->grains.node_mass(0, v)));
+    check(blended_row_error < 1e-13 * mass,
+          "the blended mass, beta = 0.5, keeps every node's lumped mass as "
+          "its row sum, the prescribed node's and its neighbours' too");
+    blended.apply(probe, mx);
+    blended.apply_inverse(mx, back);
+    double inverse_error = 0;
+    for (unsigned int c = 0; c < 3; ++c)
+      for (unsigned int v = 0; v < 8; ++v)
+        {
+          const std::size_t i = folded->layout.offset(0, c, v);
+          inverse_error =
+            std::max(inverse_error,
+                     std::abs(back[i] - ((c == 0 && v == 7) ? 0. : probe[i])));
+        }
+    check(inverse_error < 1e-12,
+          "M^-1 M x = x on the free components and 0 on the prescribed one "
+          "(largest difference " +
+            std::to_string(inverse_error) + ")");
 
     const auto  inverted = one_folded_cell(0.4);
     std::string message;

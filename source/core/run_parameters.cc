@@ -56,11 +56,14 @@ namespace GrainFrac
       "beta in the grains' mass M = (1 - beta) M_lumped + beta "
       "M_consistent (dimensionless, 0 to 1). 0, the default, is the "
       "paper's lumped mass; 0.5 cancels most of the lumped lattice's "
-      "dispersion of short waves (doc/validation.md: a spall plane within "
-      "1.2 cells of 1-D theory up to 15 cells a rise) for a stable step "
-      "about 0.7 times the lumped one in 3-D. The mass stays explicit, one "
-      "8 x 8 block per cell (1 KB a cell), so it needs grains of one cell "
-      "(Grains/Grain model = cells, the default).");
+      "dispersion of short waves (doc/validation.md: the spalling bar's "
+      "plane within a cell of 1-D theory where the lumped mass is two "
+      "short) for a stable step 0.84 times the lumped one there. The mass "
+      "stays explicit, one 8 x 8 block per cell (1 KB a cell), so it needs "
+      "grains whose cells share no nodes (Grains/Grain model = cells, the "
+      "default, or grains that break along their cell faces). The reported "
+      "bulk and interface limits stay those of the lumped mass; the step "
+      "comes from the eigenvalue limit, which uses the blend.");
     prm.declare_entry(
       "Maximum number of steps",
       "0",

@@ -308,9 +308,10 @@ namespace GrainFrac
         std::ostringstream message;
         message << "Time stepping/Consistent mass fraction = "
                 << consistent_fraction
-                << " needs grains of one cell: the blended mass is one block "
-                   "per cell, and the cells of a grain share their nodes. Set "
-                   "it to 0 for grains of many cells.";
+                << " needs grains whose cells share no nodes: the blended "
+                   "mass is one block per cell, and the cells of these grains "
+                   "share their nodes. Set it to 0, or let the grains break "
+                   "(Grains/Intragranular cracks = true).";
         throw InputError(message.str());
       }
     blended_mass.reinit(layout,
