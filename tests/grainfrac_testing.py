@@ -6,6 +6,7 @@ import csv
 import json
 import math
 import os
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -70,6 +71,18 @@ def check(condition, message):
     if not condition:
         fail(message)
     print("ok: " + message)
+
+
+# Two-sided 95 % quantiles of Student's t by degrees of freedom.
+T_95 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447,
+        7: 2.365, 8: 2.306, 9: 2.262}
+
+
+def confidence_interval_95(values):
+    """Half-width of the 95 % confidence interval of the mean of a few
+    values (Student's t)."""
+    return T_95[len(values) - 1] * statistics.stdev(values) / \
+        math.sqrt(len(values))
 
 
 def relative_difference(a, b):

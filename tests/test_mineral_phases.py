@@ -25,13 +25,12 @@ against 0.74 ms homogeneous."""
 import math
 import statistics
 
-from grainfrac_testing import check, history, parameter_file, run, summary
+from grainfrac_testing import (check, confidence_interval_95, history,
+                               parameter_file, run, summary)
 
 t_c = 10e6
 area = 0.02 * 0.02
 fractions = (0.30, 0.60, 0.10)
-# Two-sided 95 % quantile of Student's t with 3 degrees of freedom.
-t_quantile = 3.182
 seeds = (1, 2, 3, 4)
 common = ["Grains/Phase volume fractions=0.30, 0.60, 0.10",
           "Grains/Poisson's ratio=0.25", "Grains/Density=2700"]
@@ -60,10 +59,6 @@ def pullback_strength(settings):
     return summary(output)["summary"]["pullback_strength"]
 
 
-def interval(values):
-    return t_quantile * statistics.stdev(values) / math.sqrt(len(values))
-
-
 homogeneous_static, _ = static_strength([])
 homogeneous_dynamic = pullback_strength([])
 
@@ -86,8 +81,8 @@ for name, values, homogeneous in (
         ("quasi-static strength", static, homogeneous_static),
         ("pull-back strength at 80 MPa", dynamic, homogeneous_dynamic)):
     mean = statistics.fmean(values)
-    check(mean + interval(values) < homogeneous,
+    check(mean + confidence_interval_95(values) < homogeneous,
           "phases 108 / 42 / 24 GPa: %s %.3f +- %.3f t_c (95 %%, %d seeds), "
           "homogeneous bar %.3f t_c: lower" % (
-              name, mean / t_c, interval(values) / t_c, len(values),
-              homogeneous / t_c))
+              name, mean / t_c, confidence_interval_95(values) / t_c,
+              len(values), homogeneous / t_c))

@@ -16,15 +16,13 @@ Asserted:
   interval: heterogeneity raises the DIF, because it lowers the static
   strength more than the dynamic one."""
 
-import math
 import statistics
 
-from grainfrac_testing import check, parameter_file, run, summary
+from grainfrac_testing import (check, confidence_interval_95, parameter_file,
+                               run, summary)
 
 t_c = 10e6
 area = 0.02 * 0.02
-# Two-sided 95 % quantile of Student's t with 3 degrees of freedom.
-t_quantile = 3.182
 seeds = (1, 2, 3, 4)
 
 
@@ -37,10 +35,6 @@ def pullback_strength(settings):
     _, output = run(parameter_file("spalling_bar.prm"),
                     settings + ["Output/Write solution=false"])
     return summary(output)["summary"]["pullback_strength"]
-
-
-def interval(values):
-    return t_quantile * statistics.stdev(values) / math.sqrt(len(values))
 
 
 homogeneous_static = static_strength([])
@@ -62,13 +56,13 @@ for seed in seeds:
     dif.append(dynamic[-1] / static)
 
 mean_dynamic = statistics.fmean(dynamic)
-check(mean_dynamic + interval(dynamic) < homogeneous_dynamic,
+check(mean_dynamic + confidence_interval_95(dynamic) < homogeneous_dynamic,
       "lambda = 1.5: pull-back strength %.3f +- %.3f t_c (95 %%, %d seeds), "
       "homogeneous %.3f t_c: lower" % (
-          mean_dynamic / t_c, interval(dynamic) / t_c, len(seeds),
+          mean_dynamic / t_c, confidence_interval_95(dynamic) / t_c, len(seeds),
           homogeneous_dynamic / t_c))
 mean_dif = statistics.fmean(dif)
-check(mean_dif - interval(dif) > homogeneous_dif,
+check(mean_dif - confidence_interval_95(dif) > homogeneous_dif,
       "lambda = 1.5: DIF over the own static strength %.3f +- %.3f (95 %%), "
-      "homogeneous %.3f: higher" % (mean_dif, interval(dif),
+      "homogeneous %.3f: higher" % (mean_dif, confidence_interval_95(dif),
                                     homogeneous_dif))

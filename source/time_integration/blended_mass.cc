@@ -3,7 +3,7 @@
 #include <grainfrac/time_integration/blended_mass.h>
 
 #include <array>
-#include <map>
+#include <vector>
 
 namespace GrainFrac
 {
@@ -25,6 +25,54 @@ namespace GrainFrac
               load(block + (8 * i + j) * simd_width) * load(x + j * simd_width);
           store(y + i * simd_width, sum);
         }
+    }
+
+    /**
+     * Writes lane @p lane of one block and of its inverse: the blend of
+     * the cell's @p consistent and @p lumped masses with share @p beta, the
+     * consistent coupling to the nodes prescribed in @p mask moved onto the
+     * free nodes' diagonals; prescribed nodes keep their lumped mass alone,
+     * and their rows and columns of the inverse stay 0.
+     */
+    void
+    write_lane(const std::array<double, 64> &consistent,
+               const std::array<double, 8>  &lumped,
+               const unsigned int            mask,
+               const double                  beta,
+               const unsigned int            lane,
+               double                       *matrix,
+               double                       *inverse)
+    {
+      dealii::FullMatrix<double> blend(8, 8), free_block;
+      std::vector<unsigned int>  free_nodes;
+      for (unsigned int i = 0; i < 8; ++i)
+        {
+          if (mask & (1u << i))
+            {
+              blend(i, i) = lumped[i];
+              continue;
+            }
+          free_nodes.push_back(i);
+          blend(i, i) += (1 - beta) * lumped[i];
+          for (unsigned int j = 0; j < 8; ++j)
+            if (mask & (1u << j))
+              blend(i, i) += beta * consistent[8 * i + j];
+            else
+              blend(i, j) += beta * consistent[8 * i + j];
+        }
+      free_block.reinit(free_nodes.size(), free_nodes.size());
+      for (unsigned int i = 0; i < free_nodes.size(); ++i)
+        for (unsigned int j = 0; j < free_nodes.size(); ++j)
+          free_block(i, j) = blend(free_nodes[i], free_nodes[j]);
+      if (!free_nodes.empty())
+        free_block.gauss_jordan();
+      for (unsigned int i = 0; i < 8; ++i)
+        for (unsigned int j = 0; j < 8; ++j)
+          matrix[(8 * i + j) * simd_width + lane] = blend(i, j);
+      for (unsigned int i = 0; i < free_nodes.size(); ++i)
+        for (unsigned int j = 0; j < free_nodes.size(); ++j)
+          inverse[(8 * free_nodes[i] + free_nodes[j]) * simd_width + lane] =
+            free_block(i, j);
     }
   } // namespace
 
@@ -65,64 +113,40 @@ namespace GrainFrac
                 constrained[c] = constrained[c] || masks[s][c] != 0;
               }
           }
-        const unsigned int shared = n_blocks++;
+        // The shared block only if a component uses it.
+        const bool any_free =
+          !(constrained[0] && constrained[1] && constrained[2]);
+        const unsigned int shared = any_free ? n_blocks++ : 0;
         for (unsigned int c = 0; c < 3; ++c)
           block_of[3 * b + c] = constrained[c] ? n_blocks++ : shared;
       }
     matrices.assign(std::size_t(n_blocks) * block_size, 0.);
     inverses.assign(std::size_t(n_blocks) * block_size, 0.);
 
-    const double beta = fraction;
     for (unsigned int s = 0; s < dof_layout.n_owned_slots(); ++s)
       {
         if (dof_layout.is_padding(s))
           continue;
-        const unsigned int b = s / simd_width, lane = s % simd_width;
-        const auto         consistent = grains.consistent_mass(s);
-        // The shared block first (component 0 may be its own), then the
-        // components with their own blocks.
-        std::map<unsigned int, unsigned int> mask_of_block;
-        mask_of_block[block_of[3 * b]] = masks[s][0];
-        for (unsigned int c = 1; c < 3; ++c)
-          mask_of_block.emplace(block_of[3 * b + c], masks[s][c]);
-        for (const auto &[block, mask] : mask_of_block)
+        const unsigned int    b = s / simd_width, lane = s % simd_width;
+        const auto            consistent = grains.consistent_mass(s);
+        std::array<double, 8> lumped;
+        for (unsigned int n = 0; n < 8; ++n)
+          lumped[n] = grains.node_mass(s, n);
+        // Each block of the batch once: components that share it have no
+        // prescribed node in the batch, so mask 0 in this lane too.
+        for (unsigned int c = 0; c < 3; ++c)
           {
-            // The free-free part of the blend, the consistent coupling to
-            // prescribed nodes moved onto the diagonal; prescribed nodes
-            // keep their lumped mass alone.
-            dealii::FullMatrix<double> blend(8, 8), free_block;
-            std::vector<unsigned int>  free_nodes;
-            for (unsigned int i = 0; i < 8; ++i)
-              {
-                const double lumped = grains.node_mass(s, i);
-                if (mask & (1u << i))
-                  {
-                    blend(i, i) = lumped;
-                    continue;
-                  }
-                free_nodes.push_back(i);
-                blend(i, i) += (1 - beta) * lumped;
-                for (unsigned int j = 0; j < 8; ++j)
-                  if (mask & (1u << j))
-                    blend(i, i) += beta * consistent[8 * i + j];
-                  else
-                    blend(i, j) += beta * consistent[8 * i + j];
-              }
-            free_block.reinit(free_nodes.size(), free_nodes.size());
-            for (unsigned int i = 0; i < free_nodes.size(); ++i)
-              for (unsigned int j = 0; j < free_nodes.size(); ++j)
-                free_block(i, j) = blend(free_nodes[i], free_nodes[j]);
-            if (!free_nodes.empty())
-              free_block.gauss_jordan();
-            double *matrix  = matrices.data() + std::size_t(block) * block_size;
-            double *inverse = inverses.data() + std::size_t(block) * block_size;
-            for (unsigned int i = 0; i < 8; ++i)
-              for (unsigned int j = 0; j < 8; ++j)
-                matrix[(8 * i + j) * simd_width + lane] = blend(i, j);
-            for (unsigned int i = 0; i < free_nodes.size(); ++i)
-              for (unsigned int j = 0; j < free_nodes.size(); ++j)
-                inverse[(8 * free_nodes[i] + free_nodes[j]) * simd_width +
-                        lane] = free_block(i, j);
+            const unsigned int block = block_of[3 * b + c];
+            if ((c > 0 && block == block_of[3 * b]) ||
+                (c > 1 && block == block_of[3 * b + 1]))
+              continue;
+            write_lane(consistent,
+                       lumped,
+                       masks[s][c],
+                       fraction,
+                       lane,
+                       matrices.data() + std::size_t(block) * block_size,
+                       inverses.data() + std::size_t(block) * block_size);
           }
       }
   }
