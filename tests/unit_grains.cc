@@ -67,6 +67,18 @@ namespace
         // Each cell is in equilibrium with its own nodal forces.
         AlignedDoubles force = layout.make_vector();
         assembly.grains.apply(u, force);
+
+        // The step's force pass with the strain energy (a step that a
+        // history row follows) gives the same forces and strain_energy()'s
+        // total, bit for bit: the run must not depend on its history rows.
+        AlignedDoubles force_and_energy = layout.make_vector();
+        ExactSum       energy_of_pass;
+        assembly.grains.apply(u, force_and_energy, &energy_of_pass);
+        check(force_and_energy == force,
+              "the force pass with the strain energy gives the same forces");
+        check(energy_of_pass.value() ==
+                assembly.grains.strain_energy(u).value(),
+              "the force pass gives strain_energy()'s total exactly");
         double worst_resultant = 0, force_scale = 0;
         for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
           if (!layout.is_padding(s))

@@ -354,8 +354,15 @@ namespace GrainFrac
 
   void
   ElasticGrainOperator::apply(const AlignedDoubles &u,
-                              AlignedDoubles       &force) const
+                              AlignedDoubles       &force,
+                              ExactSum *const       strain_energy) const
   {
+    if (strain_energy != nullptr)
+      {
+        loop<true, false, true>(u, &force, nullptr, strain_energy);
+        loop<false, false, true>(u, &force, nullptr, strain_energy);
+        return;
+      }
     loop<true, false, false>(u, &force, nullptr, nullptr);
     loop<false, false, false>(u, &force, nullptr, nullptr);
   }

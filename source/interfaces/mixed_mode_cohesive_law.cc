@@ -157,8 +157,27 @@ namespace GrainFrac
       const InterfaceKernel::PointKinematics &point,
       V                                       result[3])
     {
+      V dissipated[3];
+      if (advance_batch(batch,
+                        q,
+                        point,
+                        state_values.data() + state_index(batch, q, 0),
+                        result,
+                        dissipated))
+        for (unsigned int i = 0; i < 3; ++i)
+          dissipation_total(i).add_lanes(dissipated[i]);
+    }
+
+    bool
+    MixedModeCohesiveLaw::advance_batch(
+      const unsigned int                      batch,
+      const unsigned int                      q,
+      const InterfaceKernel::PointKinematics &point,
+      double *const                           state,
+      V                                       result[3],
+      V                                       dissipated[3]) const
+    {
       constexpr unsigned int W = simd_width;
-      double *const state      = state_values.data() + state_index(batch, q, 0);
 
       // The elastic path: a lane intact and inside the onset surface
       // (<delta_n> / delta_n0)^2 + (delta_s / delta_s0)^2 <= 1, which is
@@ -226,13 +245,14 @@ namespace GrainFrac
                   store(state + (previous_jump_x + c) * W, point.jump[c]);
                   result[c] = elastic_result[c];
                 }
-              return;
+              return false;
             }
         }
       if (all_lanes(elastic == 0))
         {
-          inelastic_traction(batch, q, point, elastic, result);
-          return;
+          inelastic_traction(
+            batch, q, point, elastic, state, result, dissipated);
+          return true;
         }
       // A batch with both: the general law for all lanes, after which the
       // elastic lanes get what the elastic path gives them, state included,
@@ -241,7 +261,7 @@ namespace GrainFrac
       V saved[n_state_variables];
       for (unsigned int v = 0; v < n_state_variables; ++v)
         saved[v] = load(state + v * W);
-      inelastic_traction(batch, q, point, elastic, result);
+      inelastic_traction(batch, q, point, elastic, state, result, dissipated);
       saved[kappa] = elastic_kappa;
       for (unsigned int c = 0; c < 3; ++c)
         {
@@ -250,6 +270,7 @@ namespace GrainFrac
         }
       for (unsigned int v = 0; v < n_state_variables; ++v)
         store(state + v * W, elastic ? saved[v] : load(state + v * W));
+      return true;
     }
 
     namespace
@@ -549,7 +570,9 @@ namespace GrainFrac
       const unsigned int                      q,
       const InterfaceKernel::PointKinematics &point,
       const Mask                              elastic,
-      V                                       result[3])
+      double *const                           state,
+      V                                       result[3],
+      V                                       dissipated[3]) const
     {
       constexpr unsigned int W = simd_width;
       PointData<V>           p;
@@ -573,19 +596,14 @@ namespace GrainFrac
         }
       scale_strengths(
         p, load(interface_set->properties().strength_factors(batch, q)));
-      V dissipated[3];
-      evaluate(p,
-               state_values.data() + state_index(batch, q, 0),
-               W,
-               result,
-               dissipated);
+      evaluate(p, state, W, result, dissipated);
       // Elastic lanes dissipate nothing (the general law may leave a
       // rounding error there); the others are summed exactly, point by point.
       const V area = elastic ? V{}
                              : load(interface_set->jxw(batch, q)) *
                                  load(interface_set->count_weight(batch));
       for (unsigned int i = 0; i < 3; ++i)
-        dissipation_total(i).add_lanes(dissipated[i] * area);
+        dissipated[i] *= area;
     }
 
     MixedModeCohesiveLaw::Dissipation
@@ -644,30 +662,36 @@ namespace GrainFrac
                                                 const AlignedDoubles &u,
                                                 Visitor &&visitor) const
     {
+      constexpr std::size_t batch_values = n_state_variables * simd_width;
       InterfaceKernel::visit_points(
         interfaces,
         u,
         [&](const unsigned int                      batch,
             const unsigned int                      q,
             const InterfaceKernel::PointKinematics &point) {
-          for (unsigned int l = 0; l < simd_width; ++l)
-            {
-              double copy[n_state_variables];
-              for (unsigned int v = 0; v < n_state_variables; ++v)
-                copy[v] = state(batch, q, v, l);
-              double traction[3];
-              evaluate_point(point_input(batch, q, l, point),
-                             copy,
-                             1,
-                             traction);
-              visitor((std::size_t(batch) * InterfaceSet::points_per_face + q) *
-                          simd_width +
-                        l,
-                      traction,
-                      copy);
-            }
+          alignas(64) double copy[batch_values];
+          const double *state = state_values.data() + state_index(batch, q, 0);
+          std::copy(state, state + batch_values, copy);
+          V traction[3], dissipated[3];
+          advance_batch(batch, q, point, copy, traction, dissipated);
+          visitor(batch, q, traction, static_cast<const double *>(copy));
         });
     }
+
+    namespace
+    {
+      /** The index of point @p q of face @p lane of @p batch, point by point.
+       */
+      std::size_t
+      point_index(const unsigned int batch,
+                  const unsigned int q,
+                  const unsigned int lane)
+      {
+        return (std::size_t(batch) * InterfaceSet::points_per_face + q) *
+                 simd_width +
+               lane;
+      }
+    } // namespace
 
     std::vector<double>
     MixedModeCohesiveLaw::point_tractions(const InterfaceSet   &interfaces,
@@ -678,11 +702,14 @@ namespace GrainFrac
                                  3);
       evaluate_state_copies(interfaces,
                             u,
-                            [&](const std::size_t point,
-                                const double      traction[3],
+                            [&](const unsigned int batch,
+                                const unsigned int q,
+                                const V            traction[3],
                                 const double *) {
-                              for (unsigned int c = 0; c < 3; ++c)
-                                result[point * 3 + c] = traction[c];
+                              for (unsigned int l = 0; l < simd_width; ++l)
+                                for (unsigned int c = 0; c < 3; ++c)
+                                  result[point_index(batch, q, l) * 3 + c] =
+                                    traction[c][l];
                             });
       return result;
     }
@@ -695,10 +722,13 @@ namespace GrainFrac
                                  InterfaceSet::points_per_face * simd_width);
       evaluate_state_copies(interfaces,
                             u,
-                            [&](const std::size_t point,
-                                const double *,
+                            [&](const unsigned int batch,
+                                const unsigned int q,
+                                const V *,
                                 const double *state) {
-                              result[point] = state[damage];
+                              for (unsigned int l = 0; l < simd_width; ++l)
+                                result[point_index(batch, q, l)] =
+                                  state[damage * simd_width + l];
                             });
       return result;
     }
@@ -723,36 +753,29 @@ namespace GrainFrac
                                       point.normal,
                                       normal_jumps,
                                       shear_jumps);
-          // Lane by lane into plain arrays, loaded once: GCC's -O3 takes a
-          // lane write into a vector for a read of the whole of it.
-          alignas(64) double stored[simd_width], contact[simd_width];
-          for (unsigned int l = 0; l < simd_width; ++l)
+          constexpr unsigned int W = simd_width;
+          V                      slip[3];
+          for (unsigned int c = 0; c < 3; ++c)
+            slip[c] = load(state + (slip_x + c) * W);
+          const V slip_normal = slip[0] * point.normal[0] +
+                                slip[1] * point.normal[1] +
+                                slip[2] * point.normal[2];
+          V shear2 = {}, relative2 = {};
+          for (unsigned int c = 0; c < 3; ++c)
             {
-              const double normal_jump = normal_jumps[l];
-              double       shear2 = 0, relative2 = 0, slip_normal = 0;
-              for (unsigned int c = 0; c < 3; ++c)
-                slip_normal +=
-                  state[(slip_x + c) * simd_width + l] * point.normal[c][l];
-              for (unsigned int c = 0; c < 3; ++c)
-                {
-                  const double s = shear_jumps[c][l];
-                  const double r = s - (state[(slip_x + c) * simd_width + l] -
-                                        slip_normal * point.normal[c][l]);
-                  shear2 += s * s;
-                  relative2 += r * r;
-                }
-              const double opening = std::max(normal_jump, 0.),
-                           closing = std::max(-normal_jump, 0.);
-              const double D       = state[damage * simd_width + l];
-              stored[l] =
-                D < 1
-                  ? 0.5 * (1 - D) *
-                      (point.k_t[l] * opening * opening + point.k_s[l] * shear2)
-                  : 0.5 * point.k_s[l] * relative2;
-              contact[l] = 0.5 * point.k_penalty[l] * closing * closing;
+              const V s = shear_jumps[c];
+              const V r = s - (slip[c] - slip_normal * point.normal[c]);
+              shear2 += s * s;
+              relative2 += r * r;
             }
-          density[0] = load(stored);
-          density[1] = load(contact);
+          const V opening = max(normal_jumps, V{}),
+                  closing = max(-normal_jumps, V{});
+          const V D       = load(state + damage * W);
+          density[0] =
+            D < 1. ? 0.5 * (1 - D) *
+                       (point.k_t * opening * opening + point.k_s * shear2)
+                   : 0.5 * point.k_s * relative2;
+          density[1] = 0.5 * point.k_penalty * closing * closing;
         });
       return {{"interface_energy", stored_and_contact[0]},
               {"contact_energy", stored_and_contact[1]}};

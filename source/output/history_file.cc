@@ -3,8 +3,10 @@
 #include <grainfrac/core/error.h>
 #include <grainfrac/output/history_file.h>
 
+#include <charconv>
 #include <cstdio>
 #include <iomanip>
+#include <iterator>
 #include <sstream>
 
 namespace GrainFrac
@@ -50,7 +52,7 @@ namespace GrainFrac
       {
         file.open(file_name, rows_kept > 0 ? std::ios::app : std::ios::trunc);
         require(static_cast<bool>(file), "Cannot write `" + file_name + "'.");
-        file << std::setprecision(12) << std::scientific;
+        file << std::setprecision(significant_decimals) << std::scientific;
       }
   }
 
@@ -71,16 +73,29 @@ namespace GrainFrac
       }
     require(columns.size() == header.size(),
             "history.csv: a postprocessor changed its number of columns.");
+    // The row is formatted with std::to_chars, as "%.12e" (the stream's
+    // setting above) but several times faster than the stream's locale-aware
+    // conversion: a small case writes a row every step or two.
+    line.clear();
     for (std::size_t i = 0; i < columns.size(); ++i)
       {
         if (i > 0)
-          file << ',';
-        if (columns[i].first == "step")
-          file << static_cast<long long>(columns[i].second);
-        else
-          file << columns[i].second;
+          line.push_back(',');
+        char       buffer[64];
+        const auto result =
+          columns[i].first == "step"
+            ? std::to_chars(std::begin(buffer),
+                            std::end(buffer),
+                            static_cast<long long>(columns[i].second))
+            : std::to_chars(std::begin(buffer),
+                            std::end(buffer),
+                            columns[i].second,
+                            std::chars_format::scientific,
+                            significant_decimals);
+        line.append(buffer, result.ptr);
       }
-    file << '\n';
+    line.push_back('\n');
+    file.write(line.data(), line.size());
     file.flush();
     require(static_cast<bool>(file),
             "Cannot write `history.csv' (is the disk full?).");

@@ -24,7 +24,7 @@ namespace GrainFrac
       // is the same on any number of ranks.
       const auto            comm  = simulator.communicator();
       std::vector<ExactSum> local = {
-        simulator.grains().strain_energy(simulator.displacement()),
+        simulator.local_grain_strain_energy(),
         simulator.boundary_conditions().local_external_work()};
       const auto law_energies =
         simulator.interface_law().energies(simulator.interfaces(),

@@ -564,8 +564,7 @@ namespace GrainFrac
   {
     // At the start nothing is dissipated yet, so every energy the law
     // reports (its elastic and its contact energy) is stored.
-    std::vector<ExactSum> local = {
-      grain_assembly.grains().strain_energy(state.d)};
+    std::vector<ExactSum> local = {local_strain_energy()};
     for (const auto &entry : law->energies(interface_set, state.d))
       local.push_back(entry.second);
     double total = 0;
@@ -587,21 +586,26 @@ namespace GrainFrac
     double     put_in = state.reference_energy + totals[0];
     for (std::size_t i = 1; i < totals.size(); ++i)
       put_in += std::abs(totals[i]);
-    const double       bound = 10. * put_in + 1e-30;
+    const double bound = 10. * put_in + 1e-30;
+    const bool   not_finite =
+      !std::isfinite(kinetic_energy) || !std::isfinite(max_speed);
+    const bool too_fast = max_speed > state.max_wave_speed;
+    const bool too_much = kinetic_energy > bound;
+    // Checked every few steps: the streams are built only for the message.
+    if (!not_finite && !too_fast && !too_much)
+      return;
     std::ostringstream message;
     message << std::scientific << std::setprecision(3);
-    if (!std::isfinite(kinetic_energy) || !std::isfinite(max_speed))
+    if (not_finite)
       message << "the velocity is no longer finite (NaN or inf)";
-    else if (max_speed > state.max_wave_speed)
+    else if (too_fast)
       message << "a node moves at " << max_speed
               << " m/s, faster than the P-wave speed " << state.max_wave_speed
               << " m/s";
-    else if (kinetic_energy > bound)
+    else
       message << "the kinetic energy " << kinetic_energy
               << " J exceeds ten times the energy put in (" << bound / 10.
               << " J)";
-    else
-      return;
     std::ostringstream full;
     full
       << std::scientific << std::setprecision(3)
@@ -788,8 +792,29 @@ namespace GrainFrac
   void
   Simulator::compute_step_forces()
   {
-    explicit_operator->compute_step_forces(
-      state.step, state.time, state.dt, state.d, state.v, state.f);
+    // A step that a history row (or the stability check's first energy)
+    // follows takes the grains' strain energy from its own force pass.
+    const bool energy_needed =
+      state.step == 0 || is_last_step() || schedules.history.due(state.time);
+    state.step_strain_energy = ExactSum();
+    explicit_operator->compute_step_forces(state.step,
+                                           state.time,
+                                           state.dt,
+                                           state.d,
+                                           state.v,
+                                           state.f,
+                                           energy_needed
+                                             ? &state.step_strain_energy
+                                             : nullptr);
+    state.strain_energy_step = energy_needed ? state.step : state.invalid_step;
+  }
+
+  ExactSum
+  Simulator::local_strain_energy() const
+  {
+    if (state.strain_energy_step == state.step)
+      return state.step_strain_energy;
+    return grain_assembly.grains().strain_energy(state.d);
   }
 
   void
@@ -838,11 +863,14 @@ namespace GrainFrac
         std::vector<SummaryKind> kinds   = {SummaryKind::final,
                                             SummaryKind::final};
         postprocessors.evaluate(SimulatorAccess(*this), columns, kinds);
+        // The message is built only when it is needed: a row is written
+        // every few steps.
         for (const auto &[name, value] : columns)
-          require(std::isfinite(value),
-                  "The run became unstable at step " +
-                    std::to_string(state.step) + ": history column `" + name +
-                    "' is not finite.");
+          if (!std::isfinite(value))
+            require(false,
+                    "The run became unstable at step " +
+                      std::to_string(state.step) + ": history column `" + name +
+                      "' is not finite.");
         run_output.history->write_row(columns);
         run_output.summary_values.add_row(columns, kinds);
         schedules.history.done(state.time);

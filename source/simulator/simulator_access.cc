@@ -111,6 +111,12 @@ namespace GrainFrac
     return simulator.state.kinetic_energy;
   }
 
+  ExactSum
+  SimulatorAccess::local_grain_strain_energy() const
+  {
+    return simulator.local_strain_energy();
+  }
+
   const AlignedDoubles &
   SimulatorAccess::mass() const
   {

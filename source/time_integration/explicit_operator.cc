@@ -37,11 +37,13 @@ namespace GrainFrac
   }
 
   void
-  ExplicitOperator::internal_forces(AlignedDoubles &d, AlignedDoubles &f)
+  ExplicitOperator::internal_forces(AlignedDoubles &d,
+                                    AlignedDoubles &f,
+                                    ExactSum *const strain_energy)
   {
     const auto &layout = assembly.layout();
     layout.exchange_ghosts_start(d);
-    assembly.grains().apply(d, f);
+    assembly.grains().apply(d, f, strain_energy);
     law.add_all_forces(interfaces, d, f, [&layout, &d]() {
       layout.exchange_ghosts_finish(d);
     });
@@ -53,9 +55,10 @@ namespace GrainFrac
   void
   ExplicitOperator::apply(const double    time,
                           AlignedDoubles &d,
-                          AlignedDoubles &f)
+                          AlignedDoubles &f,
+                          ExactSum *const strain_energy)
   {
-    internal_forces(d, f);
+    internal_forces(d, f, strain_energy);
     if (loads != nullptr)
       loads->add_tractions(time, f);
     // A grain's coincident nodes are one node: each copy gets the sum of
@@ -71,9 +74,10 @@ namespace GrainFrac
                                         const double       dt,
                                         AlignedDoubles    &d,
                                         AlignedDoubles    &v,
-                                        AlignedDoubles    &f)
+                                        AlignedDoubles    &f,
+                                        ExactSum *const    strain_energy)
   {
-    apply(time, d, f);
+    apply(time, d, f, strain_energy);
     if (loads == nullptr)
       return;
     // The prescribed velocities of the next half step, and the reactions and

@@ -48,9 +48,16 @@ namespace GrainFrac
            const GrainMaterials &materials,
            const ModulusFactor  &modulus_factor = {});
 
-    /** force = -K u on the owned cells (ghost slots are not written). */
+    /**
+     * force = -K u on the owned cells (ghost slots are not written). With
+     * @p strain_energy, also adds the strain energy of the owned grains
+     * there in the same pass, exactly the value strain_energy() gives; the
+     * forces are the same bits either way.
+     */
     void
-    apply(const AlignedDoubles &u, AlignedDoubles &force) const;
+    apply(const AlignedDoubles &u,
+          AlignedDoubles       &force,
+          ExactSum             *strain_energy = nullptr) const;
 
     /**
      * Elastic strain energy of the owned grains (J), summed exactly over the

@@ -94,12 +94,12 @@ namespace GrainFrac
       stored_energies(const InterfaceSet   &interfaces,
                       const AlignedDoubles &u) const override;
 
-      /** evaluate_point() on a copy of each point's state. */
+      /** The step's law on a copy of each point's state. */
       std::vector<double>
       point_tractions(const InterfaceSet   &interfaces,
                       const AlignedDoubles &u) const override;
 
-      /** evaluate_point() on a copy of each point's state. */
+      /** The step's law on a copy of each point's state. */
       std::vector<double>
       damage_at(const InterfaceSet   &interfaces,
                 const AlignedDoubles &u) const override;
@@ -191,10 +191,28 @@ namespace GrainFrac
       scale_strengths(PointData<Number> &p, Number factor) const;
 
       /**
-       * Calls @p visitor(point, traction, state) with the traction and the
-       * advanced state of evaluate_point() at @p u on a copy of every
-       * point's state (point = (batch * points_per_face + q) * simd_width +
-       * lane): what the law would do, without doing it.
+       * The law on the batch of points @p q of @p batch whose state
+       * variables are state[v * simd_width], which it advances: the
+       * traction in @p traction and, on the lanes that left the elastic
+       * path, the energy dissipated in tension, shear and friction times the
+       * point's share of the face area in @p dissipated. Returns whether any
+       * lane did (else @p dissipated is untouched). traction() calls it on
+       * the law's state, evaluate_state_copies() on a copy: the same code,
+       * so that what a postprocessor reports is what the step did.
+       */
+      bool
+      advance_batch(unsigned int                            batch,
+                    unsigned int                            q,
+                    const InterfaceKernel::PointKinematics &point,
+                    double                                 *state,
+                    V                                       traction[3],
+                    V dissipated[3]) const;
+
+      /**
+       * Calls @p visitor(batch, q, traction, state) with the tractions and
+       * the advanced state (state[v * simd_width + lane]) of advance_batch()
+       * at @p u on a copy of the state of every batch of points: what the
+       * law would do, without doing it.
        */
       template <typename Visitor>
       void
@@ -212,7 +230,9 @@ namespace GrainFrac
                          unsigned int                            q,
                          const InterfaceKernel::PointKinematics &point,
                          Mask                                    elastic,
-                         V                                       traction[3]);
+                         double                                 *state,
+                         V                                       traction[3],
+                         V dissipated[3]) const;
 
       /** DamageLaw::state_index(), with the count known at compile time. */
       static constexpr std::size_t

@@ -44,8 +44,12 @@ namespace GrainFrac
     }
 
   private:
-    bool                     is_writer;
-    std::ofstream            file;
+    /** Digits after the point of every value, in scientific notation. */
+    static constexpr int significant_decimals = 12;
+
+    bool          is_writer;
+    std::ofstream file;
+    std::string   line; // the row being formatted, kept for its capacity
     std::vector<std::string> header;
     std::size_t              rows = 0;
   };

@@ -159,6 +159,10 @@ namespace GrainFrac
     advance_one_step();
     bool
     is_last_step() const;
+
+    /** This rank's grain strain energy at d (SimulatorAccess). */
+    ExactSum
+    local_strain_energy() const;
     /**
      * Writes a checkpoint if one is due (step count, wall time, or a stop
      * signal on any rank); after a signal, stops the run. Collective; the
@@ -229,6 +233,12 @@ namespace GrainFrac
       double         kinetic_energy   = 0; // at t_n, all ranks (J)
       double         reference_energy = 0; // J; see check_stability()
       double         max_wave_speed   = 0; // m/s; see check_stability()
+      // The strain energy of this rank's grains at d, from the force pass
+      // of step strain_energy_step (compute_step_forces()).
+      ExactSum                      step_strain_energy;
+      unsigned int                  strain_energy_step = invalid_step;
+      static constexpr unsigned int invalid_step =
+        static_cast<unsigned int>(-1);
     };
 
     /** The periodic actions, each scheduled by its own object. */

@@ -103,6 +103,15 @@ namespace GrainFrac
     double
     kinetic_energy() const;
 
+    /**
+     * Strain energy of this rank's grains at displacement() (J), summed
+     * exactly over the cells: from the step's own force pass when the step
+     * knew a history row would follow, else computed here. Either way the
+     * same bits.
+     */
+    ExactSum
+    local_grain_strain_energy() const;
+
     /** Lumped nodal mass (kg). */
     const AlignedDoubles &
     mass() const;

@@ -50,10 +50,14 @@ namespace GrainFrac
     /**
      * f = f_grains(d) + f_interfaces(d) on the owned batches, 0 in the
      * ghost slots; brings the ghost slots of @p displacement up to date and
-     * advances the law's history to it.
+     * advances the law's history to it. With @p strain_energy, the grains'
+     * strain energy on this rank is added there, from the same pass
+     * (ElasticGrainOperator::apply()).
      */
     void
-    internal_forces(AlignedDoubles &displacement, AlignedDoubles &force);
+    internal_forces(AlignedDoubles &displacement,
+                    AlignedDoubles &force,
+                    ExactSum       *strain_energy = nullptr);
 
     /**
      * The complete nodal force at @p time: internal_forces(), the tractions
@@ -62,13 +66,17 @@ namespace GrainFrac
      * which their reactions follow).
      */
     void
-    apply(double time, AlignedDoubles &displacement, AlignedDoubles &force);
+    apply(double          time,
+          AlignedDoubles &displacement,
+          AlignedDoubles &force,
+          ExactSum       *strain_energy = nullptr);
 
     /**
      * The forces of step @p step at @p time, apply(), then the loads'
      * prescribed velocities of the coming half step, their reactions and
      * work, and the platens' friction. @p velocity holds v_{n-1/2} (v_0 at
-     * step 0).
+     * step 0). @p strain_energy as in internal_forces(): a step that a
+     * history row follows gets its strain energy without another pass.
      */
     void
     compute_step_forces(unsigned int    step,
@@ -76,7 +84,8 @@ namespace GrainFrac
                         double          time_step,
                         AlignedDoubles &displacement,
                         AlignedDoubles &velocity,
-                        AlignedDoubles &force);
+                        AlignedDoubles &force,
+                        ExactSum       *strain_energy = nullptr);
 
     /**
      * The central difference update from step @p step to the next: the
