@@ -50,7 +50,8 @@ namespace GrainFrac
 
     std::vector<double>
     InterfaceLaw::point_tractions(const InterfaceSet &,
-                                  const AlignedDoubles &) const
+                                  const AlignedDoubles &,
+                                  const std::vector<bool> &) const
     {
       return {};
     }

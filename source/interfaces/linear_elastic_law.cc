@@ -23,15 +23,18 @@ namespace GrainFrac
     }
 
     std::vector<double>
-    LinearElasticLaw::point_tractions(const InterfaceSet   &interfaces,
-                                      const AlignedDoubles &u) const
+    LinearElasticLaw::point_tractions(
+      const InterfaceSet      &interfaces,
+      const AlignedDoubles    &u,
+      const std::vector<bool> &selected_batches) const
     {
       constexpr unsigned int W = simd_width, P = InterfaceSet::points_per_face;
       std::vector<double> result(std::size_t(interfaces.n_batches()) * P * W *
                                  3);
-      InterfaceKernel::visit_points(
+      InterfaceKernel::visit_selected_points(
         interfaces,
         u,
+        selected_batches,
         [&](const unsigned int                      batch,
             const unsigned int                      q,
             const InterfaceKernel::PointKinematics &point) {

@@ -658,14 +658,17 @@ namespace GrainFrac
 
     template <typename Visitor>
     void
-    MixedModeCohesiveLaw::evaluate_state_copies(const InterfaceSet &interfaces,
-                                                const AlignedDoubles &u,
-                                                Visitor &&visitor) const
+    MixedModeCohesiveLaw::evaluate_state_copies(
+      const InterfaceSet      &interfaces,
+      const AlignedDoubles    &u,
+      const std::vector<bool> &selected,
+      Visitor                &&visitor) const
     {
       constexpr std::size_t batch_values = n_state_variables * simd_width;
-      InterfaceKernel::visit_points(
+      InterfaceKernel::visit_selected_points(
         interfaces,
         u,
+        selected,
         [&](const unsigned int                      batch,
             const unsigned int                      q,
             const InterfaceKernel::PointKinematics &point) {
@@ -694,14 +697,17 @@ namespace GrainFrac
     } // namespace
 
     std::vector<double>
-    MixedModeCohesiveLaw::point_tractions(const InterfaceSet   &interfaces,
-                                          const AlignedDoubles &u) const
+    MixedModeCohesiveLaw::point_tractions(
+      const InterfaceSet      &interfaces,
+      const AlignedDoubles    &u,
+      const std::vector<bool> &selected_batches) const
     {
       std::vector<double> result(std::size_t(interfaces.n_batches()) *
                                  InterfaceSet::points_per_face * simd_width *
                                  3);
       evaluate_state_copies(interfaces,
                             u,
+                            selected_batches,
                             [&](const unsigned int batch,
                                 const unsigned int q,
                                 const V            traction[3],
@@ -722,6 +728,7 @@ namespace GrainFrac
                                  InterfaceSet::points_per_face * simd_width);
       evaluate_state_copies(interfaces,
                             u,
+                            {},
                             [&](const unsigned int batch,
                                 const unsigned int q,
                                 const V *,

@@ -52,6 +52,7 @@ namespace GrainFrac
       constexpr unsigned int W          = simd_width;
       const auto            &interfaces = simulator.interfaces();
       faces_ahead.clear();
+      batches_ahead.assign(interfaces.n_batches(), false);
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
         for (unsigned int l = 0; l < W; ++l)
           {
@@ -65,7 +66,10 @@ namespace GrainFrac
             const unsigned int k =
               static_cast<unsigned int>((centre[0] - tip_x) / segment_length);
             if (k < n_segments)
-              faces_ahead.push_back({{b, l, k}});
+              {
+                faces_ahead.push_back({{b, l, k}});
+                batches_ahead[b] = true;
+              }
           }
     }
 
@@ -77,7 +81,8 @@ namespace GrainFrac
       const auto            &interfaces = simulator.interfaces();
       const auto             tractions =
         simulator.interface_law().point_tractions(interfaces,
-                                                  simulator.displacement());
+                                                  simulator.displacement(),
+                                                  batches_ahead);
       // Collective: a rank without interfaces has no tractions either.
       const bool unsupported =
         dealii::Utilities::MPI::max(

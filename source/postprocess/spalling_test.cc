@@ -148,6 +148,7 @@ namespace GrainFrac
           section_positions.push_back(x);
 
       face_section.assign(std::size_t(interfaces.n_batches()) * simd_width, -1);
+      section_batches.assign(interfaces.n_batches(), false);
       std::vector<ExactSum> local_areas(section_positions.size());
       for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
         for (unsigned int l = 0; l < simd_width; ++l)
@@ -162,6 +163,7 @@ namespace GrainFrac
             const int index =
               static_cast<int>(section - section_positions.begin());
             face_section[std::size_t(b) * simd_width + l] = index;
+            section_batches[b]                            = true;
             local_areas[index] += interfaces.face(b, l).carried_area;
           }
       section_areas = sums_over_ranks(local_areas, communicator);
@@ -205,10 +207,11 @@ namespace GrainFrac
       // what the section carried before it broke.
       const auto &interfaces = simulator.interfaces();
       const auto &law        = simulator.interface_law();
-      const auto  tractions =
-        law_has_damage
-           ? law.point_tractions(interfaces, simulator.displacement())
-           : std::vector<double>();
+      const auto  tractions  = law_has_damage
+                                 ? law.point_tractions(interfaces,
+                                                     simulator.displacement(),
+                                                     section_batches)
+                                 : std::vector<double>();
       // Collective: the ranks decide together whether to sum (a rank
       // without interfaces has no tractions either); a law that reports no
       // tractions anywhere leaves the local strength at 0.

@@ -170,6 +170,18 @@ namespace GrainFrac
                  Visitor             &&visitor);
 
     /**
+     * visit_points() on the batches b with @p selected[b] only (all of them
+     * if @p selected is empty), run by run of consecutive batches: a
+     * postprocessor that measures a few planes of faces pays for those.
+     */
+    template <typename Visitor>
+    inline void
+    visit_selected_points(const InterfaceSet      &interfaces,
+                          const AlignedDoubles    &u,
+                          const std::vector<bool> &selected,
+                          Visitor                &&visitor);
+
+    /**
      * Integrals over the faces this rank counts: @p term(batch, q,
      * kinematics, values) gives @p n_values densities per area at every
      * integration point, which are weighted, summed over the four points of
@@ -218,6 +230,46 @@ namespace GrainFrac
                  for (unsigned int c = 0; c < 3; ++c)
                    traction[c] = V{};
                });
+    }
+
+    template <typename Visitor>
+    inline void
+    visit_selected_points(const InterfaceSet      &interfaces,
+                          const AlignedDoubles    &u,
+                          const std::vector<bool> &selected,
+                          Visitor                &&visitor)
+    {
+      if (selected.empty())
+        {
+          visit_points(interfaces, u, visitor);
+          return;
+        }
+      const unsigned int n = interfaces.n_batches();
+      for (unsigned int begin = 0; begin < n;)
+        {
+          if (!selected[begin])
+            {
+              ++begin;
+              continue;
+            }
+          unsigned int end = begin + 1;
+          while (end < n && selected[end])
+            ++end;
+          dispatch(interfaces,
+                   u,
+                   nullptr,
+                   begin,
+                   end,
+                   [&](const unsigned int     batch,
+                       const unsigned int     q,
+                       const PointKinematics &point,
+                       V                      traction[3]) {
+                     visitor(batch, q, point);
+                     for (unsigned int c = 0; c < 3; ++c)
+                       traction[c] = V{};
+                   });
+          begin = end;
+        }
     }
 
     template <unsigned int n_values, typename Term>

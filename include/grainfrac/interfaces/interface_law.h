@@ -100,11 +100,15 @@ namespace GrainFrac
        * The traction (Pa) at every integration point at @p u, from the state
        * as it is, without advancing it: entry ((batch * points_per_face + q)
        * * simd_width + lane) * 3 + component. Used by postprocessors that
-       * measure stresses on interfaces. Empty if the law does not provide it.
+       * measure stresses on interfaces, which name the batches they need in
+       * @p selected_batches (indexed by batch; empty: all): the entries of
+       * the others are left zero (InterfaceKernel::visit_selected_points()).
+       * Empty if the law does not provide it.
        */
       virtual std::vector<double>
-      point_tractions(const InterfaceSet   &interfaces,
-                      const AlignedDoubles &u) const;
+      point_tractions(const InterfaceSet      &interfaces,
+                      const AlignedDoubles    &u,
+                      const std::vector<bool> &selected_batches) const;
 
       /**
        * The damage (0 intact ... 1 broken) every integration point would

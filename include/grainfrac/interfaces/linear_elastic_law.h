@@ -44,8 +44,9 @@ namespace GrainFrac
       }
 
       std::vector<double>
-      point_tractions(const InterfaceSet   &interfaces,
-                      const AlignedDoubles &u) const override;
+      point_tractions(const InterfaceSet      &interfaces,
+                      const AlignedDoubles    &u,
+                      const std::vector<bool> &selected_batches) const override;
 
       std::map<std::string, ExactSum>
       energies(const InterfaceSet   &interfaces,

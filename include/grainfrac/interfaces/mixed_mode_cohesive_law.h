@@ -96,8 +96,9 @@ namespace GrainFrac
 
       /** The step's law on a copy of each point's state. */
       std::vector<double>
-      point_tractions(const InterfaceSet   &interfaces,
-                      const AlignedDoubles &u) const override;
+      point_tractions(const InterfaceSet      &interfaces,
+                      const AlignedDoubles    &u,
+                      const std::vector<bool> &selected_batches) const override;
 
       /** The step's law on a copy of each point's state. */
       std::vector<double>
@@ -211,14 +212,15 @@ namespace GrainFrac
       /**
        * Calls @p visitor(batch, q, traction, state) with the tractions and
        * the advanced state (state[v * simd_width + lane]) of advance_batch()
-       * at @p u on a copy of the state of every batch of points: what the
-       * law would do, without doing it.
+       * at @p u on a copy of the state of every batch of points (of those in
+       * @p selected, if not empty): what the law would do, without doing it.
        */
       template <typename Visitor>
       void
-      evaluate_state_copies(const InterfaceSet   &interfaces,
-                            const AlignedDoubles &u,
-                            Visitor             &&visitor) const;
+      evaluate_state_copies(const InterfaceSet      &interfaces,
+                            const AlignedDoubles    &u,
+                            const std::vector<bool> &selected,
+                            Visitor                &&visitor) const;
 
       /**
        * evaluate() on a batch: points that damage, slide or broke. Lanes in

@@ -45,6 +45,7 @@ namespace GrainFrac
       unsigned int n_segments     = 10;
       // The faces on the plane ahead of the tip: (batch, lane, segment).
       std::vector<std::array<unsigned int, 3>> faces_ahead;
+      std::vector<bool> batches_ahead; // the batches of faces_ahead
     };
   } // namespace Postprocessors
 } // namespace GrainFrac

@@ -73,6 +73,7 @@ namespace GrainFrac
       std::vector<double>       section_positions; // sorted along the axis
       std::vector<double>       section_areas;     // over all ranks
       std::vector<int>          face_section;      // per batch lane, -1: none
+      std::vector<bool>         section_batches; // batches with a section face
       std::vector<unsigned int> spall_planes; // sections, in order of forming
       // The largest mean normal traction each section has carried (Pa).
       std::vector<double> section_peak_traction;
