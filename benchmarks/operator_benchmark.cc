@@ -69,6 +69,7 @@
 #include <grainfrac/time_integration/mass_matrix.h>
 
 #include "benchmark_common.h"
+#include "flop_counter.h"
 #include "fused_elastic_step.h"
 #include "matrix_free_operator.h"
 #include "textbook_operator.h"
@@ -153,6 +154,7 @@ namespace
     {
       double full, bulk, interfaces, update;
       double bytes    = 0; // moved per cell-step (bytes_per_cell_step)
+      double flops    = 0; // done per cell-step (flops_per_cell_step)
       double resident = 0; // memory of the process during the step (bytes)
     };
 
@@ -213,6 +215,24 @@ namespace
     measure_triad();
 
     /**
+     * The arithmetic peak in the same run: fused multiply-adds on
+     * independent chains of VectorizedDouble, enough of them to hide the
+     * latency of the FMA units, as flop/s (two per lane and FMA); on R ranks
+     * the sum of theirs, each on its own core.
+     */
+    void
+    measure_fma_peak();
+
+    /**
+     * The flops a step does per cell, counted on the kernels' own code
+     * (flop_counter.h): the grain force, the interfaces of the linear law
+     * (a lower bound for the cohesive one) and the undamped update, with
+     * @p faces_per_cell interfaces a cell.
+     */
+    static double
+    flops_per_cell_step(double faces_per_cell);
+
+    /**
      * The bytes a step moves per cell, counted from the arrays its passes
      * stream (doc/benchmark.md): the grain pass reads u and writes f, the
      * update reads f and the inverse mass and reads and writes v and d; the
@@ -221,8 +241,10 @@ namespace
      * and written, strength factors). Gathers of u and scatters into f hit
      * cache (the neighbours' rows were just streamed) and are not counted.
      */
-    double
-    bytes_per_cell_step(double law_bytes) const;
+    static double
+    bytes_per_cell_step(const GrainAssembly &bar,
+                        const InterfaceSet  &bar_interfaces,
+                        double               law_bytes);
 
     /** One case's JSON line (rank 0). */
     void
@@ -295,6 +317,7 @@ namespace
     /** Largest ghost exchange of a rank per step (bytes). */
     double bytes_sent = 0;
     double bandwidth  = 0; // bytes/s, measure_triad()
+    double fma_peak   = 0; // flop/s, measure_fma_peak()
 
     // The random displacement of the elastic case and the forces, ours and
     // the references' (these span every DoF; empty without references).
@@ -500,18 +523,58 @@ namespace
                 sizeof(double) / triad;
   }
 
-  double
-  OperatorBenchmark::bytes_per_cell_step(const double law_bytes) const
+  void
+  OperatorBenchmark::measure_fma_peak()
   {
-    const auto  &layout = assembly.layout();
-    const auto  &grains = assembly.grains();
+    using V = VectorizedDouble;
+    // Twelve chains and their two operands fit the 16 vector registers of
+    // AVX2; two FMA units of latency 4 need eight chains in flight.
+    constexpr unsigned int chains = 12, iterations = 1u << 22;
+    V                      accumulators[chains];
+    for (unsigned int k = 0; k < chains; ++k)
+      accumulators[k] = broadcast(1. + 1e-3 * k);
+    const V      scale = broadcast(1. - 1e-9), shift = broadcast(1e-12);
+    const double seconds = best_of_three([&]() {
+      for (unsigned int i = 0; i < iterations; ++i)
+        for (unsigned int k = 0; k < chains; ++k)
+          accumulators[k] = accumulators[k] * scale + shift;
+    });
+    // The result is used, so that the loop is not removed.
+    double sum = 0;
+    for (unsigned int k = 0; k < chains; ++k)
+      for (unsigned int l = 0; l < simd_width; ++l)
+        sum += accumulators[k][l];
+    Assert(std::isfinite(sum), dealii::ExcInternalError());
+    volatile double keep = sum;
+    (void)keep;
+    fma_peak = dealii::Utilities::MPI::sum(2. * simd_width * chains *
+                                             double(iterations) / seconds,
+                                           MPI_COMM_WORLD);
+  }
+
+  double
+  OperatorBenchmark::flops_per_cell_step(const double faces_per_cell)
+  {
+    return double(Benchmarks::grain_flops_per_cell()) +
+           faces_per_cell *
+             double(Benchmarks::linear_interface_flops_per_face()) +
+           double(Benchmarks::update_flops_per_cell);
+  }
+
+  double
+  OperatorBenchmark::bytes_per_cell_step(const GrainAssembly &bar,
+                                         const InterfaceSet  &bar_interfaces,
+                                         const double         law_bytes)
+  {
+    const auto  &layout = bar.layout();
+    const auto  &grains = bar.grains();
     const double global_owned =
       dealii::Utilities::MPI::sum(double(layout.n_owned_slots()),
                                   MPI_COMM_WORLD);
     const double nodal_array = double(layout.n_owned_batches()) *
                                DofLayout::dofs_per_batch * sizeof(double);
     const double face_data =
-      double(interfaces.n_batches()) * simd_width *
+      double(bar_interfaces.n_batches()) * simd_width *
       (2 * 4 * sizeof(std::uint32_t) + (4 * 3 + 4 + 3 + 1) * sizeof(double));
     const double local = 8 * nodal_array + double(grains.cell_data_bytes()) +
                          face_data + law_bytes;
@@ -545,42 +608,54 @@ namespace
     };
     if (!is_root)
       return;
-    std::cout << "{\"case\": \"" << name
-              << "\", \"cells\": " << assembly.mesh().n_global_active_cells()
-              << ", \"interfaces\": " << n_counted_faces
-              << ", \"interface_batches\": " << interfaces.n_batches()
-              << ", \"steps\": " << steps << ", \"ranks\": " << ranks
-              << ", \"simd_width\": " << simd_width
-              << ", \"ns_per_cell_step\": " << ns(ours.full)
-              << ", \"bytes_per_cell_step\": " << ours.bytes
-              << ", \"floor_ns_per_cell_step\": " << ns(ours.bytes / bandwidth)
-              << ", \"step_over_floor\": " << ours.full * bandwidth / ours.bytes
-              << ", \"reference_ns_per_cell_step\": "
-              << reference_or_null(ns(reference))
-              << ", \"sparse_ns_per_cell_step\": " << or_null(ns(sparse))
-              << ", \"speedup_over_reference\": "
-              << reference_or_null(reference / ours.full)
-              << ", \"speedup_over_sparse\": " << or_null(sparse / ours.full)
-              << ", \"bulk_ns_per_cell_step\": " << ns(ours.bulk)
-              << ", \"interface_ns_per_cell_step\": " << ns(ours.interfaces)
-              << ", \"update_ns_per_cell_step\": " << ns(ours.update)
-              << ", \"triad_bandwidth_GBps\": " << bandwidth * 1e-9
-              << ", \"sparse_nonzeros_per_row\": "
-              << or_null(has_sparse
-                           ? double(matrix.n_nonzero_elements()) / dofs.n_dofs()
-                           : 0.)
-              << ", \"sparse_assembly_s\": " << or_null(assembly_time)
-              << ", \"force_difference_reference\": "
-              << reference_or_null(difference_reference)
-              << ", \"force_difference_sparse\": " << or_null(difference_sparse)
-              << ", \"bytes_sent_per_rank_step\": " << bytes_sent
-              << ", \"memory_per_grain_bytes\": "
-              << value_or_null(!references, ours.resident / owned_per_rank)
-              << ", \"memory_beyond_mesh_per_grain_bytes\": "
-              << value_or_null(!references,
-                               (ours.resident - resident_with_mesh) /
-                                 owned_per_rank)
-              << extra << "}" << std::endl;
+    std::cout
+      << "{\"case\": \"" << name
+      << "\", \"cells\": " << assembly.mesh().n_global_active_cells()
+      << ", \"interfaces\": " << n_counted_faces
+      << ", \"interface_batches\": " << interfaces.n_batches()
+      << ", \"steps\": " << steps << ", \"ranks\": " << ranks
+      << ", \"simd_width\": " << simd_width
+      << ", \"ns_per_cell_step\": " << ns(ours.full)
+      << ", \"bytes_per_cell_step\": " << ours.bytes
+      << ", \"floor_ns_per_cell_step\": " << ns(ours.bytes / bandwidth)
+      << ", \"step_over_floor\": " << ours.full * bandwidth / ours.bytes
+      << ", \"flops_per_cell_step\": " << ours.flops
+      << ", \"arithmetic_floor_ns_per_cell_step\": "
+      << ns(ours.flops / fma_peak) << ", \"binding_floor\": \""
+      << (ours.flops / fma_peak > ours.bytes / bandwidth ? "arithmetic"
+                                                         : "bandwidth")
+      << "\", \"step_over_larger_floor\": "
+      << ours.full / std::max(ours.flops / fma_peak, ours.bytes / bandwidth)
+      << ", \"fma_peak_GFlops\": " << fma_peak * 1e-9
+      << ", \"grain_flops_per_cell\": " << Benchmarks::grain_flops_per_cell()
+      << ", \"interface_flops_per_face\": "
+      << Benchmarks::linear_interface_flops_per_face()
+      << ", \"update_flops_per_cell\": " << Benchmarks::update_flops_per_cell
+      << ", \"reference_ns_per_cell_step\": "
+      << reference_or_null(ns(reference))
+      << ", \"sparse_ns_per_cell_step\": " << or_null(ns(sparse))
+      << ", \"speedup_over_reference\": "
+      << reference_or_null(reference / ours.full)
+      << ", \"speedup_over_sparse\": " << or_null(sparse / ours.full)
+      << ", \"bulk_ns_per_cell_step\": " << ns(ours.bulk)
+      << ", \"interface_ns_per_cell_step\": " << ns(ours.interfaces)
+      << ", \"update_ns_per_cell_step\": " << ns(ours.update)
+      << ", \"triad_bandwidth_GBps\": " << bandwidth * 1e-9
+      << ", \"sparse_nonzeros_per_row\": "
+      << or_null(has_sparse
+                   ? double(matrix.n_nonzero_elements()) / dofs.n_dofs()
+                   : 0.)
+      << ", \"sparse_assembly_s\": " << or_null(assembly_time)
+      << ", \"force_difference_reference\": "
+      << reference_or_null(difference_reference)
+      << ", \"force_difference_sparse\": " << or_null(difference_sparse)
+      << ", \"bytes_sent_per_rank_step\": " << bytes_sent
+      << ", \"memory_per_grain_bytes\": "
+      << value_or_null(!references, ours.resident / owned_per_rank)
+      << ", \"memory_beyond_mesh_per_grain_bytes\": "
+      << value_or_null(!references,
+                       (ours.resident - resident_with_mesh) / owned_per_rank)
+      << extra << "}" << std::endl;
   }
 
   std::string
@@ -795,7 +870,20 @@ namespace
             << ", \"voronoi_step_over_one_cell_grains\": "
             << step / one_cell_step
             << ", \"voronoi_interface_ns_per_cell_step\": "
-            << 1e9 * interface_time
+            << 1e9 * interface_time;
+    // Its floors, as the one-cell grains' (the ties' index arrays are not
+    // counted: a lower bound).
+    const double bytes =
+      bytes_per_cell_step(grain_assembly, grain_interfaces, 0);
+    const double flops  = flops_per_cell_step(faces / n_cells);
+    const double larger = std::max(bytes / bandwidth, flops / fma_peak);
+    figures << ", \"voronoi_bytes_per_cell_step\": " << bytes
+            << ", \"voronoi_floor_ns_per_cell_step\": "
+            << 1e9 * bytes / bandwidth
+            << ", \"voronoi_flops_per_cell_step\": " << flops
+            << ", \"voronoi_arithmetic_floor_ns_per_cell_step\": "
+            << 1e9 * flops / fma_peak
+            << ", \"voronoi_step_over_larger_floor\": " << step / larger
             << ", \"tie_ns_per_cell_step\": " << 1e9 * tie_time;
     return figures.str();
   }
@@ -823,9 +911,11 @@ namespace
     // The time step does not change the cost here.
     const double dt   = 1e-9;
     auto         ours = time_our_step(law, u, dt);
-    ours.bytes        = bytes_per_cell_step(0.);
+    ours.bytes        = bytes_per_cell_step(assembly, interfaces, 0.);
+    ours.flops        = flops_per_cell_step(n_counted_faces / n_cells);
     elastic_resident  = ours.resident;
     measure_triad();
+    measure_fma_peak();
 
     // In this order: each part has collective calls, and the last reads
     // the force the ones before it left.
@@ -993,7 +1083,10 @@ namespace
       (2. * InterfaceLaws::MixedModeCohesiveLaw::n_state_variables + 1) *
       InterfaceSet::points_per_face * simd_width * sizeof(double);
     ours.bytes =
-      bytes_per_cell_step(interfaces.n_batches() * state_bytes_per_batch);
+      bytes_per_cell_step(assembly,
+                          interfaces,
+                          interfaces.n_batches() * state_bytes_per_batch);
+    ours.flops = flops_per_cell_step(n_counted_faces / n_cells);
     // The elastic case's memory and what this case adds (the law's state):
     // the references and the MatrixFree peer have come and gone since, and
     // the allocator need not return their memory.

@@ -18,10 +18,13 @@ namespace GrainFrac
    * interpolated in the other two directions, and its transpose is the same
    * in reverse. The nodes are numbered lexicographically, i = x + 2y + 4z, as
    * deal.II numbers hexahedron vertices; so are the quadrature points.
+   *
+   * The functions are templates on the Number they compute with:
+   * VectorizedDouble in the kernels, a counting type in the benchmark, which
+   * counts the arithmetic of this very code for its arithmetic floor.
    */
   namespace ElasticKernel
   {
-    using V = VectorizedDouble;
 
     /**
      * shape[q][n]: the 1D shape function of node n (n = 0 at x = 0) at Gauss
@@ -39,6 +42,7 @@ namespace GrainFrac
      * quadrature points: gradient[q][c][k]. @p u holds the cell's 24 values
      * as u[c * 8 + node].
      */
+    template <typename V>
     inline void
     reference_gradients(const V u[24], V gradient[8][3][3])
     {
@@ -80,6 +84,7 @@ namespace GrainFrac
      * The transpose of reference_gradients(): adds to f[c * 8 + node] the sum
      * over q and k of flux[q][c][k] d phi_node / d xhat_k at q.
      */
+    template <typename V>
     inline void
     integrate_reference_gradients(const V flux[8][3][3], V f[24])
     {
@@ -91,7 +96,7 @@ namespace GrainFrac
           V sx[2][2], sy[2][2], sz[2][2];
           for (unsigned int i = 0; i < 2; ++i)
             for (unsigned int j = 0; j < 2; ++j)
-              sx[i][j] = sy[i][j] = sz[i][j] = broadcast(0.);
+              sx[i][j] = sy[i][j] = sz[i][j] = V();
           for (unsigned int qz = 0; qz < 2; ++qz)
             for (unsigned int qy = 0; qy < 2; ++qy)
               for (unsigned int qx = 0; qx < 2; ++qx)
@@ -120,6 +125,7 @@ namespace GrainFrac
     }
 
     /** Physical displacement gradient H = G J^{-1} at one point. */
+    template <typename V>
     inline void
     physical_gradient(const V  reference[3][3],
                       const V *inverse_jacobian,
@@ -133,6 +139,7 @@ namespace GrainFrac
     }
 
     /** Cauchy stress of small-strain isotropic elasticity from H. */
+    template <typename V>
     inline void
     stress(const V gradient[3][3], const V lambda, const V mu, V sigma[3][3])
     {
@@ -155,7 +162,7 @@ namespace GrainFrac
      * accumulated there (6 entries xx yy zz yz xz xy); when @p energy is
      * given, the strain energy 1/2 sigma : epsilon JxW.
      */
-    template <bool affine>
+    template <bool affine, typename V>
     inline void
     apply_batch(const V  u[24],
                 const V *geometry,

@@ -72,6 +72,36 @@ namespace GrainFrac
       static constexpr const double (&psi)[4][4] = nodal ? identity : gauss;
     };
 
+    /** The jump at integration point @p q from the jumps at the face nodes. */
+    template <bool nodal, typename Number>
+    inline void
+    jump_at_point(const Number       node_jump[4][3],
+                  const unsigned int q,
+                  Number             jump[3])
+    {
+      constexpr auto &psi = FaceShape<nodal>::psi;
+      for (unsigned int c = 0; c < 3; ++c)
+        jump[c] = psi[q][0] * node_jump[0][c] + psi[q][1] * node_jump[1][c] +
+                  psi[q][2] * node_jump[2][c] + psi[q][3] * node_jump[3][c];
+    }
+
+    /**
+     * The nodal forces of a face from its weighted tractions (JxW t at each
+     * point): the transpose of jump_at_point().
+     */
+    template <bool nodal, typename Number>
+    inline void
+    nodal_forces(const Number weighted_traction[4][3], Number node_force[4][3])
+    {
+      constexpr auto &psi = FaceShape<nodal>::psi;
+      for (unsigned int v = 0; v < 4; ++v)
+        for (unsigned int c = 0; c < 3; ++c)
+          node_force[v][c] = psi[0][v] * weighted_traction[0][c] +
+                             psi[1][v] * weighted_traction[1][c] +
+                             psi[2][v] * weighted_traction[2][c] +
+                             psi[3][v] * weighted_traction[3][c];
+    }
+
     /**
      * Runs @p traction_at(batch, q, kinematics, traction) for the batches
      * [begin, end); when @p force is not null, adds the nodal forces to it.
@@ -85,9 +115,8 @@ namespace GrainFrac
          const unsigned int    end,
          TractionFunction    &&traction_at)
     {
-      constexpr auto &psi    = FaceShape<nodal>::psi;
-      constexpr auto  stride = DofLayout::component_stride;
-      const double   *ud     = u.data();
+      constexpr auto stride = DofLayout::component_stride;
+      const double  *ud     = u.data();
       for (unsigned int b = begin; b < end; ++b)
         {
           const std::uint32_t *minus = interfaces.minus_offsets(b);
@@ -107,28 +136,18 @@ namespace GrainFrac
           V weighted_traction[4][3];
           for (unsigned int q = 0; q < 4; ++q)
             {
+              jump_at_point<nodal>(node_jump, q, point.jump);
               for (unsigned int c = 0; c < 3; ++c)
-                {
-                  point.jump[c] =
-                    psi[q][0] * node_jump[0][c] + psi[q][1] * node_jump[1][c] +
-                    psi[q][2] * node_jump[2][c] + psi[q][3] * node_jump[3][c];
-                  point.normal[c] =
-                    load(interfaces.normal(b, q) + c * simd_width);
-                }
+                point.normal[c] =
+                  load(interfaces.normal(b, q) + c * simd_width);
               V traction[3];
               traction_at(b, q, point, traction);
               const V jxw = load(interfaces.jxw(b, q));
               for (unsigned int c = 0; c < 3; ++c)
                 weighted_traction[q][c] = jxw * traction[c];
             }
-          // Nodal forces: the transpose of the interpolation above.
           V node_force[4][3];
-          for (unsigned int v = 0; v < 4; ++v)
-            for (unsigned int c = 0; c < 3; ++c)
-              node_force[v][c] = psi[0][v] * weighted_traction[0][c] +
-                                 psi[1][v] * weighted_traction[1][c] +
-                                 psi[2][v] * weighted_traction[2][c] +
-                                 psi[3][v] * weighted_traction[3][c];
+          nodal_forces<nodal>(weighted_traction, node_force);
 
           if (force != nullptr)
             {

@@ -33,14 +33,33 @@ namespace GrainFrac
                const InterfaceKernel::PointKinematics &point,
                VectorizedDouble                        traction[3]) const
       {
-        const VectorizedDouble normal_jump =
-          InterfaceKernel::normal_opening(point.jump, point.normal);
-        const VectorizedDouble k_n =
-          select_non_negative(normal_jump, point.k_t, point.k_penalty);
-        const VectorizedDouble normal_part = (k_n - point.k_s) * normal_jump;
+        elastic_traction(point.jump,
+                         point.normal,
+                         point.k_t,
+                         point.k_s,
+                         point.k_penalty,
+                         traction);
+      }
+
+      /**
+       * The law's arithmetic, for a batch of points or (in the benchmark's
+       * flop count) a counting number type.
+       */
+      template <typename Number>
+      static void
+      elastic_traction(const Number jump[3],
+                       const Number normal[3],
+                       const Number k_t,
+                       const Number k_s,
+                       const Number k_penalty,
+                       Number       traction[3])
+      {
+        const Number normal_jump =
+          InterfaceKernel::normal_opening(jump, normal);
+        const Number k_n = select_non_negative(normal_jump, k_t, k_penalty);
+        const Number normal_part = (k_n - k_s) * normal_jump;
         for (unsigned int c = 0; c < 3; ++c)
-          traction[c] =
-            point.k_s * point.jump[c] + normal_part * point.normal[c];
+          traction[c] = k_s * jump[c] + normal_part * normal[c];
       }
 
       std::vector<double>
