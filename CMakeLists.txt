@@ -84,6 +84,9 @@ deal_ii_setup_target(grainfrac)
 
 add_executable(grainfrac-benchmark benchmarks/operator_benchmark.cc)
 target_link_libraries(grainfrac-benchmark grainfrac_library)
+# The curved case's mesh (--cylinder-mesh overrides it).
+target_compile_definitions(grainfrac-benchmark PRIVATE
+  GRAINFRAC_BENCHMARK_CYLINDER_MESH="${CMAKE_CURRENT_SOURCE_DIR}/parameter_files/ucs_cylinder.msh")
 deal_ii_setup_target(grainfrac-benchmark)
 
 # `cmake --install build --prefix DIR' puts the programs, the library, the

@@ -24,8 +24,13 @@
 // wall time per step over all cells; the references are serial and are
 // skipped there, and with --no-references.
 //
+// The elastic case also measures grains of many cells (a Voronoi structure
+// of the same bar) and a curved mesh (the cylinder of ucs_cylinder.prm,
+// refined), per cell against the structured bar.
+//
 // Usage: grainfrac-benchmark [--cells-along-bar N] [--steps S]
-//                            [--no-references]
+//                            [--no-references] [--cylinder-mesh FILE]
+//                            [--cylinder-refinements R]
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
@@ -42,6 +47,7 @@
 #include <deal.II/fe/mapping_q.h>
 
 #include <deal.II/grid/grid_generator.h>
+#include <deal.II/grid/grid_in.h>
 
 #include <deal.II/lac/affine_constraints.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
@@ -110,6 +116,9 @@ namespace
     unsigned int cells_along_bar = 160;
     unsigned int steps           = 200;
     bool         references      = true;
+    // The curved case: a Gmsh mesh of hexahedra, refined R times.
+    std::string  cylinder_mesh        = GRAINFRAC_BENCHMARK_CYLINDER_MESH;
+    unsigned int cylinder_refinements = 1;
   };
 
   /**
@@ -285,6 +294,16 @@ namespace
     voronoi_figures(double one_cell_step, double dt) const;
 
     /**
+     * A curved mesh: the cylinder of ucs_cylinder.prm (an O-grid of
+     * hexahedra, most of them not parallelepipeds, so that the grain force
+     * takes the general kernel with its Jacobian at every point), refined,
+     * one-cell grains and the linear law. Its step per cell against
+     * @p structured_step, the structured bar's; its floors.
+     */
+    std::string
+    curved_figures(double structured_step, double dt) const;
+
+    /**
      * The update with the blended mass (Time stepping/Consistent mass
      * fraction = 0.5) in place of the lumped one: a dense 8 x 8 product per
      * cell whose block is read once for the three components.
@@ -297,6 +316,8 @@ namespace
     exchanged(const AlignedDoubles &u) const;
 
     const unsigned int cells_along_bar, steps;
+    const std::string  cylinder_mesh;
+    const unsigned int cylinder_refinements;
     const unsigned int ranks;
     const bool         is_root;
     const bool         references; // serial only (dealii::Vector of all DoFs)
@@ -336,6 +357,8 @@ namespace
   OperatorBenchmark::OperatorBenchmark(const Options &options)
       : cells_along_bar(options.cells_along_bar)
       , steps(options.steps)
+      , cylinder_mesh(options.cylinder_mesh)
+      , cylinder_refinements(options.cylinder_refinements)
       , ranks(dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD))
       , is_root(dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD) == 0)
       , references(options.references && ranks == 1)
@@ -889,6 +912,98 @@ namespace
   }
 
   std::string
+  OperatorBenchmark::curved_figures(const double structured_step,
+                                    const double dt) const
+  {
+    std::ifstream input(cylinder_mesh);
+    if (!input)
+      {
+        if (is_root)
+          std::cerr << "grainfrac-benchmark: no curved case, cannot open `"
+                    << cylinder_mesh << "' (--cylinder-mesh)" << std::endl;
+        return ", \"curved_ns_per_cell_step\": null";
+      }
+    GrainAssembly cylinder(MPI_COMM_WORLD);
+    {
+      dealii::Triangulation<3> coarse;
+      dealii::GridIn<3>        grid_in(coarse);
+      grid_in.read_msh(input);
+      cylinder.mesh().copy_triangulation(coarse);
+      cylinder.mesh().refine_global(cylinder_refinements);
+    }
+    cylinder.build_grain_structure(GrainMap::Parameters());
+    cylinder.distribute(materials);
+    const auto  &layout = cylinder.layout();
+    InterfaceSet faces;
+    faces.reinit(
+      layout, cylinder.grains(), materials, cylinder.grain_map(), stiffness);
+    InterfaceLaws::LinearElasticLaw cylinder_law;
+    cylinder_law.initialize(faces);
+    MassMatrix mass;
+    mass.reinit(cylinder, nullptr, 0.);
+    ExplicitOperator step(
+      cylinder, faces, cylinder_law, nullptr, &mass, integrator);
+
+    AlignedDoubles displacement = layout.make_vector(),
+                   velocity     = layout.make_vector(),
+                   forces       = layout.make_vector();
+    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+      if (!layout.is_padding(s))
+        for (unsigned int c = 0; c < 3; ++c)
+          for (unsigned int n = 0; n < 8; ++n)
+            displacement[layout.offset(s, c, n)] =
+              1e-6 * hashed_value(24 * layout.cell_key(s) + 8 * c + n);
+    const double cells = cylinder.mesh().n_global_active_cells();
+    // Seconds per cell-step of this mesh (per_cell_step() divides by the
+    // bar's cells).
+    const double per_cell = n_cells / cells;
+    const double full     = per_cell * per_cell_step(steps, [&]() {
+                          step.apply(0, displacement, forces);
+                          step.advance(1, dt, forces, velocity, displacement);
+                        });
+    const double bulk     = per_cell * per_cell_step(steps, [&]() {
+                          cylinder.grains().apply(displacement, forces);
+                        });
+    const double interface_time =
+      per_cell * per_cell_step(steps, [&]() {
+        cylinder_law.add_all_forces(faces, displacement, forces);
+      });
+    const auto [general_begin, general_end] =
+      layout.batch_range(ElasticGrainOperator::general_cells);
+    const double general_share =
+      dealii::Utilities::MPI::sum(double(general_end - general_begin),
+                                  MPI_COMM_WORLD) /
+      dealii::Utilities::MPI::sum(double(layout.n_owned_batches()),
+                                  MPI_COMM_WORLD);
+    double counted_faces = 0;
+    for (unsigned int b = 0; b < faces.n_batches(); ++b)
+      for (unsigned int l = 0; l < simd_width; ++l)
+        counted_faces += faces.count_weight(b)[l];
+    counted_faces = dealii::Utilities::MPI::sum(counted_faces, MPI_COMM_WORLD);
+    const double       bytes  = bytes_per_cell_step(cylinder, faces, 0);
+    const double       flops  = flops_per_cell_step(counted_faces / cells);
+    const double       larger = std::max(bytes / bandwidth, flops / fma_peak);
+    std::ostringstream figures;
+    figures << ", \"curved_cells\": " << cells
+            << ", \"curved_interfaces\": " << counted_faces
+            << ", \"curved_general_batch_share\": " << general_share
+            << ", \"curved_ns_per_cell_step\": " << 1e9 * full
+            << ", \"curved_step_over_structured_bar\": "
+            << full / structured_step
+            << ", \"curved_bulk_ns_per_cell_step\": " << 1e9 * bulk
+            << ", \"curved_interface_ns_per_cell_step\": "
+            << 1e9 * interface_time
+            << ", \"curved_bytes_per_cell_step\": " << bytes
+            << ", \"curved_floor_ns_per_cell_step\": "
+            << 1e9 * bytes / bandwidth
+            << ", \"curved_flops_per_cell_step\": " << flops
+            << ", \"curved_arithmetic_floor_ns_per_cell_step\": "
+            << 1e9 * flops / fma_peak
+            << ", \"curved_step_over_larger_floor\": " << full / larger;
+    return figures.str();
+  }
+
+  std::string
   OperatorBenchmark::blended_figures(const Timings &ours, const double dt)
   {
     const auto        &layout = assembly.layout();
@@ -922,6 +1037,7 @@ namespace
     std::string figures = matrix_free_figures(ours, dt);
     figures += fused_figures(ours, dt);
     figures += voronoi_figures(ours.full, dt);
+    figures += curved_figures(ours.full, dt);
     figures += blended_figures(ours, dt);
     const double reference = time_dealii_step(std::max(1u, steps / 50),
                                               u_dealii,
@@ -1122,10 +1238,15 @@ main(int argc, char **argv)
         options.steps = std::stoi(argv[++i]);
       else if (option == "--no-references")
         options.references = false;
+      else if (option == "--cylinder-mesh" && i + 1 < argc)
+        options.cylinder_mesh = argv[++i];
+      else if (option == "--cylinder-refinements" && i + 1 < argc)
+        options.cylinder_refinements = std::stoi(argv[++i]);
       else
         {
           std::cerr << "usage: grainfrac-benchmark [--cells-along-bar N] "
-                       "[--steps S] [--no-references]"
+                       "[--steps S] [--no-references] [--cylinder-mesh FILE] "
+                       "[--cylinder-refinements R]"
                     << std::endl;
           return 2;
         }
