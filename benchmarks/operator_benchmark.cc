@@ -122,6 +122,46 @@ namespace
   };
 
   /**
+   * The locality of a mesh's order, as the face loop sees it: over the
+   * faces this rank counts, the mean and the median distance (in cells)
+   * between the layout slots of the two cells of a face, and the share of
+   * faces whose cells lie within 64 cells of each other (the nodal rows of
+   * 64 cells, 12 KB, stay in the L1 cache while the loop passes).
+   */
+  std::string
+  neighbour_distances(const InterfaceSet &faces, const std::string &prefix)
+  {
+    std::vector<double> distances;
+    for (unsigned int b = 0; b < faces.n_batches(); ++b)
+      for (unsigned int l = 0; l < simd_width; ++l)
+        if (faces.count_weight(b)[l] > 0)
+          {
+            const auto slot = [](const std::uint32_t offset) {
+              return double(offset / DofLayout::dofs_per_batch * simd_width +
+                            offset % simd_width);
+            };
+            distances.push_back(std::abs(slot(faces.plus_offsets(b)[l]) -
+                                         slot(faces.minus_offsets(b)[l])));
+          }
+    if (distances.empty())
+      return "";
+    std::sort(distances.begin(), distances.end());
+    double sum = 0, near = 0;
+    for (const double d : distances)
+      {
+        sum += d;
+        near += d <= 64 ? 1 : 0;
+      }
+    std::ostringstream figures;
+    figures << ", \"" << prefix
+            << "neighbour_distance_mean_cells\": " << sum / distances.size()
+            << ", \"" << prefix << "neighbour_distance_median_cells\": "
+            << distances[distances.size() / 2] << ", \"" << prefix
+            << "neighbours_within_64_cells\": " << near / distances.size();
+    return figures.str();
+  }
+
+  /**
    * The benchmark on one structured bar of cubic 1 mm grains, 20 x 20 in
    * cross-section: GrainFrac's step and the references on the same mesh,
    * case by case, each case one JSON line.
@@ -999,7 +1039,9 @@ namespace
             << ", \"curved_flops_per_cell_step\": " << flops
             << ", \"curved_arithmetic_floor_ns_per_cell_step\": "
             << 1e9 * flops / fma_peak
-            << ", \"curved_step_over_larger_floor\": " << full / larger;
+            << ", \"curved_step_over_larger_floor\": " << full / larger
+            << neighbour_distances(faces, "curved_")
+            << neighbour_distances(interfaces, "bar_");
     return figures.str();
   }
 
