@@ -329,7 +329,54 @@ namespace
                     std::sin(3e3 * (c + 1) * centre[0] + 5e3 * centre[1] +
                              2e3 * (c + 2) * centre[2] + 1e2 * x[0] + step);
               }
+        // What postprocessors see: the tractions the law would give at u,
+        // without advancing it, for the batches they ask for; then the
+        // step at u gives them on every point it takes past the elastic
+        // path (whose traction it records), bit for bit.
+        std::vector<double> tractions, selected_tractions;
+        if (step == 30)
+          {
+            tractions = law.point_tractions(interfaces, u, {});
+            std::vector<bool> even_batches(interfaces.n_batches());
+            for (unsigned int b = 0; b < interfaces.n_batches(); b += 2)
+              even_batches[b] = true;
+            selected_tractions =
+              law.point_tractions(interfaces, u, even_batches);
+            bool selection_exact =
+              selected_tractions.size() == tractions.size();
+            for (std::size_t i = 0; selection_exact && i < tractions.size();
+                 ++i)
+              selection_exact =
+                selected_tractions[i] ==
+                (even_batches[i / (P * W * 3)] ? tractions[i] : 0.);
+            check(selection_exact,
+                  "point_tractions() of the selected batches are those of "
+                  "all batches, the others zero");
+          }
         law.add_all_forces(interfaces, u, force);
+        if (step == 30)
+          {
+            unsigned int inelastic = 0;
+            bool         same      = true;
+            for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+              for (unsigned int q = 0; q < P; ++q)
+                for (unsigned int l = 0; l < W; ++l)
+                  if (interfaces.count_weight(b)[l] > 0 &&
+                      law.state(b, q, Law::damage, l) > 0)
+                    {
+                      ++inelastic;
+                      for (unsigned int c = 0; c < 3; ++c)
+                        same =
+                          same &&
+                          law.state(b, q, Law::previous_traction_x + c, l) ==
+                            tractions[((std::size_t(b) * P + q) * W + l) * 3 +
+                                      c];
+                    }
+            check(inelastic > 0 && same,
+                  "point_tractions() at u are the tractions the step at u "
+                  "gives, bit for bit, on its " +
+                    std::to_string(inelastic) + " damaged points");
+          }
         InterfaceKernel::visit_points(
           interfaces,
           u,
