@@ -122,6 +122,23 @@ namespace
   };
 
   /**
+   * A displacement of about 1 um, random per degree of freedom but fixed by
+   * the cells' keys (the same on any partition).
+   */
+  AlignedDoubles
+  random_displacement(const DofLayout &layout)
+  {
+    AlignedDoubles displacement = layout.make_vector();
+    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+      if (!layout.is_padding(s))
+        for (unsigned int c = 0; c < 3; ++c)
+          for (unsigned int n = 0; n < 8; ++n)
+            displacement[layout.offset(s, c, n)] =
+              1e-6 * hashed_value(24 * layout.cell_key(s) + 8 * c + n);
+    return displacement;
+  }
+
+  /**
    * The locality of a mesh's order, as the face loop sees it: over the
    * faces this rank counts, the mean and the median distance (in cells)
    * between the layout slots of the two cells of a face, and the share of
@@ -902,16 +919,10 @@ namespace
                                 integrator);
     const auto      &ties = grain_assembly.ties();
 
-    AlignedDoubles displacement = grain_layout.make_vector(),
+    AlignedDoubles displacement = random_displacement(grain_layout),
                    velocity     = grain_layout.make_vector(),
                    grain_force  = grain_layout.make_vector();
-    for (unsigned int s = 0; s < grain_layout.n_owned_slots(); ++s)
-      if (!grain_layout.is_padding(s))
-        for (unsigned int c = 0; c < 3; ++c)
-          for (unsigned int n = 0; n < 8; ++n)
-            displacement[grain_layout.offset(s, c, n)] =
-              1e-6 * hashed_value(24 * grain_layout.cell_key(s) + 8 * c + n);
-    const auto tie = [&]() { ties.sum_over_groups(grain_force); };
+    const auto tie              = [&]() { ties.sum_over_groups(grain_force); };
     // The whole step: forces, the ties' sums, the update.
     const double step           = per_cell_step(steps, [&]() {
       grain_step.apply(0, displacement, grain_force);
@@ -984,16 +995,10 @@ namespace
     ExplicitOperator step(
       cylinder, faces, cylinder_law, nullptr, &mass, integrator);
 
-    AlignedDoubles displacement = layout.make_vector(),
+    AlignedDoubles displacement = random_displacement(layout),
                    velocity     = layout.make_vector(),
                    forces       = layout.make_vector();
-    for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
-      if (!layout.is_padding(s))
-        for (unsigned int c = 0; c < 3; ++c)
-          for (unsigned int n = 0; n < 8; ++n)
-            displacement[layout.offset(s, c, n)] =
-              1e-6 * hashed_value(24 * layout.cell_key(s) + 8 * c + n);
-    const double cells = cylinder.mesh().n_global_active_cells();
+    const double cells          = cylinder.mesh().n_global_active_cells();
     // Seconds per cell-step of this mesh (per_cell_step() divides by the
     // bar's cells).
     const double per_cell = n_cells / cells;

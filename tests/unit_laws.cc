@@ -353,7 +353,23 @@ namespace
                   "point_tractions() of the selected batches are those of "
                   "all batches, the others zero");
           }
+        if (step == 30)
+          law.record_energies_of_next_step();
         law.add_all_forces(interfaces, u, force);
+        if (step == 30)
+          {
+            // The energies the step integrated in its face pass are
+            // energies() at u, bit for bit (history rows use them).
+            const auto recorded = law.recorded_energies();
+            const auto direct   = law.energies(interfaces, u);
+            bool       same     = recorded.size() == direct.size();
+            for (const auto &[name, sum] : direct)
+              same = same && recorded.count(name) > 0 &&
+                     recorded.at(name).value() == sum.value();
+            check(same && direct.at("interface_energy").value() > 0,
+                  "the step's recorded energies are energies() at its "
+                  "displacement, bit for bit");
+          }
         if (step == 30)
           {
             unsigned int inelastic = 0;
@@ -451,6 +467,55 @@ namespace
     check(dissipation_difference < 1e-12 * dissipation_scale,
           "and dissipate the same energy (" + to_text(dissipation_scale) +
             " J)");
+  }
+
+  /**
+   * The linear law's energies recorded by a step (the face pass with the
+   * energy densities) are energies() at its displacement and its forces
+   * those of a step without the record, bit for bit; a step asked for no
+   * record leaves none.
+   */
+  GRAINFRAC_UNIT_TEST(step_energies)
+  {
+    Assembly                 assembly(true);
+    InterfaceSet             interfaces;
+    dealii::ParameterHandler prm;
+    InterfaceSet::StiffnessParameters::declare_parameters(prm);
+    InterfaceSet::StiffnessParameters parameters;
+    parameters.parse_parameters(prm);
+    interfaces.reinit(assembly.layout,
+                      assembly.grains,
+                      assembly.materials,
+                      GrainMap(),
+                      parameters);
+    InterfaceLaws::LinearElasticLaw law;
+    law.initialize(interfaces);
+    // Every node of every cell on its own, so that the faces open, close
+    // and slide.
+    AlignedDoubles u = assembly.layout.make_vector();
+    for (unsigned int s = 0; s < assembly.layout.n_owned_slots(); ++s)
+      if (!assembly.layout.is_padding(s))
+        for (unsigned int c = 0; c < 3; ++c)
+          for (unsigned int n = 0; n < 8; ++n)
+            u[assembly.layout.offset(s, c, n)] =
+              1e-6 * std::sin(1.3 * s + 0.7 * c + 0.37 * n);
+    AlignedDoubles plain       = assembly.layout.make_vector(),
+                   with_record = assembly.layout.make_vector();
+    law.add_all_forces(interfaces, u, plain);
+    check(law.recorded_energies().empty(), "no record unless asked for");
+    law.record_energies_of_next_step();
+    law.add_all_forces(interfaces, u, with_record);
+    const auto recorded = law.recorded_energies();
+    const auto direct   = law.energies(interfaces, u);
+    check(with_record == plain, "recording changes no force");
+    check(recorded.size() == 1 &&
+            recorded.at("interface_energy").value() ==
+              direct.at("interface_energy").value() &&
+            direct.at("interface_energy").value() > 0,
+          "the recorded interface energy is energies()'s, bit for bit");
+    law.add_all_forces(interfaces, u, plain);
+    check(law.recorded_energies().empty(),
+          "the next step without a request keeps no record");
   }
 
   /**

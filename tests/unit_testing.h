@@ -37,6 +37,7 @@
 #include <grainfrac/interfaces/damage_law.h>
 #include <grainfrac/interfaces/interface_kernel.h>
 #include <grainfrac/interfaces/interface_set.h>
+#include <grainfrac/interfaces/linear_elastic_law.h>
 #include <grainfrac/interfaces/mixed_mode_cohesive_law.h>
 #include <grainfrac/loading/pulse_shape.h>
 #include <grainfrac/simulator/simulator.h>

@@ -124,6 +124,16 @@ namespace GrainFrac
       return energies;
     }
 
+    std::map<std::string, ExactSum>
+    DamageLaw::recorded_energies() const
+    {
+      auto energies = InterfaceLaw::recorded_energies();
+      if (!energies.empty())
+        for (std::size_t i = 0; i < totals.size(); ++i)
+          energies[dissipation_names[i]] = totals[i];
+      return energies;
+    }
+
     unsigned int
     DamageLaw::n_saved_values_per_face() const
     {

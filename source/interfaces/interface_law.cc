@@ -18,6 +18,13 @@ namespace GrainFrac
       AlignedDoubles              &force,
       const std::function<void()> &after_inner_batches)
     {
+      // A requested record of the energies is summed by the passes below.
+      const auto names        = step_energy_names();
+      recording_energies      = energy_record_requested && !names.empty();
+      energy_record_requested = false;
+      energy_record_complete  = false;
+      if (recording_energies)
+        recorded_energy_sums.assign(names.size(), ExactSum());
       const unsigned int n_inner = interfaces.n_inner_batches();
       add_forces(interfaces, u, force, 0, n_inner);
       if (after_inner_batches)
@@ -28,6 +35,27 @@ namespace GrainFrac
           add_forces(interfaces, u, force, std::max(first, n_inner), end);
           interfaces.add_deferred_forces(direction, force);
         }
+      energy_record_complete = recording_energies;
+      recording_energies     = false;
+    }
+
+    std::map<std::string, ExactSum>
+    InterfaceLaw::recorded_energies() const
+    {
+      std::map<std::string, ExactSum> energies;
+      if (energy_record_complete)
+        {
+          const auto names = step_energy_names();
+          for (std::size_t k = 0; k < names.size(); ++k)
+            energies[names[k]] = recorded_energy_sums[k];
+        }
+      return energies;
+    }
+
+    std::vector<std::string>
+    InterfaceLaw::step_energy_names() const
+    {
+      return {};
     }
 
     bool

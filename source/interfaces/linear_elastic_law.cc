@@ -51,20 +51,7 @@ namespace GrainFrac
     LinearElasticLaw::energies(const InterfaceSet   &interfaces,
                                const AlignedDoubles &u) const
     {
-      using V           = VectorizedDouble;
-      const auto energy = InterfaceKernel::integrate_over_faces<1>(
-        interfaces,
-        u,
-        [&](const unsigned int                      batch,
-            const unsigned int                      q,
-            const InterfaceKernel::PointKinematics &point,
-            V                                       density[1]) {
-          V t[3];
-          traction(batch, q, point, t);
-          density[0] = 0.5 * (t[0] * point.jump[0] + t[1] * point.jump[1] +
-                              t[2] * point.jump[2]);
-        });
-      return {{"interface_energy", energy[0]}};
+      return integrate_energies(interfaces, u);
     }
   } // namespace InterfaceLaws
 } // namespace GrainFrac

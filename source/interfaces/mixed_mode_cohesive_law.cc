@@ -740,52 +740,52 @@ namespace GrainFrac
       return result;
     }
 
+    void
+    MixedModeCohesiveLaw::energy_densities(
+      const unsigned int                      batch,
+      const unsigned int                      q,
+      const InterfaceKernel::PointKinematics &point,
+      V                                       density[n_energy_densities]) const
+    {
+      // Recoverable energy from the state as it is, without advancing it.
+      const double *state = state_values.data() + state_index(batch, q, 0);
+      const V       normal_jumps =
+        InterfaceKernel::normal_opening(point.jump, point.normal);
+      V shear_jumps[3];
+      InterfaceKernel::shear_jump(point.jump,
+                                  point.normal,
+                                  normal_jumps,
+                                  shear_jumps);
+      constexpr unsigned int W = simd_width;
+      V                      slip[3];
+      for (unsigned int c = 0; c < 3; ++c)
+        slip[c] = load(state + (slip_x + c) * W);
+      const V slip_normal = slip[0] * point.normal[0] +
+                            slip[1] * point.normal[1] +
+                            slip[2] * point.normal[2];
+      V shear2 = {}, relative2 = {};
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          const V s = shear_jumps[c];
+          const V r = s - (slip[c] - slip_normal * point.normal[c]);
+          shear2 += s * s;
+          relative2 += r * r;
+        }
+      const V opening = max(normal_jumps, V{}),
+              closing = max(-normal_jumps, V{});
+      const V D       = load(state + damage * W);
+      density[0] =
+        D < 1.
+          ? 0.5 * (1 - D) * (point.k_t * opening * opening + point.k_s * shear2)
+          : 0.5 * point.k_s * relative2;
+      density[1] = 0.5 * point.k_penalty * closing * closing;
+    }
+
     std::map<std::string, ExactSum>
     MixedModeCohesiveLaw::stored_energies(const InterfaceSet   &interfaces,
                                           const AlignedDoubles &u) const
     {
-      // Recoverable energy from the state as it is, without advancing it.
-      const auto stored_and_contact = InterfaceKernel::integrate_over_faces<2>(
-        interfaces,
-        u,
-        [&](const unsigned int                      batch,
-            const unsigned int                      q,
-            const InterfaceKernel::PointKinematics &point,
-            V                                       density[2]) {
-          const double *state = state_values.data() + state_index(batch, q, 0);
-          const V       normal_jumps =
-            InterfaceKernel::normal_opening(point.jump, point.normal);
-          V shear_jumps[3];
-          InterfaceKernel::shear_jump(point.jump,
-                                      point.normal,
-                                      normal_jumps,
-                                      shear_jumps);
-          constexpr unsigned int W = simd_width;
-          V                      slip[3];
-          for (unsigned int c = 0; c < 3; ++c)
-            slip[c] = load(state + (slip_x + c) * W);
-          const V slip_normal = slip[0] * point.normal[0] +
-                                slip[1] * point.normal[1] +
-                                slip[2] * point.normal[2];
-          V shear2 = {}, relative2 = {};
-          for (unsigned int c = 0; c < 3; ++c)
-            {
-              const V s = shear_jumps[c];
-              const V r = s - (slip[c] - slip_normal * point.normal[c]);
-              shear2 += s * s;
-              relative2 += r * r;
-            }
-          const V opening = max(normal_jumps, V{}),
-                  closing = max(-normal_jumps, V{});
-          const V D       = load(state + damage * W);
-          density[0] =
-            D < 1. ? 0.5 * (1 - D) *
-                       (point.k_t * opening * opening + point.k_s * shear2)
-                   : 0.5 * point.k_s * relative2;
-          density[1] = 0.5 * point.k_penalty * closing * closing;
-        });
-      return {{"interface_energy", stored_and_contact[0]},
-              {"contact_energy", stored_and_contact[1]}};
+      return integrate_energies(interfaces, u);
     }
   } // namespace InterfaceLaws
 } // namespace GrainFrac

@@ -26,9 +26,7 @@ namespace GrainFrac
       std::vector<ExactSum> local = {
         simulator.local_grain_strain_energy(),
         simulator.boundary_conditions().local_external_work()};
-      const auto law_energies =
-        simulator.interface_law().energies(simulator.interfaces(),
-                                           simulator.displacement());
+      const auto law_energies = simulator.local_interface_energies();
       for (const auto &entry : law_energies)
         local.push_back(entry.second);
       const auto global = sums_over_ranks(local, comm);

@@ -565,7 +565,7 @@ namespace GrainFrac
     // At the start nothing is dissipated yet, so every energy the law
     // reports (its elastic and its contact energy) is stored.
     std::vector<ExactSum> local = {local_strain_energy()};
-    for (const auto &entry : law->energies(interface_set, state.d))
+    for (const auto &entry : local_interface_energies())
       local.push_back(entry.second);
     double total = 0;
     for (const double energy : sums_over_ranks(local, mpi_communicator))
@@ -793,10 +793,13 @@ namespace GrainFrac
   Simulator::compute_step_forces()
   {
     // A step that a history row (or the stability check's first energy)
-    // follows takes the grains' strain energy from its own force pass.
+    // follows takes the grains' strain energy and the interfaces' energies
+    // from its own force passes.
     const bool energy_needed =
       state.step == 0 || is_last_step() || schedules.history.due(state.time);
     state.step_strain_energy = ExactSum();
+    if (energy_needed)
+      law->record_energies_of_next_step();
     explicit_operator->compute_step_forces(state.step,
                                            state.time,
                                            state.dt,
@@ -807,6 +810,18 @@ namespace GrainFrac
                                              ? &state.step_strain_energy
                                              : nullptr);
     state.strain_energy_step = energy_needed ? state.step : state.invalid_step;
+  }
+
+  std::map<std::string, ExactSum>
+  Simulator::local_interface_energies() const
+  {
+    if (state.strain_energy_step == state.step)
+      {
+        auto recorded = law->recorded_energies();
+        if (!recorded.empty())
+          return recorded;
+      }
+    return law->energies(interface_set, state.d);
   }
 
   ExactSum

@@ -117,6 +117,12 @@ namespace GrainFrac
     return simulator.local_strain_energy();
   }
 
+  std::map<std::string, ExactSum>
+  SimulatorAccess::local_interface_energies() const
+  {
+    return simulator.local_interface_energies();
+  }
+
   const AlignedDoubles &
   SimulatorAccess::mass() const
   {

@@ -92,6 +92,10 @@ namespace GrainFrac
       energies(const InterfaceSet   &interfaces,
                const AlignedDoubles &u) const override;
 
+      /** The step's record of stored_energies() and the totals. */
+      std::map<std::string, ExactSum>
+      recorded_energies() const override;
+
       /**
        * The recoverable energies of the law at @p u (J), from the state as
        * it is: at least "interface_energy"; summed exactly over the faces

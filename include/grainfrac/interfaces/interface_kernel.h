@@ -230,17 +230,20 @@ namespace GrainFrac
         loop<false>(interfaces, u, force, begin, end, traction_at);
     }
 
+    /** visit_points() on the batches [begin, end). */
     template <typename Visitor>
     inline void
-    visit_points(const InterfaceSet   &interfaces,
-                 const AlignedDoubles &u,
-                 Visitor             &&visitor)
+    visit_points_of_batches(const InterfaceSet   &interfaces,
+                            const AlignedDoubles &u,
+                            const unsigned int    begin,
+                            const unsigned int    end,
+                            Visitor             &&visitor)
     {
       dispatch(interfaces,
                u,
                nullptr,
-               0,
-               interfaces.n_batches(),
+               begin,
+               end,
                [&](const unsigned int     batch,
                    const unsigned int     q,
                    const PointKinematics &point,
@@ -249,6 +252,16 @@ namespace GrainFrac
                  for (unsigned int c = 0; c < 3; ++c)
                    traction[c] = V{};
                });
+    }
+
+    template <typename Visitor>
+    inline void
+    visit_points(const InterfaceSet   &interfaces,
+                 const AlignedDoubles &u,
+                 Visitor             &&visitor)
+    {
+      visit_points_of_batches(
+        interfaces, u, 0, interfaces.n_batches(), visitor);
     }
 
     template <typename Visitor>
@@ -274,22 +287,39 @@ namespace GrainFrac
           unsigned int end = begin + 1;
           while (end < n && selected[end])
             ++end;
-          dispatch(interfaces,
-                   u,
-                   nullptr,
-                   begin,
-                   end,
-                   [&](const unsigned int     batch,
-                       const unsigned int     q,
-                       const PointKinematics &point,
-                       V                      traction[3]) {
-                     visitor(batch, q, point);
-                     for (unsigned int c = 0; c < 3; ++c)
-                       traction[c] = V{};
-                   });
+          visit_points_of_batches(interfaces, u, begin, end, visitor);
           begin = end;
         }
     }
+
+    /**
+     * The sum behind integrate_over_faces(): densities per area arrive
+     * point by point, q = 0 .. 3 of a batch in order; each face's four are
+     * weighted and summed in that order, and the face sums are added
+     * exactly to @p totals. The step's face pass uses it too when it
+     * records the law's energies, so that both give the same bits.
+     */
+    template <unsigned int n_values>
+    struct FaceIntegral
+    {
+      V face_sums[n_values];
+
+      void
+      add(const InterfaceSet &interfaces,
+          const unsigned int  batch,
+          const unsigned int  q,
+          const V             values[n_values],
+          ExactSum           *totals)
+      {
+        const V weight =
+          load(interfaces.jxw(batch, q)) * load(interfaces.count_weight(batch));
+        for (unsigned int k = 0; k < n_values; ++k)
+          face_sums[k] = (q == 0 ? V{} : face_sums[k]) + values[k] * weight;
+        if (q + 1 == InterfaceSet::points_per_face)
+          for (unsigned int k = 0; k < n_values; ++k)
+            totals[k].add_lanes(face_sums[k]);
+      }
+    };
 
     template <unsigned int n_values, typename Term>
     inline std::array<ExactSum, n_values>
@@ -298,7 +328,7 @@ namespace GrainFrac
                          Term                &&term)
     {
       std::array<ExactSum, n_values> totals;
-      V                              face_sums[n_values];
+      FaceIntegral<n_values>         integral;
       visit_points(interfaces,
                    u,
                    [&](const unsigned int     batch,
@@ -306,14 +336,7 @@ namespace GrainFrac
                        const PointKinematics &point) {
                      V values[n_values];
                      term(batch, q, point, values);
-                     const V weight = load(interfaces.jxw(batch, q)) *
-                                      load(interfaces.count_weight(batch));
-                     for (unsigned int k = 0; k < n_values; ++k)
-                       face_sums[k] =
-                         (q == 0 ? V{} : face_sums[k]) + values[k] * weight;
-                     if (q + 1 == InterfaceSet::points_per_face)
-                       for (unsigned int k = 0; k < n_values; ++k)
-                         totals[k].add_lanes(face_sums[k]);
+                     integral.add(interfaces, batch, q, values, totals.data());
                    });
       return totals;
     }

@@ -11,8 +11,10 @@
 #include <grainfrac/interfaces/interface_set.h>
 
 #include <functional>
+#include <iterator>
 #include <map>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace GrainFrac
@@ -146,6 +148,26 @@ namespace GrainFrac
       energies(const InterfaceSet   &interfaces,
                const AlignedDoubles &u) const = 0;
 
+      /**
+       * Asks the next add_all_forces() to integrate, besides the forces,
+       * the law's energies at the displacement it is given: what energies()
+       * would return there, the same bits, without another pass over the
+       * interfaces (a step that a history row follows). Laws whose kernel
+       * has no energy densities (LawWithKernel) ignore the request.
+       */
+      void
+      record_energies_of_next_step()
+      {
+        energy_record_requested = true;
+      }
+
+      /**
+       * energies() at the displacement of the last add_all_forces(), if it
+       * recorded them (record_energies_of_next_step()); empty otherwise.
+       */
+      virtual std::map<std::string, ExactSum>
+      recorded_energies() const;
+
       // --- checkpoint and restart ------------------------------------------
 
       /**
@@ -181,6 +203,33 @@ namespace GrainFrac
 
       virtual void
       set_rank_totals(const std::vector<double> &totals);
+
+    protected:
+      /**
+       * The names of the energies the law's kernel integrates during a
+       * step (LawWithKernel, from the law's energy_names); empty: none.
+       */
+      virtual std::vector<std::string>
+      step_energy_names() const;
+
+      // The energies a step records: requested, being summed, complete.
+      bool                  energy_record_requested = false;
+      bool                  recording_energies      = false;
+      bool                  energy_record_complete  = false;
+      std::vector<ExactSum> recorded_energy_sums;
+    };
+
+    /** Whether @p Law's kernel provides energy densities (LawWithKernel). */
+    template <typename Law, typename = void>
+    struct HasEnergyDensities : std::false_type
+    {
+    };
+
+    template <typename Law>
+    struct HasEnergyDensities<Law,
+                              std::void_t<decltype(Law::n_energy_densities)>>
+        : std::true_type
+    {
     };
 
     /**
@@ -189,6 +238,16 @@ namespace GrainFrac
      * damage) that provides
      *   void traction(unsigned int batch, unsigned int q,
      *                 const InterfaceKernel::PointKinematics &, V traction[3]);
+     *
+     * A law may also provide its recoverable energies as densities per area,
+     *   static constexpr unsigned int n_energy_densities = N;
+     *   static constexpr const char *energy_names[N] = {"interface_energy",
+     * ...}; void energy_densities(unsigned int batch, unsigned int q, const
+     * InterfaceKernel::PointKinematics &, V density[N]) const; read from the
+     * state as traction() left it; integrate_energies() then implements its
+     * energies() (or DamageLaw's stored_energies()), and a step that a history
+     * row follows integrates them in its own face pass
+     * (InterfaceLaw::record_energies_of_next_step()), with the same bits.
      */
     template <typename Derived, typename Base = InterfaceLaw>
     class LawWithKernel : public Base
@@ -204,6 +263,32 @@ namespace GrainFrac
                  const unsigned int    end) override
       {
         auto &law = static_cast<Derived &>(*this);
+        if constexpr (HasEnergyDensities<Derived>::value)
+          if (this->recording_energies)
+            {
+              constexpr unsigned int           N = Derived::n_energy_densities;
+              InterfaceKernel::FaceIntegral<N> integral;
+              InterfaceKernel::dispatch(
+                interfaces,
+                u,
+                &force,
+                begin,
+                end,
+                [&](const unsigned int                      batch,
+                    const unsigned int                      q,
+                    const InterfaceKernel::PointKinematics &point,
+                    VectorizedDouble                        traction[3]) {
+                  law.traction(batch, q, point, traction);
+                  VectorizedDouble density[N];
+                  law.energy_densities(batch, q, point, density);
+                  integral.add(interfaces,
+                               batch,
+                               q,
+                               density,
+                               this->recorded_energy_sums.data());
+                });
+              return;
+            }
         InterfaceKernel::dispatch(
           interfaces,
           u,
@@ -216,6 +301,42 @@ namespace GrainFrac
                  VectorizedDouble                        traction[3]) {
             law.traction(batch, q, point, traction);
           });
+      }
+
+    protected:
+      std::vector<std::string>
+      step_energy_names() const override
+      {
+        if constexpr (HasEnergyDensities<Derived>::value)
+          return {std::begin(Derived::energy_names),
+                  std::end(Derived::energy_names)};
+        else
+          return {};
+      }
+
+      /**
+       * The law's energies at @p u from its energy densities, by name:
+       * what its energies() (or stored_energies()) returns.
+       */
+      std::map<std::string, ExactSum>
+      integrate_energies(const InterfaceSet   &interfaces,
+                         const AlignedDoubles &u) const
+      {
+        constexpr unsigned int N   = Derived::n_energy_densities;
+        const auto            &law = static_cast<const Derived &>(*this);
+        const auto totals          = InterfaceKernel::integrate_over_faces<N>(
+          interfaces,
+          u,
+          [&](const unsigned int                      batch,
+              const unsigned int                      q,
+              const InterfaceKernel::PointKinematics &point,
+              VectorizedDouble                        density[N]) {
+            law.energy_densities(batch, q, point, density);
+          });
+        std::map<std::string, ExactSum> energies;
+        for (unsigned int k = 0; k < N; ++k)
+          energies[Derived::energy_names[k]] = totals[k];
+        return energies;
       }
     };
 

@@ -41,6 +41,23 @@ namespace GrainFrac
                          traction);
       }
 
+      /** Its recoverable energy density 1/2 t . [[u]] (J/m^2). */
+      static constexpr unsigned int n_energy_densities               = 1;
+      static constexpr const char  *energy_names[n_energy_densities] = {
+         "interface_energy"};
+
+      void
+      energy_densities(const unsigned int                      batch,
+                       const unsigned int                      q,
+                       const InterfaceKernel::PointKinematics &point,
+                       VectorizedDouble density[n_energy_densities]) const
+      {
+        VectorizedDouble t[3];
+        traction(batch, q, point, t);
+        density[0] = 0.5 * (t[0] * point.jump[0] + t[1] * point.jump[1] +
+                            t[2] * point.jump[2]);
+      }
+
       /**
        * The law's arithmetic, for a batch of points or (in the benchmark's
        * flop count) a counting number type.

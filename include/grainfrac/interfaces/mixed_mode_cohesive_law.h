@@ -94,6 +94,21 @@ namespace GrainFrac
       stored_energies(const InterfaceSet   &interfaces,
                       const AlignedDoubles &u) const override;
 
+      static constexpr unsigned int n_energy_densities = 2;
+      static constexpr const char  *energy_names[n_energy_densities] =
+        {"interface_energy", "contact_energy"};
+
+      /**
+       * The two energy densities (J/m^2) at a batch of points from their
+       * state as it is (after traction() in a step): the cohesive and stuck
+       * friction springs, and the penalty springs in compression.
+       */
+      void
+      energy_densities(unsigned int                            batch,
+                       unsigned int                            q,
+                       const InterfaceKernel::PointKinematics &point,
+                       V density[n_energy_densities]) const;
+
       /** The step's law on a copy of each point's state. */
       std::vector<double>
       point_tractions(const InterfaceSet      &interfaces,

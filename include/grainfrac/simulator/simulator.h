@@ -163,6 +163,10 @@ namespace GrainFrac
     /** This rank's grain strain energy at d (SimulatorAccess). */
     ExactSum
     local_strain_energy() const;
+
+    /** This rank's interface energies at d (SimulatorAccess). */
+    std::map<std::string, ExactSum>
+    local_interface_energies() const;
     /**
      * Writes a checkpoint if one is due (step count, wall time, or a stop
      * signal on any rank); after a signal, stops the run. Collective; the

@@ -17,6 +17,7 @@
 
 #include <mpi.h>
 
+#include <map>
 #include <string>
 
 namespace GrainFrac
@@ -111,6 +112,14 @@ namespace GrainFrac
      */
     ExactSum
     local_grain_strain_energy() const;
+
+    /**
+     * The interface law's energies() at displacement() on this rank, from
+     * the step's own face pass when it recorded them (as the strain
+     * energy), else computed here: the same bits either way.
+     */
+    std::map<std::string, ExactSum>
+    local_interface_energies() const;
 
     /** Lumped nodal mass (kg). */
     const AlignedDoubles &
