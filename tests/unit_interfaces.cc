@@ -10,17 +10,9 @@ namespace
 
   GRAINFRAC_UNIT_TEST(face_orientation)
   {
-    Assembly                 assembly(true);
-    InterfaceSet             interfaces;
-    dealii::ParameterHandler prm;
-    InterfaceSet::StiffnessParameters::declare_parameters(prm);
-    InterfaceSet::StiffnessParameters parameters;
-    parameters.parse_parameters(prm);
-    interfaces.reinit(assembly.layout,
-                      assembly.grains,
-                      assembly.materials,
-                      GrainMap(),
-                      parameters);
+    Assembly     assembly(true);
+    InterfaceSet interfaces;
+    default_interfaces(assembly, interfaces);
 
     // 4 x 3 x 3 cells: (4-1)*3*3 + 4*(3-1)*3 + 4*3*(3-1) interior faces.
     check(interfaces.n_faces() == 27 + 24 + 24,
@@ -45,11 +37,7 @@ namespace
     // the structured one; exactness is checked on the undistorted mesh.
     Assembly     structured(false);
     InterfaceSet straight;
-    straight.reinit(structured.layout,
-                    structured.grains,
-                    structured.materials,
-                    GrainMap(),
-                    parameters);
+    default_interfaces(structured, straight);
     // On the structured box the normal must be the unit vector between the
     // two cell centres, which the set does not use to compute it.
     double straight_area = 0, worst_normal = 0;

@@ -477,17 +477,9 @@ namespace
    */
   GRAINFRAC_UNIT_TEST(step_energies)
   {
-    Assembly                 assembly(true);
-    InterfaceSet             interfaces;
-    dealii::ParameterHandler prm;
-    InterfaceSet::StiffnessParameters::declare_parameters(prm);
-    InterfaceSet::StiffnessParameters parameters;
-    parameters.parse_parameters(prm);
-    interfaces.reinit(assembly.layout,
-                      assembly.grains,
-                      assembly.materials,
-                      GrainMap(),
-                      parameters);
+    Assembly     assembly(true);
+    InterfaceSet interfaces;
+    default_interfaces(assembly, interfaces);
     InterfaceLaws::LinearElasticLaw law;
     law.initialize(interfaces);
     // Every node of every cell on its own, so that the faces open, close

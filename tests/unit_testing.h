@@ -216,6 +216,24 @@ namespace GrainFrac
       InterfaceLaws::MixedModeCohesiveLaw::declare_parameters(prm);
       reinit_interfaces(assembly, prm, interfaces);
     }
+
+    /**
+     * The interfaces of @p assembly with the default stiffnesses and no
+     * interface properties (one type, no Weibull factors, no cracks).
+     */
+    inline void
+    default_interfaces(const Assembly &assembly, InterfaceSet &interfaces)
+    {
+      dealii::ParameterHandler prm;
+      InterfaceSet::StiffnessParameters::declare_parameters(prm);
+      InterfaceSet::StiffnessParameters parameters;
+      parameters.parse_parameters(prm);
+      interfaces.reinit(assembly.layout,
+                        assembly.grains,
+                        assembly.materials,
+                        GrainMap(),
+                        parameters);
+    }
   } // namespace UnitTesting
 } // namespace GrainFrac
 

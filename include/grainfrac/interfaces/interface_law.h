@@ -239,15 +239,17 @@ namespace GrainFrac
      *   void traction(unsigned int batch, unsigned int q,
      *                 const InterfaceKernel::PointKinematics &, V traction[3]);
      *
-     * A law may also provide its recoverable energies as densities per area,
+     * A law may also provide its recoverable energies as densities per area
+     * (doc/plugins.md), read from the state as traction() left it:
      *   static constexpr unsigned int n_energy_densities = N;
-     *   static constexpr const char *energy_names[N] = {"interface_energy",
-     * ...}; void energy_densities(unsigned int batch, unsigned int q, const
-     * InterfaceKernel::PointKinematics &, V density[N]) const; read from the
-     * state as traction() left it; integrate_energies() then implements its
-     * energies() (or DamageLaw's stored_energies()), and a step that a history
-     * row follows integrates them in its own face pass
-     * (InterfaceLaw::record_energies_of_next_step()), with the same bits.
+     *   static constexpr const char *energy_names[N] = {...};
+     *   void energy_densities(unsigned int batch, unsigned int q,
+     *                         const InterfaceKernel::PointKinematics &,
+     *                         V density[N]) const;
+     * integrate_energies() then implements its energies() (or DamageLaw's
+     * stored_energies()), and a step that a history row follows integrates
+     * them in its own face pass (InterfaceLaw::
+     * record_energies_of_next_step()), with the same bits.
      */
     template <typename Derived, typename Base = InterfaceLaw>
     class LawWithKernel : public Base
