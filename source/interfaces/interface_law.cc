@@ -18,13 +18,17 @@ namespace GrainFrac
       AlignedDoubles              &force,
       const std::function<void()> &after_inner_batches)
     {
-      // A requested record of the energies is summed by the passes below.
-      const auto names        = step_energy_names();
-      recording_energies      = energy_record_requested && !names.empty();
-      energy_record_requested = false;
-      energy_record_complete  = false;
-      if (recording_energies)
-        recorded_energy_sums.assign(names.size(), ExactSum());
+      // A requested record of the energies is summed by the passes below;
+      // the names are asked for only then, not in every step.
+      recording_energies     = false;
+      energy_record_complete = false;
+      if (energy_record_requested)
+        {
+          const std::size_t n_energies = step_energy_names().size();
+          recording_energies           = n_energies > 0;
+          recorded_energy_sums.assign(n_energies, ExactSum());
+          energy_record_requested = false;
+        }
       const unsigned int n_inner = interfaces.n_inner_batches();
       add_forces(interfaces, u, force, 0, n_inner);
       if (after_inner_batches)

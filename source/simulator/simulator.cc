@@ -797,9 +797,11 @@ namespace GrainFrac
     // from its own force passes.
     const bool energy_needed =
       state.step == 0 || is_last_step() || schedules.history.due(state.time);
-    state.step_strain_energy = ExactSum();
     if (energy_needed)
-      law->record_energies_of_next_step();
+      {
+        state.step_strain_energy = ExactSum();
+        law->record_energies_of_next_step();
+      }
     explicit_operator->compute_step_forces(state.step,
                                            state.time,
                                            state.dt,
