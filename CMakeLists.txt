@@ -32,7 +32,10 @@ endif()
 # from deal.II (Debian's build has no vectorisation). The default target is
 # x86-64-v3 (AVX2 + FMA, every x86 CPU since 2013); set GRAINFRAC_CPU_TARGET to
 # "native" or "x86-64-v4" (AVX-512) for a faster local build, or "x86-64" for
-# the most portable one.
+# the most portable one. GCC's loop distribution is off: it turns the
+# kernels' copies of a batch into memcpy and memset calls (rep movs on x86),
+# whose stores the next vector loads cannot forward, which cost the step a
+# fifth of its time (doc/benchmark.md).
 set(GRAINFRAC_CPU_TARGET "x86-64-v3" CACHE STRING "Value of -march for GrainFrac's own code")
 set(GRAINFRAC_SIMD_WIDTH "4" CACHE STRING "Doubles per SIMD batch in the kernels (4 or 8)")
 
@@ -53,7 +56,10 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
 # interface set, the update, and every interface law, found by its name
 # (source/interfaces/*_law.cc, but for the two base classes, whose loops are
 # not per step), so that a new law needs no entry here. A plugin's law sets
-# its own flags in its own build (contrib/plugin_example).
+# its own flags in its own build (contrib/plugin_example). The benchmark is
+# built alike: it instantiates the same kernel templates, and a shared
+# library's calls may bind to the program's copies, so that at -O2 it would
+# measure other code than a run executes.
 file(GLOB GRAINFRAC_LAW_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/source/interfaces/*_law.cc)
 list(REMOVE_ITEM GRAINFRAC_LAW_SOURCES
@@ -65,6 +71,7 @@ set_source_files_properties(
   ${CMAKE_SOURCE_DIR}/source/time_integration/central_difference.cc
   ${CMAKE_SOURCE_DIR}/source/grains/grain_node_ties.cc
   ${GRAINFRAC_LAW_SOURCES}
+  ${CMAKE_SOURCE_DIR}/benchmarks/operator_benchmark.cc
   PROPERTIES COMPILE_OPTIONS "-O3")
 
 add_library(grainfrac_library SHARED ${GRAINFRAC_LIBRARY_SOURCES}
@@ -74,7 +81,7 @@ target_include_directories(grainfrac_library PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_definitions(grainfrac_library PUBLIC GRAINFRAC_SIMD_WIDTH=${GRAINFRAC_SIMD_WIDTH})
-target_compile_options(grainfrac_library PUBLIC -march=${GRAINFRAC_CPU_TARGET} -Wall -Wextra)
+target_compile_options(grainfrac_library PUBLIC -march=${GRAINFRAC_CPU_TARGET} -fno-tree-loop-distribute-patterns -Wall -Wextra)
 target_link_libraries(grainfrac_library ${CMAKE_DL_LIBS})
 deal_ii_setup_target(grainfrac_library)
 

@@ -143,7 +143,9 @@ namespace
    * faces this rank counts, the mean and the median distance (in cells)
    * between the layout slots of the two cells of a face, and the share of
    * faces whose cells lie within 64 cells of each other (the nodal rows of
-   * 64 cells, 12 KB, stay in the L1 cache while the loop passes).
+   * 64 cells, 12 KB, stay in the L1 cache while the loop passes); and the
+   * share of face sides that the loop loads as whole vectors
+   * (InterfaceSet::side_is_packed()).
    */
   std::string
   neighbour_distances(const InterfaceSet &faces, const std::string &prefix)
@@ -169,8 +171,15 @@ namespace
         sum += d;
         near += d <= 64 ? 1 : 0;
       }
+    // The sides the face loop reads and adds as whole vectors.
+    double packed_sides = 0;
+    for (unsigned int b = 0; b < faces.n_batches(); ++b)
+      packed_sides +=
+        double(faces.side_is_packed(b, 0)) + double(faces.side_is_packed(b, 1));
     std::ostringstream figures;
-    figures << ", \"" << prefix
+    figures << ", \"" << prefix << "packed_side_share\": "
+            << packed_sides / (2. * std::max(1u, faces.n_batches())) << ", \""
+            << prefix
             << "neighbour_distance_mean_cells\": " << sum / distances.size()
             << ", \"" << prefix << "neighbour_distance_median_cells\": "
             << distances[distances.size() / 2] << ", \"" << prefix

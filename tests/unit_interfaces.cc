@@ -1,5 +1,5 @@
 // Unit tests of the interfaces: face orientation, Voronoi boundary planes and
-// initial cracks.
+// initial cracks, and the face loop's packed sides.
 
 #include "unit_testing.h"
 
@@ -69,6 +69,114 @@ namespace
           "interface area of the structured box is exact");
     check(std::abs(area - expected) < 0.1 * expected,
           "distorted interface area is plausible");
+  }
+
+  /**
+   * The face loop reads and adds the values of a packed side (one cell
+   * batch, lane for lane) as whole vectors: every flagged side must have
+   * that layout, both kinds of side must occur on a box, and the loop's
+   * forces must equal a face-by-face evaluation in double that reads each
+   * value through its own offset.
+   */
+  GRAINFRAC_UNIT_TEST(packed_face_sides)
+  {
+    constexpr unsigned int W      = simd_width;
+    constexpr auto         stride = DofLayout::component_stride;
+    Assembly               assembly(true, {8, 4, 4}, {0.08, 0.04, 0.04});
+    InterfaceSet           interfaces;
+    default_interfaces(assembly, interfaces);
+
+    bool         layout_holds = true;
+    unsigned int packed = 0, gathered = 0;
+    for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+      for (unsigned int side = 0; side < 2; ++side)
+        {
+          const std::uint32_t *nodes = side == 0 ? interfaces.minus_offsets(b)
+                                                 : interfaces.plus_offsets(b);
+          if (!interfaces.side_is_packed(b, side))
+            {
+              ++gathered;
+              continue;
+            }
+          ++packed;
+          for (unsigned int v = 0; v < 4; ++v)
+            for (unsigned int l = 0; l < W; ++l)
+              layout_holds = layout_holds && nodes[v * W] % W == 0 &&
+                             nodes[v * W + l] == nodes[v * W] + l &&
+                             interfaces.face(b, l).area > 0;
+        }
+    std::printf("%u packed and %u gathered sides of %u batches\n",
+                packed,
+                gathered,
+                interfaces.n_batches());
+    check(layout_holds,
+          "a packed side holds one cell batch's nodes, lane for lane");
+    check(packed > 0 && gathered > 0,
+          "the box has packed and gathered sides (both paths are tested)");
+
+    // A displacement with different values in every slot.
+    AlignedDoubles u = assembly.layout.make_vector();
+    for (std::size_t i = 0; i < u.size(); ++i)
+      u[i] = 1e-6 * std::sin(0.37 * double(i) + 0.11 * double(i % 7));
+    AlignedDoubles force = assembly.layout.make_vector();
+    interfaces.add_initial_stiffness_forces(u, force);
+
+    constexpr auto &psi      = InterfaceKernel::FaceShape<false>::psi;
+    AlignedDoubles  expected = assembly.layout.make_vector();
+    for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+      for (unsigned int l = 0; l < W; ++l)
+        {
+          if (interfaces.face(b, l).area == 0)
+            continue;
+          const std::uint32_t *minus = interfaces.minus_offsets(b);
+          const std::uint32_t *plus  = interfaces.plus_offsets(b);
+          double               node_jump[4][3];
+          for (unsigned int v = 0; v < 4; ++v)
+            for (unsigned int c = 0; c < 3; ++c)
+              node_jump[v][c] = u[plus[v * W + l] + c * stride] -
+                                u[minus[v * W + l] + c * stride];
+          const double k_t = interfaces.stiffness(b, 0)[l],
+                       k_s = interfaces.stiffness(b, 1)[l],
+                       k_n = std::max(k_t, interfaces.stiffness(b, 2)[l]);
+          double node_force[4][3] = {};
+          for (unsigned int q = 0; q < 4; ++q)
+            {
+              double jump[3], normal[3], normal_jump = 0;
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  jump[c] = 0;
+                  for (unsigned int v = 0; v < 4; ++v)
+                    jump[c] += psi[q][v] * node_jump[v][c];
+                  normal[c] = interfaces.normal(b, q)[c * W + l];
+                  normal_jump += jump[c] * normal[c];
+                }
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  const double traction =
+                    k_s * jump[c] + (k_n - k_s) * normal_jump * normal[c];
+                  for (unsigned int v = 0; v < 4; ++v)
+                    node_force[v][c] +=
+                      psi[q][v] * interfaces.jxw(b, q)[l] * traction;
+                }
+            }
+          for (unsigned int v = 0; v < 4; ++v)
+            for (unsigned int c = 0; c < 3; ++c)
+              {
+                expected[minus[v * W + l] + c * stride] += node_force[v][c];
+                expected[plus[v * W + l] + c * stride] -= node_force[v][c];
+              }
+        }
+    double largest = 0, difference = 0;
+    for (std::size_t i = 0; i < force.size(); ++i)
+      {
+        largest    = std::max(largest, std::abs(expected[i]));
+        difference = std::max(difference, std::abs(force[i] - expected[i]));
+      }
+    std::printf("largest force %.3e N, largest difference %.3e N\n",
+                largest,
+                difference);
+    check(largest > 0 && difference <= 1e-12 * largest,
+          "the face loop's forces equal a face-by-face evaluation to 1e-12");
   }
 
   /**

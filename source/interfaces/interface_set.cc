@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <tuple>
 
 namespace GrainFrac
 {
@@ -100,6 +101,7 @@ namespace GrainFrac
                  grain_map,
                  parameters);
 
+    find_packed_sides();
     face_properties.reinit(*this, properties);
   }
 
@@ -158,6 +160,20 @@ namespace GrainFrac
                      [&](const FaceCandidate &a, const FaceCandidate &b) {
                        return group_of(a) < group_of(b);
                      });
+    // Within a group, the faces of one cell batch with the same face number
+    // and minus side, one per lane, come first as whole batches: their
+    // minus values are one aligned load and one store (side_is_packed());
+    // the rest follow. The order of the batches within a pass changes no
+    // sum (each node gets one force per pass).
+    for (std::size_t i = 0; i < candidates.size();)
+      {
+        std::size_t end = i;
+        while (end < candidates.size() &&
+               group_of(candidates[end]) == group_of(candidates[i]))
+          ++end;
+        pack_group(candidates.begin() + i, candidates.begin() + end);
+        i = end;
+      }
     std::vector<std::size_t> index_of_candidate(candidates.size());
     face_count        = candidates.size();
     inner_batch_count = 0;
@@ -205,6 +221,61 @@ namespace GrainFrac
       }
     deferred_stash.assign(std::size_t(n_deferred) * 4 * 3 * W, 0.);
     return index_of_candidate;
+  }
+
+  void
+  InterfaceSet::pack_group(const std::vector<FaceCandidate>::iterator begin,
+                           const std::vector<FaceCandidate>::iterator end)
+  {
+    constexpr unsigned int W = simd_width;
+    const auto same_run = [](const FaceCandidate &a, const FaceCandidate &b) {
+      return a.minus_slot / W == b.minus_slot / W &&
+             a.minus_face == b.minus_face;
+    };
+    std::stable_sort(begin,
+                     end,
+                     [](const FaceCandidate &a, const FaceCandidate &b) {
+                       return std::make_tuple(a.minus_slot / W,
+                                              a.minus_face,
+                                              a.minus_slot % W) <
+                              std::make_tuple(b.minus_slot / W,
+                                              b.minus_face,
+                                              b.minus_slot % W);
+                     });
+    // A run of W faces of one cell batch has every lane once, in order.
+    std::vector<FaceCandidate> packed, rest;
+    for (auto run = begin; run != end;)
+      {
+        auto run_end = run;
+        while (run_end != end && same_run(*run, *run_end))
+          ++run_end;
+        auto &target = (run_end - run == W) ? packed : rest;
+        target.insert(target.end(), run, run_end);
+        run = run_end;
+      }
+    std::copy(rest.begin(),
+              rest.end(),
+              std::copy(packed.begin(), packed.end(), begin));
+  }
+
+  void
+  InterfaceSet::find_packed_sides()
+  {
+    constexpr unsigned int W = simd_width;
+    side_packing.assign(batch_count, 0);
+    for (unsigned int b = 0; b < batch_count; ++b)
+      for (unsigned int side = 0; side < 2; ++side)
+        {
+          const std::uint32_t *nodes =
+            side == 0 ? minus_offsets(b) : plus_offsets(b);
+          bool packed = true;
+          for (unsigned int v = 0; v < 4; ++v)
+            for (unsigned int l = 0; l < W; ++l)
+              packed = packed && face(b, l).area > 0 && nodes[v * W] % W == 0 &&
+                       nodes[v * W + l] == nodes[v * W] + l;
+          if (packed)
+            side_packing[b] |= (1u << side);
+        }
   }
 
   void

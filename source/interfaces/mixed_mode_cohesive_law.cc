@@ -584,16 +584,30 @@ namespace GrainFrac
       p.k_t       = point.k_t;
       p.k_s       = point.k_s;
       p.k_penalty = point.k_penalty;
-      for (unsigned int l = 0; l < W; ++l)
+      // One type: broadcasts; filling the lanes one by one goes through
+      // memory, and the vector loads that follow wait for those stores.
+      if (types.size() == 1)
         {
-          const auto &type = types[interface_set->properties().type(batch, l)];
-          p.tensile_strength[l]      = type.tensile_strength;
-          p.cohesion[l]              = type.cohesion;
-          p.tan_friction[l]          = type.tan_friction;
-          p.tan_residual_friction[l] = type.tan_residual_friction;
-          p.mode_I_energy[l]         = type.mode_I_energy;
-          p.mode_II_energy[l]        = type.mode_II_energy;
+          const auto &type        = types[0];
+          p.tensile_strength      = broadcast(type.tensile_strength);
+          p.cohesion              = broadcast(type.cohesion);
+          p.tan_friction          = broadcast(type.tan_friction);
+          p.tan_residual_friction = broadcast(type.tan_residual_friction);
+          p.mode_I_energy         = broadcast(type.mode_I_energy);
+          p.mode_II_energy        = broadcast(type.mode_II_energy);
         }
+      else
+        for (unsigned int l = 0; l < W; ++l)
+          {
+            const auto &type =
+              types[interface_set->properties().type(batch, l)];
+            p.tensile_strength[l]      = type.tensile_strength;
+            p.cohesion[l]              = type.cohesion;
+            p.tan_friction[l]          = type.tan_friction;
+            p.tan_residual_friction[l] = type.tan_residual_friction;
+            p.mode_I_energy[l]         = type.mode_I_energy;
+            p.mode_II_energy[l]        = type.mode_II_energy;
+          }
       scale_strengths(
         p, load(interface_set->properties().strength_factors(batch, q)));
       evaluate(p, state, W, result, dissipated);

@@ -103,6 +103,47 @@ namespace GrainFrac
     }
 
     /**
+     * The values of one face node on one side of a batch: one aligned load
+     * where the side is packed (InterfaceSet::side_is_packed()), else one
+     * per lane.
+     */
+    inline V
+    side_values(const double        *values,
+                const std::uint32_t *offsets,
+                const bool           packed)
+    {
+      return packed ? load(values + offsets[0]) : gather(values, offsets);
+    }
+
+    /** values[offsets[l]] += add[l], as one vector where the side is packed. */
+    inline void
+    add_to_side(double              *values,
+                const std::uint32_t *offsets,
+                const bool           packed,
+                const V              add)
+    {
+      if (packed)
+        store(values + offsets[0], load(values + offsets[0]) + add);
+      else
+        for (unsigned int l = 0; l < simd_width; ++l)
+          values[offsets[l]] += add[l];
+    }
+
+    /** values[offsets[l]] -= subtract[l], as add_to_side(). */
+    inline void
+    subtract_from_side(double              *values,
+                       const std::uint32_t *offsets,
+                       const bool           packed,
+                       const V              subtract)
+    {
+      if (packed)
+        store(values + offsets[0], load(values + offsets[0]) - subtract);
+      else
+        for (unsigned int l = 0; l < simd_width; ++l)
+          values[offsets[l]] -= subtract[l];
+    }
+
+    /**
      * Runs @p traction_at(batch, q, kinematics, traction) for the batches
      * [begin, end); when @p force is not null, adds the nodal forces to it.
      */
@@ -122,11 +163,18 @@ namespace GrainFrac
           const std::uint32_t *minus = interfaces.minus_offsets(b);
           const std::uint32_t *plus  = interfaces.plus_offsets(b);
 
+          const bool minus_packed = interfaces.side_is_packed(b, 0);
+          const bool plus_packed  = interfaces.side_is_packed(b, 1);
+
           V node_jump[4][3];
           for (unsigned int v = 0; v < 4; ++v)
             for (unsigned int c = 0; c < 3; ++c)
-              node_jump[v][c] = gather(ud + c * stride, plus + v * simd_width) -
-                                gather(ud + c * stride, minus + v * simd_width);
+              node_jump[v][c] = side_values(ud + c * stride,
+                                            plus + v * simd_width,
+                                            plus_packed) -
+                                side_values(ud + c * stride,
+                                            minus + v * simd_width,
+                                            minus_packed);
 
           PointKinematics point;
           point.k_t       = load(interfaces.stiffness(b, 0));
@@ -162,16 +210,18 @@ namespace GrainFrac
                     if (deferred == InterfaceSet::DeferredSide::minus)
                       store(stash + (v * 3 + c) * simd_width, node_force[v][c]);
                     else
-                      for (unsigned int l = 0; l < simd_width; ++l)
-                        fd[minus[v * simd_width + l] + c * stride] +=
-                          node_force[v][c][l];
+                      add_to_side(fd + c * stride,
+                                  minus + v * simd_width,
+                                  minus_packed,
+                                  node_force[v][c]);
                     if (deferred == InterfaceSet::DeferredSide::plus)
                       store(stash + (v * 3 + c) * simd_width,
                             -node_force[v][c]);
                     else
-                      for (unsigned int l = 0; l < simd_width; ++l)
-                        fd[plus[v * simd_width + l] + c * stride] -=
-                          node_force[v][c][l];
+                      subtract_from_side(fd + c * stride,
+                                         plus + v * simd_width,
+                                         plus_packed,
+                                         node_force[v][c]);
                   }
             }
         }

@@ -149,6 +149,19 @@ namespace GrainFrac
     }
 
     /**
+     * Whether the nodes of one side (0: minus, 1: plus) of @p batch are
+     * those of one cell batch, lane for lane: the offsets of face node v
+     * are o_v, o_v + 1, ..., with o_v a multiple of simd_width. The kernel
+     * then loads and adds that side's values as whole vectors instead of
+     * gathering and scattering them lane by lane; the values are the same.
+     */
+    bool
+    side_is_packed(const unsigned int batch, const unsigned int side) const
+    {
+      return (side_packing[batch] >> side) & 1u;
+    }
+
+    /**
      * The unit normal of the law at point q, 3 batches of W values: the
      * face's, or on a planar grain boundary the plane's (GrainMap).
      */
@@ -296,6 +309,18 @@ namespace GrainFrac
     std::vector<std::size_t>
     arrange_batches(std::vector<FaceCandidate> &candidates);
 
+    /**
+     * Orders the faces of one group so that those of one cell batch, face
+     * number and minus side, one per lane, fill whole batches first.
+     */
+    static void
+    pack_group(std::vector<FaceCandidate>::iterator begin,
+               std::vector<FaceCandidate>::iterator end);
+
+    /** Sets side_is_packed() from the node offsets of every batch. */
+    void
+    find_packed_sides();
+
     /** Sizes the per-batch arrays, with safe values in unused lanes. */
     void
     allocate_batches();
@@ -325,6 +350,7 @@ namespace GrainFrac
     std::vector<FaceInfo>       faces;
     const DofLayout            *layout     = nullptr;
     std::array<unsigned int, 4> pass_first = {{0, 0, 0, 0}};
+    std::vector<std::uint8_t>   side_packing;
     std::vector<DeferredSide>   batch_deferred_side;
     std::vector<unsigned int>   batch_deferred_index;
     std::vector<unsigned int>   deferred_batches[3];
