@@ -144,6 +144,49 @@ namespace GrainFrac
     }
 
     /**
+     * How many batches ahead the face loop asks for the nodal rows it will
+     * read and add. Out of cache (64,000 cells and more) the loop otherwise
+     * waits for them: they follow the faces, not one stream the hardware
+     * prefetcher would see (doc/benchmark.md).
+     */
+    constexpr unsigned int prefetch_distance = 4;
+
+    /**
+     * Prefetches the displacement (and, with @p force, the force) rows of
+     * both sides of batch @p ahead, if it is below @p end: one row per face
+     * node and component of a packed side, one per lane otherwise.
+     */
+    inline void
+    prefetch_sides(const InterfaceSet &interfaces,
+                   const double       *u,
+                   AlignedDoubles     *force,
+                   const unsigned int  ahead,
+                   const unsigned int  end)
+    {
+      if (ahead >= end)
+        return;
+      constexpr auto stride = DofLayout::component_stride;
+      for (unsigned int side = 0; side < 2; ++side)
+        {
+          const std::uint32_t *offsets = side == 0
+                                           ? interfaces.minus_offsets(ahead)
+                                           : interfaces.plus_offsets(ahead);
+          const unsigned int   lanes =
+            interfaces.side_is_packed(ahead, side) ? 1 : simd_width;
+          for (unsigned int v = 0; v < 4; ++v)
+            for (unsigned int l = 0; l < lanes; ++l)
+              for (unsigned int c = 0; c < 3; ++c)
+                {
+                  const std::size_t row =
+                    offsets[v * simd_width + l] + c * stride;
+                  __builtin_prefetch(u + row);
+                  if (force != nullptr)
+                    __builtin_prefetch(force->data() + row, 1);
+                }
+        }
+    }
+
+    /**
      * Runs @p traction_at(batch, q, kinematics, traction) for the batches
      * [begin, end); when @p force is not null, adds the nodal forces to it.
      */
@@ -165,6 +208,7 @@ namespace GrainFrac
 
           const bool minus_packed = interfaces.side_is_packed(b, 0);
           const bool plus_packed  = interfaces.side_is_packed(b, 1);
+          prefetch_sides(interfaces, ud, force, b + prefetch_distance, end);
 
           V node_jump[4][3];
           for (unsigned int v = 0; v < 4; ++v)
