@@ -31,6 +31,11 @@
 // Usage: grainfrac-benchmark [--cells-along-bar N] [--steps S]
 //                            [--no-references] [--cylinder-mesh FILE]
 //                            [--cylinder-refinements R]
+//                            [--case all|elastic-step|fracture]
+//
+// --case elastic-step prints the elastic line with GrainFrac's own step only
+// (no peers, prototypes or other meshes); --case fracture adds the fracture
+// line to it: a quick way to compare two builds, case by case.
 
 #include <deal.II/base/mpi.h>
 #include <deal.II/base/parameter_handler.h>
@@ -119,6 +124,9 @@ namespace
     // The curved case: a Gmsh mesh of hexahedra, refined R times.
     std::string  cylinder_mesh        = GRAINFRAC_BENCHMARK_CYLINDER_MESH;
     unsigned int cylinder_refinements = 1;
+    // Which cases: "all", or the elastic step alone ("elastic-step"), or
+    // that and the fracture case ("fracture").
+    std::string cases = "all";
   };
 
   /**
@@ -204,9 +212,12 @@ namespace
     void
     compare_forces();
 
-    /** The linear interface law, with the deal.II peers and the prototypes. */
+    /**
+     * The linear interface law; with @p everything, also the deal.II peers,
+     * the prototypes and the other meshes.
+     */
     void
-    run_elastic_case();
+    run_elastic_case(bool everything);
 
     /**
      * The mixed-mode cohesive law (default parameters) on every interface,
@@ -692,8 +703,9 @@ namespace
     const auto or_null = [&](const double value) {
       return value_or_null(has_sparse, value);
     };
+    // A reference not timed (--case elastic-step) is null too.
     const auto reference_or_null = [&](const double value) {
-      return value_or_null(references, value);
+      return value_or_null(references && reference > 0, value);
     };
     if (!is_root)
       return;
@@ -1077,7 +1089,7 @@ namespace
   }
 
   void
-  OperatorBenchmark::run_elastic_case()
+  OperatorBenchmark::run_elastic_case(const bool everything)
   {
     // The time step does not change the cost here.
     const double dt   = 1e-9;
@@ -1087,6 +1099,12 @@ namespace
     elastic_resident  = ours.resident;
     measure_triad();
     measure_fma_peak();
+    if (!everything)
+      {
+        print(
+          "elastic", ours, 0, 0, difference_reference, difference_sparse, "");
+        return;
+      }
 
     // In this order: each part has collective calls, and the last reads
     // the force the ones before it left.
@@ -1298,11 +1316,17 @@ main(int argc, char **argv)
         options.cylinder_mesh = argv[++i];
       else if (option == "--cylinder-refinements" && i + 1 < argc)
         options.cylinder_refinements = std::stoi(argv[++i]);
+      else if (option == "--case" && i + 1 < argc &&
+               (std::string(argv[i + 1]) == "all" ||
+                std::string(argv[i + 1]) == "elastic-step" ||
+                std::string(argv[i + 1]) == "fracture"))
+        options.cases = argv[++i];
       else
         {
           std::cerr << "usage: grainfrac-benchmark [--cells-along-bar N] "
                        "[--steps S] [--no-references] [--cylinder-mesh FILE] "
-                       "[--cylinder-refinements R]"
+                       "[--cylinder-refinements R] "
+                       "[--case all|elastic-step|fracture]"
                     << std::endl;
           return 2;
         }
@@ -1319,8 +1343,9 @@ main(int argc, char **argv)
     {
       OperatorBenchmark benchmark(options);
       benchmark.compare_forces();
-      benchmark.run_elastic_case();
-      benchmark.run_fracture_case();
+      benchmark.run_elastic_case(options.cases == "all");
+      if (options.cases != "elastic-step")
+        benchmark.run_fracture_case();
     }
   catch (const Disagreement &)
     {

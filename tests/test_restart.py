@@ -130,13 +130,29 @@ process = subprocess.Popen(command(FRACTURE_SETTINGS +
                                    ["Checkpointing/Steps between checkpoints=0"],
                                    terminated), cwd=work, text=True,
                            stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+# The loop lasts a few tenths of a second: the run is frozen (SIGSTOP) as
+# soon as it has written two history rows, so that the SIGTERM arrives
+# mid-run on a machine of any speed, and then let go.
+terminated_history = os.path.join(terminated, "history.csv")
+
+
+def history_rows():
+    if not os.path.exists(terminated_history):
+        return 0
+    with open(terminated_history) as stream:
+        return max(0, len(stream.readlines()) - 1)
+
+
 deadline = time.time() + 120
-while not os.path.exists(os.path.join(terminated, "history.csv")) and \
-        time.time() < deadline:
-    time.sleep(0.05)
-time.sleep(0.3)
+while history_rows() < 2 and process.poll() is None and time.time() < deadline:
+    time.sleep(0.002)
+process.send_signal(signal.SIGSTOP)
+finished_before = os.path.exists(os.path.join(terminated, "summary.json"))
 process.send_signal(signal.SIGTERM)
+process.send_signal(signal.SIGCONT)
 out, err = process.communicate(timeout=120)
+check(not finished_before,
+      "the SIGTERM reached the run before its end (it was frozen mid-run)")
 check(process.returncode == 75,
       "SIGTERM ends the run with exit code 75 (%d): %s" %
       (process.returncode, out.strip().splitlines()[-1:]))

@@ -157,15 +157,51 @@ namespace GrainFrac
       const InterfaceKernel::PointKinematics &point,
       V                                       result[3])
     {
+      // The state of a batch of points is 416 bytes (13 values a lane),
+      // which the elastic path reads in part; perf put a fifth of
+      // advance_batch() on the first load of it, waiting for memory. The state
+      // and the strength factors of the same point two batches ahead are asked
+      // for now.
+      constexpr unsigned int ahead = 2;
+      if (batch + ahead < interface_set->n_batches())
+        {
+          const double *next =
+            state_values.data() + state_index(batch + ahead, q, 0);
+          constexpr std::size_t block_bytes =
+            n_state_variables * simd_width * sizeof(double);
+          for (std::size_t offset = 0; offset < block_bytes; offset += 64)
+            __builtin_prefetch(reinterpret_cast<const char *>(next) + offset,
+                               1);
+          __builtin_prefetch(reinterpret_cast<const char *>(next) +
+                               block_bytes - 1,
+                             1);
+          __builtin_prefetch(
+            interface_set->properties().strength_factors(batch + ahead, q));
+        }
       V dissipated[3];
+      if (q == 0)
+        face_dissipates = false;
       if (advance_batch(batch,
                         q,
                         point,
                         state_values.data() + state_index(batch, q, 0),
                         result,
                         dissipated))
+        {
+          for (unsigned int i = 0; i < 3; ++i)
+            face_dissipation[i] = face_dissipates
+                                    ? face_dissipation[i] + dissipated[i]
+                                    : dissipated[i];
+          face_dissipates = true;
+        }
+      // The face loop calls this for q = 0 .. 3 of a batch in order: each
+      // face's points are summed in that order (a point that did not
+      // dissipate adds an exact zero), then the face sums go into the exact
+      // totals, as every other face integral does. Adding every point to
+      // them took a fifth of a step with every interface damaged.
+      if (q + 1 == InterfaceSet::points_per_face && face_dissipates)
         for (unsigned int i = 0; i < 3; ++i)
-          dissipation_total(i).add_lanes(dissipated[i]);
+          dissipation_total(i).add_lanes(face_dissipation[i]);
     }
 
     bool
@@ -184,9 +220,12 @@ namespace GrainFrac
       // kappa <= onset for the current mode mix, since onset^2 =
       // delta_eff^2 / that sum. The largest separation so far must be inside
       // it too, or an unloaded point would miss damage at a new mode mix.
-      const V damage_now        = load(state + damage * W);
-      Mask    elastic           = damage_now == 0.;
-      V       elastic_result[3] = {}, elastic_kappa = {};
+      const V damage_now = load(state + damage * W);
+      Mask    elastic    = damage_now == 0.;
+      // Set below whenever a lane can be elastic. Not zero-initialised: GCC
+      // clears such an array with rep stos, whose stores the vector code
+      // then waited for (a fifth of this function's time).
+      V elastic_result[3], elastic_kappa = V{};
       if (!all_lanes(elastic == 0))
         {
           const V normal_jump =

@@ -62,21 +62,16 @@ namespace GrainFrac
       const unsigned int   bin     = position / 32;
       const UnsignedInt128 shifted = static_cast<UnsignedInt128>(mantissa)
                                      << (position % 32);
+      // The sign without a branch: dissipation and work terms change sign
+      // at random, and a mispredicted branch costs more than the adds.
+      // (x ^ s) - s is x for s = 0 and -x for s = -1.
+      const std::int64_t sign   = -std::int64_t(bits >> 63);
       const std::int64_t low    = std::uint64_t(shifted) & digit_mask;
       const std::int64_t middle = std::uint64_t(shifted >> 32) & digit_mask;
       const std::int64_t high   = std::uint64_t(shifted >> 64);
-      if (bits >> 63)
-        {
-          bins[bin] -= low;
-          bins[bin + 1] -= middle;
-          bins[bin + 2] -= high;
-        }
-      else
-        {
-          bins[bin] += low;
-          bins[bin + 1] += middle;
-          bins[bin + 2] += high;
-        }
+      bins[bin] += (low ^ sign) - sign;
+      bins[bin + 1] += (middle ^ sign) - sign;
+      bins[bin + 2] += (high ^ sign) - sign;
       if (++pending_terms == max_pending_terms)
         propagate_carries();
     }

@@ -268,6 +268,11 @@ namespace GrainFrac
       // What the Weibull factor of a point (METHOD 4) scales.
       bool scale_cohesion = true;
       bool scale_energies = true;
+
+      // The dissipation of the face batch that traction() is in, summed
+      // over its points so far (valid if face_dissipates).
+      V    face_dissipation[3];
+      bool face_dissipates = false;
     };
   } // namespace InterfaceLaws
 } // namespace GrainFrac
