@@ -1101,8 +1101,13 @@ namespace
     measure_fma_peak();
     if (!everything)
       {
-        print(
-          "elastic", ours, 0, 0, difference_reference, difference_sparse, "");
+        print("elastic",
+              ours,
+              0,
+              0,
+              difference_reference,
+              difference_sparse,
+              ", \"matrix_free_ns_per_cell_step\": null");
         return;
       }
 

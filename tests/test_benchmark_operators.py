@@ -4,7 +4,8 @@ the assembled sparse matrix agree to 1e-10 of the largest force at a random
 displacement (elastic case), one step of the cell-centric fused prototype
 gives the velocity and displacement of GrainFrac's step, GrainFrac's cohesive law and the textbook loop
 with the same law point by point agree in the fracture case, and GrainFrac
-and MatrixFree still agree on 2 ranks. A reduced bar of 8 x 20 x 20 grains
+and MatrixFree still agree on 2 ranks; --case fracture runs the elastic
+step and the fracture case alone. A reduced bar of 8 x 20 x 20 grains
 and two steps: the figures it prints are not timed here (speed is measured
 by running the benchmark itself, doc/benchmark.md); the test checks the
 forces, the interfaces and grains of the bar it builds, and that every
@@ -95,3 +96,24 @@ check(parallel["force_difference_matrix_free"] < 1e-10
 check(fused_difference(parallel) < 1e-12,
       "on 2 ranks the fused prototype, reading its neighbours' ghost values, "
       "still gives GrainFrac's step to %.1e" % fused_difference(parallel))
+
+# --case fracture: the elastic step and the fracture case alone, the same
+# bar and the same check of the cohesive law against the textbook loop; a
+# case it does not know is refused with the usage line.
+quick = run(1, ["--case", "fracture"])
+check(sorted(quick) == ["elastic", "fracture"]
+      and quick["elastic"]["matrix_free_ns_per_cell_step"] is None
+      and quick["elastic"]["reference_ns_per_cell_step"] is None
+      and quick["elastic"].get("fused_ns_per_cell_step") is None,
+      "--case fracture prints the elastic step alone (peers and prototypes "
+      "null or absent) and the fracture case")
+check(quick["fracture"]["interfaces"] == interior_faces
+      and quick["fracture"]["force_difference_reference"] < 1e-10,
+      "--case fracture: the cohesive law's forces equal the textbook loop's "
+      "to %.1e" % quick["fracture"]["force_difference_reference"])
+refused = subprocess.run([BENCHMARK, "--case", "fractures"],
+                         capture_output=True, text=True, timeout=60)
+check(refused.returncode == 2 and "--case all|elastic-step|fracture"
+      in refused.stderr,
+      "a mistyped --case is refused with the usage (exit %d)"
+      % refused.returncode)

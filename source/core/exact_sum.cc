@@ -109,6 +109,17 @@ namespace GrainFrac
   void
   sum_over_ranks(std::vector<ExactSum> &sums, MPI_Comm communicator)
   {
+    // On one rank the sums are their totals: a history row of a small run
+    // reduces a few dozen sums, and the copies through the buffers were a
+    // tenth of the row.
+    int ranks = 1;
+    MPI_Comm_size(communicator, &ranks);
+    if (ranks == 1)
+      {
+        for (auto &sum : sums)
+          sum.propagate_carries();
+        return;
+      }
     // Digits below 2^32 from each rank: their integer sum is exact for any
     // number of ranks below 2^31.
     std::vector<std::int64_t> digits;

@@ -56,16 +56,27 @@ namespace GrainFrac
   {
     const std::size_t n = std::size_t(assembly->layout().n_owned_batches()) *
                           DofLayout::dofs_per_batch;
+    // In whole batches: GCC leaves these loops scalar at -O2 (it would have
+    // to check that the vectors do not overlap), and a history row of a
+    // small run paid for it. The same operations, in the same order.
+    const double *const v_values = v.data();
+    double *const       result   = velocity.data();
     if (blended_mass.active())
       {
         blended_mass.apply_inverse(f, blended_scratch);
-        for (std::size_t i = 0; i < n; ++i)
-          velocity[i] = damping * (v[i] + half_step * blended_scratch[i]);
+        const double *const acceleration = blended_scratch.data();
+        for (std::size_t i = 0; i < n; i += simd_width)
+          store(result + i,
+                damping *
+                  (load(v_values + i) + half_step * load(acceleration + i)));
         return;
       }
-    for (std::size_t i = 0; i < n; ++i)
-      velocity[i] =
-        damping * (v[i] + half_step * inverse_lumped_mass[i] * f[i]);
+    const double *const inverse_mass = inverse_lumped_mass.data();
+    const double *const force        = f.data();
+    for (std::size_t i = 0; i < n; i += simd_width)
+      store(result + i,
+            damping * (load(v_values + i) + half_step * load(inverse_mass + i) *
+                                              load(force + i)));
   }
 
   ExactSum
