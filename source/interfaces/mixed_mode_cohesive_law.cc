@@ -392,6 +392,20 @@ namespace GrainFrac
       {
         store(pointer, value);
       }
+
+      /** Whether the condition holds for the point, or for any lane. */
+      inline bool
+      any_lane(const bool condition)
+      {
+        return condition;
+      }
+
+      template <typename Mask>
+      inline bool
+      any_lane(const Mask condition)
+      {
+        return !all_lanes(condition == 0);
+      }
     } // namespace
 
     template <typename Number>
@@ -409,10 +423,9 @@ namespace GrainFrac
       InterfaceKernel::shear_jump(p.jump, p.normal, normal_jump, shear);
       const Number shear2 =
         shear[0] * shear[0] + shear[1] * shear[1] + shear[2] * shear[2];
-      const Number shear_jump = sqrt(shear2);
-      const Number opening    = max(normal_jump, zero);
-      const Number closing    = max(-normal_jump, zero);
-      const Number contact    = p.k_penalty * closing; // sigma_n
+      const Number opening = max(normal_jump, zero);
+      const Number closing = max(-normal_jump, zero);
+      const Number contact = p.k_penalty * closing; // sigma_n
 
       Number kappa_old, damage_old, mode, slip[3], last_jump[3],
         last_traction[3], last_energy;
@@ -453,112 +466,138 @@ namespace GrainFrac
                   p.k_penalty * old_closing * old_closing + p.k_s * old_shear2),
                last_energy);
 
-      // Onset and final separation of the current mode mix. With
-      // q = (<delta_n> / delta_ct)^2 + (delta_s / delta_c)^2 the quadratic
-      // onset is delta_0 = delta_eff / sqrt(q), and beta = delta_s /
-      // <delta_n> is eliminated so that pure shear needs no special case.
-      const Number shear_strength  = p.cohesion + contact * p.tan_friction;
-      const Number critical_normal = p.tensile_strength / p.k_t;
-      const Number critical_shear  = shear_strength / p.k_s;
-      const Number effective2      = opening * opening + shear2;
-      const Number effective       = sqrt(effective2);
-      const auto   separated       = effective2 > 0.;
-      const Number normal_ratio    = opening / critical_normal;
-      const Number onset_measure   = normal_ratio * normal_ratio +
-                                   shear2 / (critical_shear * critical_shear);
-      const Number onset =
-        select(separated, sqrt(effective2 / onset_measure), critical_shear);
       const Number elastic_normal = p.k_t * opening * opening;
       const Number elastic_shear  = p.k_s * shear2;
       const Number elastic_sum    = elastic_normal + elastic_shear;
-      Number       final_separation;
-      if (benzeggagh_kenane)
+
+      // Softening: a batch whose points have all failed skips it, and a
+      // batch with no failed point skips the friction below. The selects
+      // give each lane the same bits either way, so that no point's result
+      // depends on the points beside it in the batch.
+      const auto softening  = damage_old < 1.;
+      Number     kappa_new  = kappa_old;
+      Number     damage_new = damage_old;
+      Number     cohesive_traction[3];
+      Number     cohesive_energy = zero;
+      for (unsigned int c = 0; c < 3; ++c)
+        cohesive_traction[c] = zero;
+      if (any_lane(softening))
         {
-          const Number ratio =
-            select(elastic_sum > 0., elastic_shear / elastic_sum, one);
-          const Number energy =
-            p.mode_I_energy +
-            (p.mode_II_energy - p.mode_I_energy) *
-              (linear_propagation ? ratio : power(ratio, propagation_exponent));
-          final_separation = 2. * effective2 * energy / (onset * elastic_sum);
+          // Onset and final separation of the current mode mix. With
+          // q = (<delta_n> / delta_ct)^2 + (delta_s / delta_c)^2 the
+          // quadratic onset is delta_0 = delta_eff / sqrt(q), and beta =
+          // delta_s / <delta_n> is eliminated so that pure shear needs no
+          // special case.
+          const Number shear_strength  = p.cohesion + contact * p.tan_friction;
+          const Number critical_normal = p.tensile_strength / p.k_t;
+          const Number critical_shear  = shear_strength / p.k_s;
+          const Number effective2      = opening * opening + shear2;
+          const Number effective       = sqrt(effective2);
+          const auto   separated       = effective2 > 0.;
+          const Number normal_ratio    = opening / critical_normal;
+          const Number onset_measure =
+            normal_ratio * normal_ratio +
+            shear2 / (critical_shear * critical_shear);
+          const Number onset =
+            select(separated, sqrt(effective2 / onset_measure), critical_shear);
+          Number final_separation;
+          if (benzeggagh_kenane)
+            {
+              const Number ratio =
+                select(elastic_sum > 0., elastic_shear / elastic_sum, one);
+              const Number energy =
+                p.mode_I_energy + (p.mode_II_energy - p.mode_I_energy) *
+                                    (linear_propagation
+                                       ? ratio
+                                       : power(ratio, propagation_exponent));
+              final_separation =
+                2. * effective2 * energy / (onset * elastic_sum);
+            }
+          else if (linear_propagation)
+            // a = 1, the default: no pow() (tens of ns each).
+            final_separation = 2. * effective2 /
+                               (onset * (elastic_normal / p.mode_I_energy +
+                                         elastic_shear / p.mode_II_energy));
+          else
+            final_separation = 2. * effective2 / onset *
+                               power(power(elastic_normal / p.mode_I_energy,
+                                           propagation_exponent) +
+                                       power(elastic_shear / p.mode_II_energy,
+                                             propagation_exponent),
+                                     -1. / propagation_exponent);
+          final_separation = select(separated,
+                                    final_separation,
+                                    2. * p.mode_II_energy / shear_strength);
+          // Under very high confinement the softening branch vanishes: the
+          // point then fails as soon as it reaches the onset.
+          final_separation = max(final_separation, onset * (1 + 1e-12));
+
+          // Damage from the largest separation so far; it never decreases.
+          kappa_new = select(softening, max(kappa_old, effective), kappa_old);
+          const Number candidate =
+            min(one,
+                final_separation * (kappa_new - onset) /
+                  (kappa_new * (final_separation - onset)));
+          damage_new       = select(softening & (kappa_new > onset),
+                              max(damage_old, candidate),
+                              damage_old);
+          const auto fails = softening & (damage_new >= 1.);
+          mode             = select(fails,
+                        select(opening >= sqrt(shear2),
+                               zero + tensile_crack,
+                               zero + shear_crack),
+                        mode);
+          for (unsigned int c = 0; c < 3; ++c)
+            // Friction starts from the current shear separation.
+            slip[c] = select(fails, shear[c], slip[c]);
+
+          // Intact or softening: the secant law with penalty contact.
+          const Number intact = one - damage_new;
+          for (unsigned int c = 0; c < 3; ++c)
+            cohesive_traction[c] =
+              intact * p.k_s * shear[c] +
+              (intact * p.k_t * opening - contact) * p.normal[c];
+          cohesive_energy =
+            0.5 * intact * elastic_sum + 0.5 * p.k_penalty * closing * closing;
         }
-      else if (linear_propagation)
-        // a = 1, the default: no pow() (tens of ns each).
-        final_separation = 2. * effective2 /
-                           (onset * (elastic_normal / p.mode_I_energy +
-                                     elastic_shear / p.mode_II_energy));
-      else
-        final_separation =
-          2. * effective2 / onset *
-          power(power(elastic_normal / p.mode_I_energy, propagation_exponent) +
-                  power(elastic_shear / p.mode_II_energy, propagation_exponent),
-                -1. / propagation_exponent);
-      final_separation = select(separated,
-                                final_separation,
-                                2. * p.mode_II_energy / shear_strength);
-      // Under very high confinement the softening branch vanishes: the point
-      // then fails as soon as it reaches the onset.
-      final_separation = max(final_separation, onset * (1 + 1e-12));
-
-      // Damage from the largest separation so far; it never decreases.
-      const auto   softening = damage_old < 1.;
-      const Number kappa_new =
-        select(softening, max(kappa_old, effective), kappa_old);
-      const Number candidate  = min(one,
-                                   final_separation * (kappa_new - onset) /
-                                     (kappa_new * (final_separation - onset)));
-      const Number damage_new = select(softening & (kappa_new > onset),
-                                       max(damage_old, candidate),
-                                       damage_old);
-      const auto   fails      = softening & (damage_new >= 1.);
-      mode                    = select(fails,
-                    select(opening >= shear_jump,
-                           zero + tensile_crack,
-                           zero + shear_crack),
-                    mode);
-      for (unsigned int c = 0; c < 3; ++c)
-        // Friction starts from the current shear separation.
-        slip[c] = select(fails, shear[c], slip[c]);
-
-      // Intact or softening: the secant law with penalty contact.
-      const Number intact = one - damage_new;
-      Number       cohesive_traction[3];
-      for (unsigned int c = 0; c < 3; ++c)
-        cohesive_traction[c] =
-          intact * p.k_s * shear[c] +
-          (intact * p.k_t * opening - contact) * p.normal[c];
-      const Number cohesive_energy =
-        0.5 * intact * elastic_sum + 0.5 * p.k_penalty * closing * closing;
 
       // A crack: contact in compression, Coulomb friction in shear, by an
       // elastic predictor and a return to the friction cone; the slip stays
       // in the current tangent plane.
-      const auto   broken = damage_new >= 1.;
-      const Number slip_normal =
-        slip[0] * p.normal[0] + slip[1] * p.normal[1] + slip[2] * p.normal[2];
-      Number trial[3], trial2 = zero;
+      const auto broken = damage_new >= 1.;
+      Number     energy = cohesive_energy;
       for (unsigned int c = 0; c < 3; ++c)
+        traction[c] = cohesive_traction[c];
+      if (any_lane(broken))
         {
-          trial[c] =
-            p.k_s * (shear[c] - slip[c]) + p.k_s * slip_normal * p.normal[c];
-          trial2 += trial[c] * trial[c];
+          const Number slip_normal = slip[0] * p.normal[0] +
+                                     slip[1] * p.normal[1] +
+                                     slip[2] * p.normal[2];
+          Number trial[3], trial2 = zero;
+          for (unsigned int c = 0; c < 3; ++c)
+            {
+              trial[c] = p.k_s * (shear[c] - slip[c]) +
+                         p.k_s * slip_normal * p.normal[c];
+              trial2 += trial[c] * trial[c];
+            }
+          const Number trial_size = sqrt(trial2);
+          const Number limit      = p.tan_residual_friction * contact;
+          const auto   slides     = broken & (trial_size > limit);
+          const Number scale      = select(slides, limit / trial_size, one);
+          const Number excess =
+            select(slides, (trial_size - limit) / p.k_s, zero);
+          for (unsigned int c = 0; c < 3; ++c)
+            slip[c] =
+              select(slides, slip[c] + excess * trial[c] / trial_size, slip[c]);
+          const Number stuck = trial_size * scale;
+          const Number crack_energy =
+            0.5 * stuck * stuck / p.k_s + 0.5 * p.k_penalty * closing * closing;
+          for (unsigned int c = 0; c < 3; ++c)
+            traction[c] = select(broken,
+                                 trial[c] * scale - contact * p.normal[c],
+                                 cohesive_traction[c]);
+          energy = select(broken, crack_energy, cohesive_energy);
         }
-      const Number trial_size = sqrt(trial2);
-      const Number limit      = p.tan_residual_friction * contact;
-      const auto   slides     = broken & (trial_size > limit);
-      const Number scale      = select(slides, limit / trial_size, one);
-      const Number excess = select(slides, (trial_size - limit) / p.k_s, zero);
-      for (unsigned int c = 0; c < 3; ++c)
-        slip[c] =
-          select(slides, slip[c] + excess * trial[c] / trial_size, slip[c]);
-      const Number stuck = trial_size * scale;
-      const Number crack_energy =
-        0.5 * stuck * stuck / p.k_s + 0.5 * p.k_penalty * closing * closing;
-      for (unsigned int c = 0; c < 3; ++c)
-        traction[c] = select(broken,
-                             trial[c] * scale - contact * p.normal[c],
-                             cohesive_traction[c]);
-      const Number energy = select(broken, crack_energy, cohesive_energy);
 
       // Dissipation of the step: the work of the traction over the jump
       // increment less the change of stored energy (zero to round-off while

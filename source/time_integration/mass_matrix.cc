@@ -75,8 +75,8 @@ namespace GrainFrac
     const double *const force        = f.data();
     for (std::size_t i = 0; i < n; i += simd_width)
       store(result + i,
-            damping * (load(v_values + i) + half_step * load(inverse_mass + i) *
-                                              load(force + i)));
+            damping * (load(v_values + i) +
+                       half_step * load(inverse_mass + i) * load(force + i)));
   }
 
   ExactSum
