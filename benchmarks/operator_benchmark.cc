@@ -1181,11 +1181,15 @@ namespace
 
     constexpr unsigned int n_state =
       InterfaceLaws::MixedModeCohesiveLaw::n_state_variables;
-    std::vector<double> textbook_state(std::size_t(interfaces.n_faces()) *
-                                         InterfaceSet::points_per_face *
-                                         n_state,
+    // The reference's state, point by point (only when it runs: else its
+    // memory would count as the law's).
+    std::vector<double> textbook_state(references
+                                         ? std::size_t(interfaces.n_faces()) *
+                                             InterfaceSet::points_per_face *
+                                             n_state
+                                         : 0,
                                        0.);
-    const auto          textbook_cohesive = [&](auto &ku, const auto &x) {
+    const auto textbook_cohesive = [&](auto &ku, const auto &x) {
       textbook->vmult(
         ku,
         x,

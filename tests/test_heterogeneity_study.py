@@ -124,11 +124,61 @@ driver = subprocess.Popen([sys.executable, DRIVER, interrupted_file],
                           text=True)
 run_history = os.path.join(folder, "stop", "runs", homogeneous["run"],
                            "output", "history.csv")
+run_summary = os.path.join(os.path.dirname(run_history), "summary.json")
+
+
+def child_of(pid):
+    """The process whose parent is pid (the driver runs one case here)."""
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            try:
+                with open("/proc/%s/status" % entry) as stream:
+                    if "PPid:\t%d\n" % pid in stream.read():
+                        return int(entry)
+            except OSError:
+                pass
+    return None
+
+
+def sigterm_pending(pid):
+    """Whether a SIGTERM waits for pid (or pid is gone)."""
+    try:
+        with open("/proc/%d/status" % pid) as stream:
+            for line in stream:
+                if line.startswith(("ShdPnd:", "SigPnd:")) and \
+                        int(line.split()[1], 16) & (1 << (signal.SIGTERM - 1)):
+                    return True
+    except OSError:
+        return True
+    return False
+
+
+# The run lasts about a second: it is frozen (SIGSTOP) as soon as its
+# history starts, the driver gets the SIGTERM and passes it on, and the run
+# is let go once the signal waits for it, so that it arrives mid-run on a
+# machine of any speed. Without /proc, a pause stands in for the freeze.
 deadline = time.time() + 120
 while not os.path.exists(run_history) and time.time() < deadline:
-    time.sleep(0.05)
-time.sleep(0.5)
-driver.send_signal(signal.SIGTERM)
+    time.sleep(0.002)
+case = child_of(driver.pid)
+if case is not None:
+    try:
+        os.kill(case, signal.SIGSTOP)
+        finished_before = os.path.exists(run_summary)
+    except ProcessLookupError:
+        finished_before = True
+    driver.send_signal(signal.SIGTERM)
+    while not sigterm_pending(case) and time.time() < deadline:
+        time.sleep(0.005)
+    try:
+        os.kill(case, signal.SIGCONT)
+    except ProcessLookupError:
+        pass
+    check(not finished_before,
+          "the driver's SIGTERM reached the run before its end")
+else:
+    time.sleep(0.5)
+    driver.send_signal(signal.SIGTERM)
 driver.communicate(timeout=120)
 log_file = os.path.join(folder, "stop", "runs", homogeneous["run"], "log.txt")
 with open(log_file) as stream:
