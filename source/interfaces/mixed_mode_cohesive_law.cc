@@ -178,30 +178,20 @@ namespace GrainFrac
           __builtin_prefetch(
             interface_set->properties().strength_factors(batch + ahead, q));
         }
+      // The face loop calls this for q = 0 .. 3 of a batch in order, so the
+      // dissipation is summed over each face and then exactly, as every
+      // face integral is; adding every point exactly took a fifth of a step
+      // with every interface damaged.
       V dissipated[3];
-      if (q == 0)
-        face_dissipates = false;
       if (advance_batch(batch,
                         q,
                         point,
                         state_values.data() + state_index(batch, q, 0),
                         result,
                         dissipated))
-        {
-          for (unsigned int i = 0; i < 3; ++i)
-            face_dissipation[i] = face_dissipates
-                                    ? face_dissipation[i] + dissipated[i]
-                                    : dissipated[i];
-          face_dissipates = true;
-        }
-      // The face loop calls this for q = 0 .. 3 of a batch in order: each
-      // face's points are summed in that order (a point that did not
-      // dissipate adds an exact zero), then the face sums go into the exact
-      // totals, as every other face integral does. Adding every point to
-      // them took a fifth of a step with every interface damaged.
-      if (q + 1 == InterfaceSet::points_per_face && face_dissipates)
-        for (unsigned int i = 0; i < 3; ++i)
-          dissipation_total(i).add_lanes(face_dissipation[i]);
+        dissipation_integral.add_weighted(q, dissipated, dissipation_totals());
+      else
+        dissipation_integral.add_nothing(q, dissipation_totals());
     }
 
     bool

@@ -218,6 +218,16 @@ namespace GrainFrac
       }
 
       /**
+       * The dissipation totals in the constructor's order, for a sum of
+       * several at once (InterfaceKernel::FaceIntegral).
+       */
+      ExactSum *
+      dissipation_totals()
+      {
+        return totals.data();
+      }
+
+      /**
        * Books the energy the springs of point @p q of batch @p b lose in a
        * step into dissipation_total(@p i): the work of the traction over
        * the jump increment (trapezoidal rule, the account the central

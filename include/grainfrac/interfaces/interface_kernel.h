@@ -391,13 +391,18 @@ namespace GrainFrac
      * point by point, q = 0 .. 3 of a batch in order; each face's four are
      * weighted and summed in that order, and the face sums are added
      * exactly to @p totals. The step's face pass uses it too when it
-     * records the law's energies, so that both give the same bits.
+     * records the law's energies, so that both give the same bits, and the
+     * cohesive law for its dissipation. A point that adds zeros adds
+     * nothing to the face sum (x + 0 = x), so skipping it gives the same
+     * totals.
      */
     template <unsigned int n_values>
     struct FaceIntegral
     {
-      V face_sums[n_values];
+      V    face_sums[n_values];
+      bool face_has_terms = false;
 
+      /** Densities per area at point @p q, weighted here by its area. */
       void
       add(const InterfaceSet &interfaces,
           const unsigned int  batch,
@@ -407,9 +412,49 @@ namespace GrainFrac
       {
         const V weight =
           load(interfaces.jxw(batch, q)) * load(interfaces.count_weight(batch));
+        if (q == 0)
+          face_has_terms = false;
+        // One expression, as the sum was first written: GCC fuses it into
+        // a multiply-add, and a run's energies keep their bits.
         for (unsigned int k = 0; k < n_values; ++k)
-          face_sums[k] = (q == 0 ? V{} : face_sums[k]) + values[k] * weight;
-        if (q + 1 == InterfaceSet::points_per_face)
+          face_sums[k] =
+            (face_has_terms ? face_sums[k] : V{}) + values[k] * weight;
+        face_has_terms = true;
+        close_face(q, totals);
+      }
+
+      /** Values at point @p q that are already weighted (J). */
+      void
+      add_weighted(const unsigned int q,
+                   const V            weighted[n_values],
+                   ExactSum          *totals)
+      {
+        if (q == 0)
+          face_has_terms = false;
+        for (unsigned int k = 0; k < n_values; ++k)
+          face_sums[k] = (face_has_terms ? face_sums[k] : V{}) + weighted[k];
+        face_has_terms = true;
+        close_face(q, totals);
+      }
+
+      /**
+       * Point @p q adds exact zeros: a law that integrates only where
+       * something happens (dissipation) says so, and a face where nothing
+       * did touches no total.
+       */
+      void
+      add_nothing(const unsigned int q, ExactSum *totals)
+      {
+        if (q == 0)
+          face_has_terms = false;
+        close_face(q, totals);
+      }
+
+    private:
+      void
+      close_face(const unsigned int q, ExactSum *totals)
+      {
+        if (q + 1 == InterfaceSet::points_per_face && face_has_terms)
           for (unsigned int k = 0; k < n_values; ++k)
             totals[k].add_lanes(face_sums[k]);
       }

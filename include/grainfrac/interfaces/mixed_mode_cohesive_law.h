@@ -269,10 +269,8 @@ namespace GrainFrac
       bool scale_cohesion = true;
       bool scale_energies = true;
 
-      // The dissipation of the face batch that traction() is in, summed
-      // over its points so far (valid if face_dissipates).
-      V    face_dissipation[3];
-      bool face_dissipates = false;
+      // The dissipation of the face batch that traction() is in.
+      InterfaceKernel::FaceIntegral<3> dissipation_integral;
     };
   } // namespace InterfaceLaws
 } // namespace GrainFrac
