@@ -239,9 +239,12 @@ namespace
     struct Timings
     {
       double full, bulk, interfaces, update;
-      double bytes    = 0; // moved per cell-step (bytes_per_cell_step)
-      double flops    = 0; // done per cell-step (flops_per_cell_step)
-      double resident = 0; // memory of the process during the step (bytes)
+      // The same step with the forces in three passes over the whole arrays
+      // (ExplicitOperator::ForceOrder::three_passes): the earlier step.
+      double three_passes = 0;
+      double bytes        = 0; // moved per cell-step (bytes_per_cell_step)
+      double flops        = 0; // done per cell-step (flops_per_cell_step)
+      double resident     = 0; // memory of the process during the step (bytes)
     };
 
     /** The bar, refined twice from cells of four grains a side. */
@@ -595,6 +598,13 @@ namespace
       step_forces();
       update();
     });
+    ExplicitOperator passes(
+      assembly, interfaces, law, nullptr, &lumped_mass, integrator);
+    passes.set_force_order(ExplicitOperator::ForceOrder::three_passes);
+    timings.three_passes = per_cell_step(steps, [&]() {
+      passes.apply(0, displacement, force);
+      update();
+    });
     timings.resident =
       dealii::Utilities::MPI::max(resident_bytes(), MPI_COMM_WORLD);
     timings.bulk =
@@ -707,6 +717,19 @@ namespace
     const auto reference_or_null = [&](const double value) {
       return value_or_null(references && reference > 0, value);
     };
+    // The share of the face batches that wait for the ghost exchange (the
+    // sweep's last block), on the rank with the most.
+    unsigned int ghost_face_batches = 0;
+    for (unsigned int d = 0; d < 3; ++d)
+      {
+        const auto [first, end] =
+          interfaces.sweep_batches(interfaces.n_sweep_blocks() - 1, d);
+        ghost_face_batches += end - first;
+      }
+    const double ghost_block_share =
+      dealii::Utilities::MPI::max(double(ghost_face_batches) /
+                                    std::max(1u, interfaces.n_batches()),
+                                  MPI_COMM_WORLD);
     if (!is_root)
       return;
     std::cout
@@ -741,6 +764,10 @@ namespace
       << ", \"bulk_ns_per_cell_step\": " << ns(ours.bulk)
       << ", \"interface_ns_per_cell_step\": " << ns(ours.interfaces)
       << ", \"update_ns_per_cell_step\": " << ns(ours.update)
+      << ", \"three_pass_ns_per_cell_step\": " << ns(ours.three_passes)
+      << ", \"sweep_speedup_over_three_passes\": "
+      << ours.three_passes / ours.full
+      << ", \"ghost_block_face_batch_share\": " << ghost_block_share
       << ", \"triad_bandwidth_GBps\": " << bandwidth * 1e-9
       << ", \"sparse_nonzeros_per_row\": "
       << or_null(has_sparse

@@ -41,6 +41,16 @@ set(GRAINFRAC_TEST_ENVIRONMENT
   "OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
   "OMPI_MCA_rmaps_base_oversubscribe=1")
 
+# Cases that hold on any partition run on one rank and again on three.
+set(GRAINFRAC_THREE_RANK_UNIT_TESTS sweep_versus_passes)
+foreach(unit_test ${GRAINFRAC_THREE_RANK_UNIT_TESTS})
+  add_test(NAME unit/${unit_test}/np3
+    COMMAND ${GRAINFRAC_MPIEXEC} -np 3 $<TARGET_FILE:grainfrac-unit-tests>
+            ${unit_test})
+  set_tests_properties(unit/${unit_test}/np3 PROPERTIES
+    ENVIRONMENT "${GRAINFRAC_TEST_ENVIRONMENT}")
+endforeach()
+
 foreach(unit_test ${GRAINFRAC_TWO_RANK_UNIT_TESTS})
   add_test(NAME unit/${unit_test}
     COMMAND ${GRAINFRAC_MPIEXEC} -np 2 $<TARGET_FILE:grainfrac-unit-tests>

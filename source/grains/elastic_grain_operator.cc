@@ -317,12 +317,15 @@ namespace GrainFrac
   ElasticGrainOperator::loop(const AlignedDoubles &u,
                              AlignedDoubles       *force,
                              VectorizedDouble     *stresses,
-                             ExactSum             *energy) const
+                             ExactSum             *energy,
+                             const unsigned int    first,
+                             const unsigned int    end) const
   {
     using V = VectorizedDouble;
-    const auto [begin, end] =
+    const auto [kind_first, kind_end] =
       layout->batch_range(affine ? affine_cells : general_cells);
-    for (unsigned int b = begin; b < end; ++b)
+    const unsigned int loop_end = std::min(kind_end, end);
+    for (unsigned int b = std::max(kind_first, first); b < loop_end; ++b)
       {
         V             energy_sum = {}; // per cell (lane), summed exactly below
         const double *ub =
@@ -357,14 +360,24 @@ namespace GrainFrac
                               AlignedDoubles       &force,
                               ExactSum *const       strain_energy) const
   {
+    apply(u, force, strain_energy, 0, layout->n_owned_batches());
+  }
+
+  void
+  ElasticGrainOperator::apply(const AlignedDoubles &u,
+                              AlignedDoubles       &force,
+                              ExactSum *const       strain_energy,
+                              const unsigned int    first,
+                              const unsigned int    end) const
+  {
     if (strain_energy != nullptr)
       {
-        loop<true, false, true>(u, &force, nullptr, strain_energy);
-        loop<false, false, true>(u, &force, nullptr, strain_energy);
+        loop<true, false, true>(u, &force, nullptr, strain_energy, first, end);
+        loop<false, false, true>(u, &force, nullptr, strain_energy, first, end);
         return;
       }
-    loop<true, false, false>(u, &force, nullptr, nullptr);
-    loop<false, false, false>(u, &force, nullptr, nullptr);
+    loop<true, false, false>(u, &force, nullptr, nullptr, first, end);
+    loop<false, false, false>(u, &force, nullptr, nullptr, first, end);
   }
 
   ExactSum

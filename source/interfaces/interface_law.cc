@@ -12,14 +12,10 @@ namespace GrainFrac
     }
 
     void
-    InterfaceLaw::add_all_forces(
-      const InterfaceSet          &interfaces,
-      const AlignedDoubles        &u,
-      AlignedDoubles              &force,
-      const std::function<void()> &after_inner_batches)
+    InterfaceLaw::begin_all_forces()
     {
-      // A requested record of the energies is summed by the passes below;
-      // the names are asked for only then, not in every step.
+      // The names are asked for only when a record was requested, not in
+      // every step.
       recording_energies     = false;
       energy_record_complete = false;
       if (energy_record_requested)
@@ -29,6 +25,23 @@ namespace GrainFrac
           recorded_energy_sums.assign(n_energies, ExactSum());
           energy_record_requested = false;
         }
+    }
+
+    void
+    InterfaceLaw::end_all_forces()
+    {
+      energy_record_complete = recording_energies;
+      recording_energies     = false;
+    }
+
+    void
+    InterfaceLaw::add_all_forces(
+      const InterfaceSet          &interfaces,
+      const AlignedDoubles        &u,
+      AlignedDoubles              &force,
+      const std::function<void()> &after_inner_batches)
+    {
+      begin_all_forces();
       const unsigned int n_inner = interfaces.n_inner_batches();
       add_forces(interfaces, u, force, 0, n_inner);
       if (after_inner_batches)
@@ -39,8 +52,38 @@ namespace GrainFrac
           add_forces(interfaces, u, force, std::max(first, n_inner), end);
           interfaces.add_deferred_forces(direction, force);
         }
-      energy_record_complete = recording_energies;
-      recording_energies     = false;
+      end_all_forces();
+    }
+
+    void
+    InterfaceLaw::add_forces_in_sweep(
+      const InterfaceSet                                    &interfaces,
+      const AlignedDoubles                                  &u,
+      AlignedDoubles                                        &force,
+      const std::function<void(unsigned int, unsigned int)> &cell_forces,
+      const std::function<void()>                           &before_ghost_faces)
+    {
+      begin_all_forces();
+      const unsigned int ghost_block = interfaces.n_sweep_blocks() - 1;
+      for (unsigned int block = 0; block <= ghost_block; ++block)
+        {
+          if (block == ghost_block)
+            before_ghost_faces();
+          else
+            {
+              const auto [first, end] = interfaces.sweep_cell_batches(block);
+              cell_forces(first, end);
+            }
+          for (unsigned int direction = 0; direction < 3; ++direction)
+            {
+              const auto [first, end] =
+                interfaces.sweep_batches(block, direction);
+              if (first < end)
+                add_forces(interfaces, u, force, first, end);
+              interfaces.add_deferred_forces(direction, block, force);
+            }
+        }
+      end_all_forces();
     }
 
     std::map<std::string, ExactSum>

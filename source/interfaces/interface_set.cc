@@ -220,7 +220,160 @@ namespace GrainFrac
         i = end;
       }
     deferred_stash.assign(std::size_t(n_deferred) * 4 * 3 * W, 0.);
+    order_for_sweep(candidates, index_of_candidate);
     return index_of_candidate;
+  }
+
+  void
+  InterfaceSet::order_for_sweep(const std::vector<FaceCandidate> &candidates,
+                                std::vector<std::size_t> &index_of_candidate)
+  {
+    constexpr unsigned int W = simd_width, K = sweep_block_cell_batches;
+    const unsigned int     n_owned_slots  = layout->n_owned_slots();
+    const unsigned int     n_cell_batches = layout->n_owned_batches();
+    const unsigned int     ghost_block    = (n_cell_batches + K - 1) / K;
+
+    std::vector<int> candidate_at(std::size_t(batch_count) * W, -1);
+    for (std::size_t i = 0; i < candidates.size(); ++i)
+      candidate_at[index_of_candidate[i]] = int(i);
+    // The cell batches whose rows a side of @p batch adds to (owned ones),
+    // and whether the batch reads a ghost slot at all.
+    const auto visit_sides = [&](const unsigned int batch,
+                                 const bool         deferred_sides,
+                                 const auto        &visit) {
+      bool reads_ghost = false;
+      for (unsigned int lane = 0; lane < W; ++lane)
+        {
+          const int i = candidate_at[std::size_t(batch) * W + lane];
+          if (i < 0)
+            continue;
+          for (const DeferredSide side :
+               {DeferredSide::minus, DeferredSide::plus})
+            {
+              const unsigned int slot = side == DeferredSide::minus
+                                          ? candidates[i].minus_slot
+                                          : candidates[i].plus_slot;
+              reads_ghost             = reads_ghost || slot >= n_owned_slots;
+              const bool deferred     = batch_deferred_side[batch] == side;
+              if (slot < n_owned_slots && deferred == deferred_sides)
+                visit(slot / W);
+            }
+        }
+      return reads_ghost;
+    };
+
+    // finished[c]: the block after which cell batch c has all its forces of
+    // the passes done so far; its grain force comes in block c / K.
+    std::vector<unsigned int> finished(n_cell_batches);
+    for (unsigned int c = 0; c < n_cell_batches; ++c)
+      finished[c] = c / K;
+    std::vector<unsigned int>                batch_block(batch_count, 0);
+    std::array<std::vector<unsigned int>, 3> deferred_block;
+    for (unsigned int direction = 0; direction < 3; ++direction)
+      {
+        std::vector<unsigned int> next  = finished;
+        const auto                ready = [&](unsigned int       block,
+                               const unsigned int batch,
+                               const bool         deferred_sides) {
+          const bool reads_ghost =
+            visit_sides(batch, deferred_sides, [&](const unsigned int c) {
+              block = std::max(block, finished[c]);
+            });
+          return reads_ghost ? ghost_block : block;
+        };
+        const auto mark = [&](const unsigned int block,
+                              const unsigned int batch,
+                              const bool         deferred_sides) {
+          visit_sides(batch, deferred_sides, [&](const unsigned int c) {
+            next[c] = std::max(next[c], block);
+          });
+        };
+        for (unsigned int b = pass_first[direction];
+             b < pass_first[direction + 1];
+             ++b)
+          {
+            batch_block[b] = ready(0, b, false);
+            mark(batch_block[b], b, false);
+          }
+        // A deferred side is added once its batch has run (an earlier pass)
+        // and its own cells are ready.
+        for (const unsigned int b : deferred_batches[direction])
+          {
+            const unsigned int block = ready(batch_block[b], b, true);
+            deferred_block[direction].push_back(block);
+            mark(block, b, true);
+          }
+        finished = std::move(next);
+      }
+
+    // Each pass in the order of the blocks, stable within a block; the
+    // blocks' ranges.
+    const unsigned int n_blocks = ghost_block + 1;
+    sweep_face_first.assign(n_blocks + 1, {{0, 0, 0}});
+    sweep_deferred_first.assign(n_blocks + 1, {{0, 0, 0}});
+    std::vector<unsigned int> new_index(batch_count);
+    for (unsigned int direction = 0; direction < 3; ++direction)
+      {
+        std::vector<unsigned int> order;
+        for (unsigned int b = pass_first[direction];
+             b < pass_first[direction + 1];
+             ++b)
+          order.push_back(b);
+        std::stable_sort(order.begin(),
+                         order.end(),
+                         [&](const unsigned int a, const unsigned int b) {
+                           return batch_block[a] < batch_block[b];
+                         });
+        for (unsigned int k = 0; k < order.size(); ++k)
+          new_index[order[k]] = pass_first[direction] + k;
+        for (unsigned int block = 0, k = 0; block <= n_blocks; ++block)
+          {
+            while (k < order.size() && batch_block[order[k]] < block)
+              ++k;
+            sweep_face_first[block][direction] = pass_first[direction] + k;
+          }
+      }
+    for (auto &index : index_of_candidate)
+      index = std::size_t(new_index[index / W]) * W + index % W;
+    const auto permuted = [&](const auto &per_batch) {
+      auto result = per_batch;
+      for (unsigned int b = 0; b < batch_count; ++b)
+        result[new_index[b]] = per_batch[b];
+      return result;
+    };
+    batch_deferred_side  = permuted(batch_deferred_side);
+    batch_deferred_index = permuted(batch_deferred_index);
+    for (unsigned int direction = 0; direction < 3; ++direction)
+      {
+        auto                     &list = deferred_batches[direction];
+        const auto               &when = deferred_block[direction];
+        std::vector<unsigned int> order(list.size());
+        for (unsigned int k = 0; k < order.size(); ++k)
+          order[k] = k;
+        std::stable_sort(order.begin(),
+                         order.end(),
+                         [&](const unsigned int a, const unsigned int b) {
+                           return when[a] < when[b];
+                         });
+        std::vector<unsigned int> sorted(list.size());
+        for (unsigned int k = 0; k < order.size(); ++k)
+          sorted[k] = new_index[list[order[k]]];
+        for (unsigned int block = 0, k = 0; block <= n_blocks; ++block)
+          {
+            while (k < order.size() && when[order[k]] < block)
+              ++k;
+            sweep_deferred_first[block][direction] = k;
+          }
+        list = std::move(sorted);
+      }
+  }
+
+  std::pair<unsigned int, unsigned int>
+  InterfaceSet::sweep_cell_batches(const unsigned int block) const
+  {
+    const unsigned int n = layout->n_owned_batches();
+    return {std::min(block * sweep_block_cell_batches, n),
+            std::min((block + 1) * sweep_block_cell_batches, n)};
   }
 
   void
@@ -503,11 +656,32 @@ namespace GrainFrac
   InterfaceSet::add_deferred_forces(const unsigned int direction,
                                     AlignedDoubles    &force) const
   {
+    const auto &list = deferred_batches[direction];
+    add_deferred_forces(list.data(), list.data() + list.size(), force);
+  }
+
+  void
+  InterfaceSet::add_deferred_forces(const unsigned int direction,
+                                    const unsigned int block,
+                                    AlignedDoubles    &force) const
+  {
+    const unsigned int *list = deferred_batches[direction].data();
+    add_deferred_forces(list + sweep_deferred_first[block][direction],
+                        list + sweep_deferred_first[block + 1][direction],
+                        force);
+  }
+
+  void
+  InterfaceSet::add_deferred_forces(const unsigned int *const begin,
+                                    const unsigned int *const end,
+                                    AlignedDoubles           &force) const
+  {
     constexpr unsigned int W      = simd_width;
     constexpr auto         stride = DofLayout::component_stride;
     double *const          fd     = force.data();
-    for (const unsigned int b : deferred_batches[direction])
+    for (const unsigned int *entry = begin; entry != end; ++entry)
       {
+        const unsigned int   b     = *entry;
         const std::uint32_t *nodes = deferred_side(b) == DeferredSide::minus
                                        ? minus_offsets(b)
                                        : plus_offsets(b);

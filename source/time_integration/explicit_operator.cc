@@ -42,11 +42,25 @@ namespace GrainFrac
                                     ExactSum *const strain_energy)
   {
     const auto &layout = assembly.layout();
+    const auto &grains = assembly.grains();
     layout.exchange_ghosts_start(d);
-    assembly.grains().apply(d, f, strain_energy);
-    law.add_all_forces(interfaces, d, f, [&layout, &d]() {
+    const auto finish_exchange = [&layout, &d]() {
       layout.exchange_ghosts_finish(d);
-    });
+    };
+    if (force_order == ForceOrder::one_sweep)
+      law.add_forces_in_sweep(
+        interfaces,
+        d,
+        f,
+        [&](const unsigned int first, const unsigned int end) {
+          grains.apply(d, f, strain_energy, first, end);
+        },
+        finish_exchange);
+    else
+      {
+        grains.apply(d, f, strain_energy);
+        law.add_all_forces(interfaces, d, f, finish_exchange);
+      }
     const std::size_t n_owned =
       std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
     std::fill(f.begin() + n_owned, f.end(), 0.);

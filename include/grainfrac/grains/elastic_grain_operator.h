@@ -60,6 +60,17 @@ namespace GrainFrac
           ExactSum             *strain_energy = nullptr) const;
 
     /**
+     * apply() on the owned cell batches [@p first, @p end) only (the
+     * explicit step's sweep, block by block): the same bits.
+     */
+    void
+    apply(const AlignedDoubles &u,
+          AlignedDoubles       &force,
+          ExactSum             *strain_energy,
+          unsigned int          first,
+          unsigned int          end) const;
+
+    /**
      * Elastic strain energy of the owned grains (J), summed exactly over the
      * cells (sum_over_ranks() gives the total).
      */
@@ -135,12 +146,18 @@ namespace GrainFrac
     }
 
   private:
+    /**
+     * The kernel of the affine or the general cells on the batches
+     * [@p first, @p end) of those that are of that kind.
+     */
     template <bool affine, bool with_stress, bool with_energy>
     void
     loop(const AlignedDoubles &u,
          AlignedDoubles       *force,
          VectorizedDouble     *stresses,
-         ExactSum             *energy) const;
+         ExactSum             *energy,
+         unsigned int          first = 0,
+         unsigned int end = dealii::numbers::invalid_unsigned_int) const;
 
     const DofLayout         *layout = nullptr;
     AlignedDoubles           geometry;

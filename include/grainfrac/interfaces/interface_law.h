@@ -66,6 +66,23 @@ namespace GrainFrac
                      const std::function<void()> &after_inner_batches = {});
 
       /**
+       * The same forces as add_all_forces(), the same bits, in the explicit
+       * step's one sweep (InterfaceSet, "the sweep"): block by block,
+       * @p cell_forces(first, end) writes the grain forces of the cell
+       * batches [first, end) into @p force, then the block's face batches of
+       * each pass add theirs. @p before_ghost_faces runs before the last
+       * block, the faces that read ghost slots (the explicit step finishes
+       * its ghost exchange there).
+       */
+      void
+      add_forces_in_sweep(
+        const InterfaceSet                                    &interfaces,
+        const AlignedDoubles                                  &u,
+        AlignedDoubles                                        &force,
+        const std::function<void(unsigned int, unsigned int)> &cell_forces,
+        const std::function<void()> &before_ghost_faces);
+
+      /**
        * Whether the law damages interfaces at all; a law that does provides
        * damage_statistics(), face_damage() and point_state(). False by
        * default.
@@ -149,7 +166,8 @@ namespace GrainFrac
                const AlignedDoubles &u) const = 0;
 
       /**
-       * Asks the next add_all_forces() to integrate, besides the forces,
+       * Asks the next add_all_forces() (or add_forces_in_sweep()) to
+       * integrate, besides the forces,
        * the law's energies at the displacement it is given: what energies()
        * would return there, the same bits, without another pass over the
        * interfaces (a step that a history row follows). Laws whose kernel
@@ -205,6 +223,15 @@ namespace GrainFrac
       set_rank_totals(const std::vector<double> &totals);
 
     protected:
+      /**
+       * Before and after the passes of one evaluation of all forces: a
+       * requested record of the energies is summed by the passes between.
+       */
+      void
+      begin_all_forces();
+      void
+      end_all_forces();
+
       /**
        * The names of the energies the law's kernel integrates during a
        * step (LawWithKernel, from the law's energy_names); empty: none.

@@ -263,6 +263,61 @@ namespace GrainFrac
     void
     add_deferred_forces(unsigned int direction, AlignedDoubles &force) const;
 
+    // --- the sweep
+    // ------------------------------------------------------------
+    //
+    // The explicit step evaluates the forces in one sweep over the cell
+    // batches (InterfaceLaw::add_forces_in_sweep()): block by block, the grain
+    // forces of sweep_block_cell_batches cell batches, then the face batches
+    // of each pass that have become ready. A batch of pass d is ready once the
+    // cells whose forces it adds to have their grain force and all their
+    // forces of the passes before d: the nodal sums are those of the three
+    // passes, bit for bit, but the rows of a block are still in cache when
+    // their faces add to them. Within each pass the batches are stored in the
+    // order of the block that makes them ready; the faces that read a ghost
+    // slot, and the faces waiting for them, make up the last block, which
+    // runs once the ghost exchange has finished.
+
+    /**
+     * Cell batches per block of the sweep: 128 batches of 4 cells are 98 KB
+     * of displacement and as much of force, which with the block's faces
+     * stay in a core's L2 cache. Blocks of 64 to 1,024 batches measured
+     * alike; 4 was slower, one block is the three passes (doc/benchmark.md,
+     * "One sweep").
+     */
+    static constexpr unsigned int sweep_block_cell_batches = 128;
+
+    /** Blocks of the sweep, the last (ghost) block included. */
+    unsigned int
+    n_sweep_blocks() const
+    {
+      return sweep_face_first.size() - 1;
+    }
+
+    /**
+     * The face batches of pass @p direction that block @p block evaluates:
+     * [first, second), within pass_batches(direction).
+     */
+    std::pair<unsigned int, unsigned int>
+    sweep_batches(const unsigned int block, const unsigned int direction) const
+    {
+      return {sweep_face_first[block][direction],
+              sweep_face_first[block + 1][direction]};
+    }
+
+    /** The owned cell batches of block @p block: [first, second). */
+    std::pair<unsigned int, unsigned int>
+    sweep_cell_batches(unsigned int block) const;
+
+    /**
+     * Adds the stashed forces of the deferred sides of pass @p direction
+     * that block @p block adds (after its batches of that pass).
+     */
+    void
+    add_deferred_forces(unsigned int    direction,
+                        unsigned int    block,
+                        AlignedDoubles &force) const;
+
     /**
      * Adds the forces of linear springs with the initial stiffness (the
      * larger of k_t and k_penalty normal, k_s tangential): the interface part
@@ -317,6 +372,21 @@ namespace GrainFrac
     pack_group(std::vector<FaceCandidate>::iterator begin,
                std::vector<FaceCandidate>::iterator end);
 
+    /**
+     * Orders the batches of each pass (and the deferred sides) by the block
+     * of the sweep in which they become ready, keeping the order of those of
+     * one block, and sets the blocks' ranges; updates @p index_of_candidate.
+     */
+    void
+    order_for_sweep(const std::vector<FaceCandidate> &candidates,
+                    std::vector<std::size_t>         &index_of_candidate);
+
+    /** Adds the stashed forces of the deferred batches [begin, end). */
+    void
+    add_deferred_forces(const unsigned int *begin,
+                        const unsigned int *end,
+                        AlignedDoubles     &force) const;
+
     /** Sets side_is_packed() from the node offsets of every batch. */
     void
     find_packed_sides();
@@ -355,8 +425,12 @@ namespace GrainFrac
     std::vector<unsigned int>   batch_deferred_index;
     std::vector<unsigned int>   deferred_batches[3];
     mutable AlignedDoubles      deferred_stash;
-    InterfaceProperties         face_properties;
-    double                      time_step_limit = 0;
+    // Per block of the sweep (and one past the last): the first face batch
+    // and the first entry of deferred_batches of each pass.
+    std::vector<std::array<unsigned int, 3>> sweep_face_first;
+    std::vector<std::array<unsigned int, 3>> sweep_deferred_first;
+    InterfaceProperties                      face_properties;
+    double                                   time_step_limit = 0;
   };
 } // namespace GrainFrac
 

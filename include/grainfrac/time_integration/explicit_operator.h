@@ -23,12 +23,14 @@ namespace GrainFrac
    * test), the static solver's equilibrium check and the benchmark all
    * call it, so that a faster kernel replaces the step everywhere at once.
    *
-   * The grain forces need only owned cells: they run while the
-   * displacement of the partition-boundary cells travels to the
-   * neighbouring ranks, together with the interfaces between owned cells.
-   * The interface passes then follow in order, so that every node adds its
-   * face forces in the order its cell fixes (InterfaceSet): the sum is the
-   * same on any partition.
+   * The grain and interface forces come in one sweep over the cells
+   * (InterfaceSet, "the sweep"): a block of cells gets its grain forces and
+   * then the faces whose nodes are ready, while the rows are in cache. Every
+   * node adds its face forces in the order its cell fixes (InterfaceSet, the
+   * order of the nodal sums), so the sum is the same on any partition and
+   * the same as in three passes over the whole arrays. The faces that read
+   * ghost values come last: the sweep runs while the displacement of the
+   * partition-boundary cells travels to the neighbouring ranks.
    *
    * The operator refers to its parts; they must outlive it.
    */
@@ -58,6 +60,25 @@ namespace GrainFrac
     internal_forces(AlignedDoubles &displacement,
                     AlignedDoubles &force,
                     ExactSum       *strain_energy = nullptr);
+
+    /** How internal_forces() goes over the cells and faces. */
+    enum class ForceOrder
+    {
+      /** The step's: one sweep, block by block (the default). */
+      one_sweep,
+      /**
+       * As the first versions: three passes over the whole arrays (all
+       * grains, then all faces pass by pass). The same bits, slower: the
+       * reference of the tests and the benchmark.
+       */
+      three_passes
+    };
+
+    void
+    set_force_order(const ForceOrder order)
+    {
+      force_order = order;
+    }
 
     /**
      * The complete nodal force at @p time: internal_forces(), the tractions
@@ -123,6 +144,7 @@ namespace GrainFrac
     BoundaryConditions          *loads;
     const MassMatrix            *mass;
     CentralDifference            time_integrator;
+    ForceOrder                   force_order = ForceOrder::one_sweep;
     // The tied platen nodes' pressures (BoundaryConditions::apply_friction).
     AlignedDoubles friction_scratch;
   };

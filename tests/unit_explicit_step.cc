@@ -1,0 +1,221 @@
+// Unit tests of the explicit step: the one sweep over the cells against the
+// three passes over the whole arrays it replaced.
+
+#include <grainfrac/time_integration/explicit_operator.h>
+
+#include <deal.II/grid/grid_generator.h>
+
+#include "unit_testing.h"
+
+namespace
+{
+  using namespace GrainFrac;
+  using namespace GrainFrac::UnitTesting;
+
+  /**
+   * A ball refined three times and flattened into 3,584 coarse cells: cells
+   * of several orientations (faces that are x for one cell and y for the
+   * other, whose forces the sweep defers) and curved, non-affine cells.
+   */
+  dealii::Triangulation<3>
+  flattened_ball()
+  {
+    dealii::Triangulation<3> ball, flat;
+    dealii::GridGenerator::hyper_ball(ball, dealii::Point<3>(), 0.02);
+    ball.refine_global(3);
+    dealii::GridGenerator::flatten_triangulation(ball, flat);
+    return flat;
+  }
+
+  /** A box of 24 x 12 x 12 cells, affine or with distorted cells. */
+  dealii::Triangulation<3>
+  box(const bool distorted)
+  {
+    dealii::Triangulation<3> mesh;
+    dealii::GridGenerator::subdivided_hyper_rectangle(mesh,
+                                                      {24, 12, 12},
+                                                      dealii::Point<3>(),
+                                                      {0.024, 0.012, 0.012});
+    if (distorted)
+      dealii::GridTools::distort_random(0.2, mesh, true, 7);
+    return mesh;
+  }
+
+  /** Counts over all ranks. */
+  unsigned long long
+  on_all_ranks(const unsigned long long count)
+  {
+    return dealii::Utilities::MPI::sum(count, MPI_COMM_WORLD);
+  }
+
+  /**
+   * The forces of @p assembly's explicit step with the mixed-mode cohesive
+   * law, through elastic steps, damage, breakage and compression: the sweep
+   * and the three passes (ExplicitOperator::ForceOrder), each with its own
+   * law, must give the same bits in every step, and so the same law state.
+   */
+  void
+  compare_sweep_with_passes(const std::string &label,
+                            const Assembly    &assembly,
+                            const bool         expect_deferred_sides)
+  {
+    using Law = InterfaceLaws::MixedModeCohesiveLaw;
+    dealii::ParameterHandler prm;
+    InterfaceSet::StiffnessParameters::declare_parameters(prm);
+    InterfaceProperties::Parameters::declare_parameters(prm);
+    Law::declare_parameters(prm);
+    prm.set("Tensile strength", "10e6");
+    prm.enter_subsection("Weibull");
+    prm.set("Homogeneity index", "3");
+    prm.leave_subsection();
+    InterfaceSet::StiffnessParameters stiffness;
+    stiffness.parse_parameters(prm);
+    InterfaceProperties::Parameters properties;
+    properties.parse_parameters(prm);
+    InterfaceSet interfaces;
+    interfaces.reinit(assembly.layout,
+                      assembly.grains,
+                      assembly.materials,
+                      assembly.grain_map,
+                      stiffness,
+                      properties);
+
+    // The sweep is more than the passes: several blocks of cells, faces
+    // between ranks in the last one, deferred sides on the ball.
+    unsigned long long deferred = 0, ghost_face_batches = 0;
+    for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+      deferred +=
+        interfaces.deferred_side(b) != InterfaceSet::DeferredSide::none;
+    const unsigned int ghost_block = interfaces.n_sweep_blocks() - 1;
+    for (unsigned int d = 0; d < 3; ++d)
+      {
+        const auto [first, end] = interfaces.sweep_batches(ghost_block, d);
+        ghost_face_batches += end - first;
+      }
+    const unsigned int n_ranks =
+      dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD);
+    const unsigned int fewest_blocks =
+      dealii::Utilities::MPI::min(ghost_block, MPI_COMM_WORLD);
+    check(fewest_blocks >= 2,
+          label + ": every rank sweeps " + std::to_string(fewest_blocks) +
+            " or more blocks of cells");
+    check((on_all_ranks(deferred) > 0) == expect_deferred_sides,
+          label + ": " + std::to_string(on_all_ranks(deferred)) +
+            " batches with a deferred side");
+    check((on_all_ranks(ghost_face_batches) > 0) == (n_ranks > 1),
+          label + ": " + std::to_string(on_all_ranks(ghost_face_batches)) +
+            " face batches wait for the ghost values");
+
+    Law swept, passed;
+    for (Law *law : {&swept, &passed})
+      {
+        law->parse_parameters(prm);
+        law->initialize(interfaces);
+      }
+    ExplicitOperator sweep(
+      assembly.grain_assembly, interfaces, swept, nullptr, nullptr);
+    ExplicitOperator passes(
+      assembly.grain_assembly, interfaces, passed, nullptr, nullptr);
+    passes.set_force_order(ExplicitOperator::ForceOrder::three_passes);
+
+    const double      k_t              = interfaces.stiffness(0, 0)[0];
+    const double      onset            = 10e6 / k_t;
+    const double      final_separation = 2 * 50 / 10e6;
+    const auto       &layout           = assembly.layout;
+    const std::size_t n_owned =
+      std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
+    unsigned long long differing = 0, compared = 0;
+    bool               energies_equal = true;
+    AlignedDoubles     u_sweep, u_passes, f_sweep = layout.make_vector(),
+                                      f_passes = layout.make_vector();
+    for (unsigned int step = 0; step < 24; ++step)
+      {
+        // Elastic, then past the onset, then towards breakage; squeezed
+        // every fifth step. Each grain moves rigidly by its own amount.
+        const double amplitude =
+          (step < 8 ? onset * 0.15 * step
+                    : final_separation * 0.025 * (step - 7)) *
+          (step % 5 == 4 ? -1 : 1);
+        u_sweep = layout.make_vector();
+        for (unsigned int s = 0; s < layout.n_owned_slots(); ++s)
+          if (!layout.is_padding(s))
+            {
+              const auto centre = layout.cell(s)->center();
+              const auto grain  = assembly.grain_map.grain_id(layout.cell(s));
+              for (unsigned int n = 0; n < 8; ++n)
+                for (unsigned int c = 0; c < 3; ++c)
+                  u_sweep[layout.offset(s, c, n)] =
+                    amplitude * std::sin(1.7 * double(grain % 97) * (c + 1) +
+                                         3e2 * centre[0] + 0.3 * step);
+            }
+        u_passes = u_sweep;
+        ExactSum energy_sweep, energy_passes;
+        sweep.internal_forces(u_sweep, f_sweep, &energy_sweep);
+        passes.internal_forces(u_passes, f_passes, &energy_passes);
+        for (std::size_t i = 0; i < n_owned; ++i)
+          differing +=
+            std::memcmp(&f_sweep[i], &f_passes[i], sizeof(double)) != 0;
+        compared += n_owned;
+        energies_equal =
+          energies_equal && energy_sweep.value() == energy_passes.value();
+      }
+    differing = on_all_ranks(differing);
+    compared  = on_all_ranks(compared);
+    check(differing == 0,
+          label +
+            ": the sweep's forces are the three passes', bit for bit, "
+            "in all 24 steps (" +
+            std::to_string(differing) + " of " + std::to_string(compared) +
+            " values differ)");
+    check(energies_equal,
+          label + ": the same strain energy from the grain forces' pass");
+
+    const auto a = swept.damage_statistics(interfaces),
+               b = passed.damage_statistics(interfaces);
+    const auto broken =
+      dealii::Utilities::MPI::sum(a.tensile_cracks + a.shear_cracks,
+                                  MPI_COMM_WORLD);
+    const auto damaged =
+      dealii::Utilities::MPI::sum(a.partly_damaged, MPI_COMM_WORLD);
+    check(a.partly_damaged == b.partly_damaged &&
+            a.tensile_cracks == b.tensile_cracks &&
+            a.shear_cracks == b.shear_cracks && broken > 0 && damaged > 0,
+          label + ": the same damage (" + to_text(damaged) + " damaged, " +
+            to_text(broken) + " broken faces)");
+    const auto energies_sweep  = swept.energies(interfaces, u_sweep),
+               energies_passes = passed.energies(interfaces, u_passes);
+    bool same = energies_sweep.size() == energies_passes.size();
+    for (const auto &[name, sum] : energies_sweep)
+      same = same && energies_passes.count(name) > 0 &&
+             energies_passes.at(name).value() == sum.value();
+    check(same, label + ": the same interface energies and dissipation");
+  }
+
+  /**
+   * The explicit step's one sweep gives the forces of the three passes bit
+   * for bit, on distorted and affine cells, cells of several orientations,
+   * grains of many cells, on any number of ranks.
+   */
+  GRAINFRAC_UNIT_TEST(sweep_versus_passes)
+  {
+    {
+      Assembly assembly(box(true), true);
+      compare_sweep_with_passes("distorted box", assembly, false);
+    }
+    {
+      Assembly assembly(flattened_ball(), true);
+      compare_sweep_with_passes("flattened ball", assembly, true);
+    }
+    {
+      GrainMap::Parameters grains;
+      grains.model           = GrainMap::Model::voronoi;
+      grains.mean_grain_size = 0.004;
+      grains.voronoi_seed    = 3;
+      Assembly assembly(box(false), grains);
+      check(assembly.ties.active(), "Voronoi grains of many cells are tied");
+      compare_sweep_with_passes("Voronoi grains, affine cells",
+                                assembly,
+                                false);
+    }
+  }
+} // namespace
