@@ -63,6 +63,10 @@ namespace GrainFrac
       const std::function<void(unsigned int, unsigned int)> &cell_forces,
       const std::function<void()>                           &before_ghost_faces)
     {
+      AssertThrow(interfaces.n_sweep_blocks() > 0,
+                  dealii::ExcMessage("The interfaces were not set up "
+                                     "(InterfaceSet::reinit()) before the "
+                                     "sweep of the explicit step."));
       begin_all_forces();
       const unsigned int ghost_block = interfaces.n_sweep_blocks() - 1;
       for (unsigned int block = 0; block <= ghost_block; ++block)

@@ -263,8 +263,7 @@ namespace GrainFrac
     void
     add_deferred_forces(unsigned int direction, AlignedDoubles &force) const;
 
-    // --- the sweep
-    // ------------------------------------------------------------
+    // --- the sweep -----------------------------------------------------------
     //
     // The explicit step evaluates the forces in one sweep over the cell
     // batches (InterfaceLaw::add_forces_in_sweep()): block by block, the grain
@@ -287,11 +286,14 @@ namespace GrainFrac
      */
     static constexpr unsigned int sweep_block_cell_batches = 128;
 
-    /** Blocks of the sweep, the last (ghost) block included. */
+    /**
+     * Blocks of the sweep, the last (ghost) block included; 0 before
+     * reinit().
+     */
     unsigned int
     n_sweep_blocks() const
     {
-      return sweep_face_first.size() - 1;
+      return sweep_face_first.empty() ? 0 : sweep_face_first.size() - 1;
     }
 
     /**
