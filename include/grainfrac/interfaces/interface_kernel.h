@@ -17,8 +17,9 @@ namespace GrainFrac
    * integration points, let the law turn each jump into a traction, and
    * scatter the nodal forces back, +F on the minus side and -F on the plus
    * side (the traction pulls the two faces together). Run the batches pass
-   * by pass (InterfaceSet::pass_batches(), add_deferred_forces()), so that
-   * every node sums its forces in an order its cell fixes.
+   * by pass (InterfaceSet::pass_batches(), add_deferred_forces()) or in the
+   * order of the explicit step's sweep (InterfaceSet::sweep_batches()), so
+   * that every node sums its forces in an order its cell fixes.
    */
   namespace InterfaceKernel
   {
