@@ -593,11 +593,48 @@ namespace
       law.add_all_forces(interfaces, displacement, force);
     };
     const auto step_forces = [&]() { step.apply(0, displacement, force); };
-    Timings    timings;
-    timings.full = per_cell_step(steps, [&]() {
+    // The run's state (displacement, velocity, the law's history of every
+    // face) as a checkpoint holds it: the three passes are timed from the
+    // state the sweep started from (the fracture case damages as it runs),
+    // and the parts after them go on from where the sweep ended.
+    struct RunState
+    {
+      AlignedDoubles      displacement, velocity;
+      std::vector<double> history;
+    };
+    const unsigned int face_width = law.n_saved_values_per_face();
+    const auto         save       = [&]() {
+      RunState state{displacement, velocity, {}};
+      state.history.resize(std::size_t(interfaces.n_batches()) * simd_width *
+                           face_width);
+      for (unsigned int b = 0; face_width > 0 && b < interfaces.n_batches();
+           ++b)
+        for (unsigned int l = 0; l < simd_width; ++l)
+          law.save_face_state(b,
+                              l,
+                              state.history.data() +
+                                (std::size_t(b) * simd_width + l) * face_width);
+      return state;
+    };
+    const auto restore = [&](const RunState &state) {
+      displacement = state.displacement;
+      velocity     = state.velocity;
+      for (unsigned int b = 0; face_width > 0 && b < interfaces.n_batches();
+           ++b)
+        for (unsigned int l = 0; l < simd_width; ++l)
+          law.load_face_state(b,
+                              l,
+                              state.history.data() +
+                                (std::size_t(b) * simd_width + l) * face_width);
+    };
+    const RunState at_start = save();
+    Timings        timings;
+    timings.full               = per_cell_step(steps, [&]() {
       step_forces();
       update();
     });
+    const RunState after_sweep = save();
+    restore(at_start);
     ExplicitOperator passes(
       assembly, interfaces, law, nullptr, &lumped_mass, integrator);
     passes.set_force_order(ExplicitOperator::ForceOrder::three_passes);
@@ -605,6 +642,7 @@ namespace
       passes.apply(0, displacement, force);
       update();
     });
+    restore(after_sweep);
     timings.resident =
       dealii::Utilities::MPI::max(resident_bytes(), MPI_COMM_WORLD);
     timings.bulk =

@@ -12,21 +12,6 @@ namespace
   using namespace GrainFrac;
   using namespace GrainFrac::UnitTesting;
 
-  /**
-   * A ball refined three times and flattened into 3,584 coarse cells: cells
-   * of several orientations (faces that are x for one cell and y for the
-   * other, whose forces the sweep defers) and curved, non-affine cells.
-   */
-  dealii::Triangulation<3>
-  flattened_ball()
-  {
-    dealii::Triangulation<3> ball, flat;
-    dealii::GridGenerator::hyper_ball(ball, dealii::Point<3>(), 0.02);
-    ball.refine_global(3);
-    dealii::GridGenerator::flatten_triangulation(ball, flat);
-    return flat;
-  }
-
   /** A box of 24 x 12 x 12 cells, affine or with distorted cells. */
   dealii::Triangulation<3>
   box(const bool distorted)

@@ -78,11 +78,19 @@ namespace
    * forces must equal a face-by-face evaluation in double that reads each
    * value through its own offset.
    */
-  GRAINFRAC_UNIT_TEST(packed_face_sides)
+  /**
+   * The face loop (in its passes, after the batches were ordered for the
+   * explicit step's sweep) against a face-by-face evaluation of linear
+   * springs on @p assembly; with @p deferred_sides the mesh must have faces
+   * whose sides are added in different passes.
+   */
+  void
+  check_face_loop(const std::string &label,
+                  const Assembly    &assembly,
+                  const bool         deferred_sides)
   {
     constexpr unsigned int W      = simd_width;
     constexpr auto         stride = DofLayout::component_stride;
-    Assembly               assembly(true, {8, 4, 4}, {0.08, 0.04, 0.04});
     InterfaceSet           interfaces;
     default_interfaces(assembly, interfaces);
 
@@ -105,14 +113,27 @@ namespace
                              nodes[v * W + l] == nodes[v * W] + l &&
                              interfaces.face(b, l).area > 0;
         }
-    std::printf("%u packed and %u gathered sides of %u batches\n",
+    unsigned int deferred = 0;
+    for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+      deferred +=
+        interfaces.deferred_side(b) != InterfaceSet::DeferredSide::none;
+    std::printf("%s: %u packed and %u gathered sides of %u batches, %u with "
+                "a deferred side, %u blocks of the sweep\n",
+                label.c_str(),
                 packed,
                 gathered,
-                interfaces.n_batches());
+                interfaces.n_batches(),
+                deferred,
+                interfaces.n_sweep_blocks());
     check(layout_holds,
-          "a packed side holds one cell batch's nodes, lane for lane");
+          label +
+            ": a packed side holds one cell batch's nodes, lane for lane");
     check(packed > 0 && gathered > 0,
-          "the box has packed and gathered sides (both paths are tested)");
+          label +
+            ": packed and gathered sides (both paths of the loop are tested)");
+    check((deferred > 0) == deferred_sides,
+          label + (deferred_sides ? ": faces with a deferred side"
+                                  : ": no face with a deferred side"));
 
     // A displacement with different values in every slot.
     AlignedDoubles u = assembly.layout.make_vector();
@@ -176,7 +197,18 @@ namespace
                 largest,
                 difference);
     check(largest > 0 && difference <= 1e-12 * largest,
-          "the face loop's forces equal a face-by-face evaluation to 1e-12");
+          label + ": the face loop's forces equal a face-by-face evaluation to "
+                  "1e-12");
+  }
+
+  GRAINFRAC_UNIT_TEST(packed_face_sides)
+  {
+    check_face_loop("box",
+                    Assembly(true, {8, 4, 4}, {0.08, 0.04, 0.04}),
+                    false);
+    // More than one block of the sweep, and deferred sides: what the
+    // order of the batches for the sweep rearranges.
+    check_face_loop("flattened ball", Assembly(flattened_ball(), true), true);
   }
 
   /**

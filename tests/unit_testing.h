@@ -182,6 +182,22 @@ namespace GrainFrac
     };
 
     /**
+     * A ball refined three times and flattened into 3,584 coarse cells: cells
+     * of several orientations (faces that are x for one cell and y for the
+     * other, whose forces wait for a later pass) and curved, non-affine
+     * cells.
+     */
+    inline dealii::Triangulation<3>
+    flattened_ball()
+    {
+      dealii::Triangulation<3> ball, flat;
+      dealii::GridGenerator::hyper_ball(ball, dealii::Point<3>(), 0.02);
+      ball.refine_global(3);
+      dealii::GridGenerator::flatten_triangulation(ball, flat);
+      return flat;
+    }
+
+    /**
      * Sets up the interfaces of @p assembly with the stiffness and interface
      * property entries of @p prm.
      */

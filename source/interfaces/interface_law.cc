@@ -72,7 +72,10 @@ namespace GrainFrac
       for (unsigned int block = 0; block <= ghost_block; ++block)
         {
           if (block == ghost_block)
-            before_ghost_faces();
+            {
+              if (before_ghost_faces)
+                before_ghost_faces();
+            }
           else
             {
               const auto [first, end] = interfaces.sweep_cell_batches(block);

@@ -40,9 +40,11 @@ namespace GrainFrac
       /**
        * Adds the interface forces of the batches [begin, end) of
        * @p interfaces at displacement @p u to @p force, and advances the
-       * law's history to @p u. The time loop calls it pass by pass
-       * (InterfaceSet::pass_batches()), each pass followed by
-       * InterfaceSet::add_deferred_forces(); add_all_forces() does both.
+       * law's history to @p u. The explicit step calls it on the ranges of
+       * its sweep (add_forces_in_sweep()); add_all_forces() calls it pass by
+       * pass (InterfaceSet::pass_batches()), each pass followed by
+       * InterfaceSet::add_deferred_forces(). Either way every batch comes
+       * once per evaluation.
        */
       virtual void
       add_forces(const InterfaceSet   &interfaces,
@@ -54,10 +56,10 @@ namespace GrainFrac
       /**
        * The forces of every batch, pass by pass, added to @p force: first
        * the inner batches (faces between owned cells, which read no ghost
-       * slot), then @p after_inner_batches (if given: the explicit step
-       * finishes its ghost exchange there), then the rest of each pass and
-       * its deferred forces. The order of the sums is the same with or
-       * without the call.
+       * slot), then @p after_inner_batches (if given: the explicit step in
+       * its three_passes order finishes its ghost exchange there), then the
+       * rest of each pass and its deferred forces. The order of the sums is
+       * the same with or without the call.
        */
       void
       add_all_forces(const InterfaceSet          &interfaces,

@@ -278,11 +278,15 @@ namespace GrainFrac
     // runs once the ghost exchange has finished.
 
     /**
-     * Cell batches per block of the sweep: 128 batches of 4 cells are 98 KB
-     * of displacement and as much of force, which with the block's faces
-     * stay in a core's L2 cache. Blocks of 64 to 1,024 batches measured
-     * alike; 4 was slower, one block is the three passes (doc/benchmark.md,
-     * "One sweep").
+     * Cell batches per block of the sweep: 128 batches of 4 cells (the
+     * default SIMD width) are 98 KB of displacement and as much of force,
+     * which with the block's faces stay in a core's L2 cache. At 64,000
+     * grains blocks of 64 to 1,024 batches measured within the run-to-run
+     * spread, 4 batches slower; at 512,000 grains 155 to 179 ns between
+     * 16 and 1,024 batches (doc/benchmark.md, "One sweep"). The forces do
+     * not depend on it, but the order of the face batches does, and with
+     * it the round-off of the static solver's assembled matrix (the
+     * pre-stressed runs' baselines).
      */
     static constexpr unsigned int sweep_block_cell_batches = 128;
 
