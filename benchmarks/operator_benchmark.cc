@@ -603,29 +603,33 @@ namespace
       std::vector<double> history;
     };
     const unsigned int face_width = law.n_saved_values_per_face();
-    const auto         save       = [&]() {
-      RunState state{displacement, velocity, {}};
-      state.history.resize(std::size_t(interfaces.n_batches()) * simd_width *
-                           face_width);
+    // f(batch, lane, the face's slot in a RunState's history).
+    const auto for_each_face = [&](std::vector<double> &history,
+                                   const auto          &f) {
+      history.resize(std::size_t(interfaces.n_batches()) * simd_width *
+                     face_width);
       for (unsigned int b = 0; face_width > 0 && b < interfaces.n_batches();
            ++b)
         for (unsigned int l = 0; l < simd_width; ++l)
-          law.save_face_state(b,
-                              l,
-                              state.history.data() +
-                                (std::size_t(b) * simd_width + l) * face_width);
+          f(b,
+            l,
+            history.data() + (std::size_t(b) * simd_width + l) * face_width);
+    };
+    const auto save = [&]() {
+      RunState state{displacement, velocity, {}};
+      for_each_face(state.history,
+                    [&](const unsigned int b, const unsigned int l, double *v) {
+                      law.save_face_state(b, l, v);
+                    });
       return state;
     };
-    const auto restore = [&](const RunState &state) {
+    const auto restore = [&](RunState state) {
       displacement = state.displacement;
       velocity     = state.velocity;
-      for (unsigned int b = 0; face_width > 0 && b < interfaces.n_batches();
-           ++b)
-        for (unsigned int l = 0; l < simd_width; ++l)
-          law.load_face_state(b,
-                              l,
-                              state.history.data() +
-                                (std::size_t(b) * simd_width + l) * face_width);
+      for_each_face(state.history,
+                    [&](const unsigned int b, const unsigned int l, double *v) {
+                      law.load_face_state(b, l, v);
+                    });
     };
     const RunState at_start = save();
     Timings        timings;
