@@ -592,7 +592,6 @@ namespace
     const auto interface_forces = [&]() {
       law.add_all_forces(interfaces, displacement, force);
     };
-    const auto step_forces = [&]() { step.apply(0, displacement, force); };
     // The run's state (displacement, velocity, the law's history of every
     // face) as a checkpoint holds it: the three passes are timed from the
     // state the sweep started from (the fracture case damages as it runs),
@@ -633,18 +632,20 @@ namespace
     };
     const RunState at_start = save();
     Timings        timings;
+    // The time loop's step: each block of cells updated just before its
+    // forces, in one sweep.
     timings.full               = per_cell_step(steps, [&]() {
-      step_forces();
-      update();
+      step.advance_and_compute_forces(1, 0, dt, displacement, velocity, force);
     });
     const RunState after_sweep = save();
     restore(at_start);
     ExplicitOperator passes(
       assembly, interfaces, law, nullptr, &lumped_mass, integrator);
     passes.set_force_order(ExplicitOperator::ForceOrder::three_passes);
+    // The first versions' step: the update pass, then the three passes.
     timings.three_passes = per_cell_step(steps, [&]() {
-      passes.apply(0, displacement, force);
-      update();
+      passes.advance_and_compute_forces(
+        1, 0, dt, displacement, velocity, force);
     });
     restore(after_sweep);
     timings.resident =

@@ -26,6 +26,7 @@ import os
 from grainfrac_testing import check, history, parameter_file, run, summary
 
 TIMING = ("wall_time", "ns_per_cell_step", "step_ns_per_cell_step",
+          "loop_ns_per_cell_step",
           "setup_time", "ranks")
 
 

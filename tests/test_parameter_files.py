@@ -31,6 +31,7 @@ TOLERANCE = 1e-8
 # Not compared: the timings, and the warnings, sentences that quote
 # figures the comparison covers already.
 TIMING = ("wall_time", "ns_per_cell_step", "step_ns_per_cell_step",
+          "loop_ns_per_cell_step",
           "setup_time", "warnings")
 
 
@@ -43,9 +44,11 @@ def read_csv(path):
 def flat(entries, prefix=""):
     values = {}
     for key, value in entries.items():
+        if key in TIMING:
+            continue
         if isinstance(value, dict):
             values.update(flat(value, prefix + key + "/"))
-        elif key not in TIMING:
+        else:
             values[prefix + key] = value
     return values
 

@@ -2,7 +2,8 @@
 run's results bit for bit on the same number of ranks, however it stopped
 (step limit, SIGTERM, kill -9 during the run), also when it resumes on
 another number of ranks, with Voronoi grains of many cells, and from a
-static pre-stress. A changed setting, a changed or missing input file (a
+static pre-stress, and with the spalling test reading the normal forces the
+step recorded. A changed setting, a changed or missing input file (a
 mesh, a pulse table) and a missing checkpoint are refused by name, and the
 refused resume leaves the output as it was."""
 
@@ -24,6 +25,7 @@ FRACTURE_SETTINGS = ["Geometry/box/Lengths=0.02, 0.005, 0.005",
                      "End time=3e-5",
                      "Output/Solution interval=5e-6"]
 TIMING = ("wall_time", "ns_per_cell_step", "step_ns_per_cell_step",
+          "loop_ns_per_cell_step",
           "setup_time")
 
 work = tempfile.mkdtemp(prefix="grainfrac_restart_", dir=os.getcwd())
@@ -290,4 +292,30 @@ block_reference = os.path.join(work, "block_uninterrupted")
 run(BLOCK_SETTINGS, block_reference, prm=BLOCK)
 run(BLOCK_SETTINGS, block, resume=True, prm=BLOCK)
 same_as(block_reference, block, "gmsh block, files restored: resume")
+
+# 6. The spalling test reads the sections' normal forces that the step
+# records in its own face pass; a checkpoint taken at a step that a history
+# row follows keeps them for the resumed run's first row (the law's state is
+# already advanced past them). The bar spalls after the checkpoint.
+SPALLING = parameter_file("spalling_bar.prm")
+SPALLING_SETTINGS = ["Geometry/box/Lengths=0.4, 0.01, 0.01",
+                     "Geometry/box/Cells per direction=160, 2, 2",
+                     "Output/Solution interval=4e-5"]
+spalling_reference = os.path.join(work, "spalling_uninterrupted")
+run(SPALLING_SETTINGS, spalling_reference, prm=SPALLING)
+spalled = history(spalling_reference)
+checkpoint_step = 2008
+check(checkpoint_step in spalled["step"] and
+      spalled["spall_planes"][spalled["step"].index(checkpoint_step)] == 0 and
+      spalled["spall_planes"][-1] > 0,
+      "spalling bar: a history row at step %d, before the first spall plane "
+      "(%d planes at the end)" % (checkpoint_step, spalled["spall_planes"][-1]))
+spalling = os.path.join(work, "spalling_stopped")
+run(SPALLING_SETTINGS + ["Checkpointing/Steps between checkpoints=%d"
+                         % checkpoint_step,
+                         "Time stepping/Maximum number of steps=%d"
+                         % checkpoint_step], spalling, prm=SPALLING)
+run(SPALLING_SETTINGS, spalling, resume=True, prm=SPALLING)
+same_as(spalling_reference, spalling,
+        "spalling bar, resumed at a history row")
 shutil.rmtree(work)

@@ -2,6 +2,7 @@
 // three passes over the whole arrays it replaced.
 
 #include <grainfrac/time_integration/explicit_operator.h>
+#include <grainfrac/time_integration/mass_matrix.h>
 
 #include <deal.II/grid/grid_generator.h>
 
@@ -41,7 +42,7 @@ namespace
    */
   void
   compare_sweep_with_passes(const std::string &label,
-                            const Assembly    &assembly,
+                            Assembly          &assembly,
                             const bool         expect_deferred_sides)
   {
     using Law = InterfaceLaws::MixedModeCohesiveLaw;
@@ -87,6 +88,13 @@ namespace
     check((on_all_ranks(deferred) > 0) == expect_deferred_sides,
           label + ": " + std::to_string(on_all_ranks(deferred)) +
             " batches with a deferred side");
+    unsigned long long read_early = 0;
+    for (const auto &[first, end] : interfaces.cell_batches_read_early())
+      read_early += end - first;
+    check((on_all_ranks(read_early) > 0) == expect_deferred_sides,
+          label + ": " + std::to_string(on_all_ranks(read_early)) +
+            " cell batches are read before their block (and so move "
+            "before the sweep)");
     check((on_all_ranks(ghost_face_batches) > 0) == (n_ranks > 1),
           label + ": " + std::to_string(on_all_ranks(ghost_face_batches)) +
             " face batches wait for the ghost values");
@@ -109,9 +117,11 @@ namespace
     const auto       &layout           = assembly.layout;
     const std::size_t n_owned =
       std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
-    unsigned long long differing = 0, compared = 0;
-    bool               energies_equal = true;
-    AlignedDoubles     u_sweep, u_passes, f_sweep = layout.make_vector(),
+    unsigned long long differing = 0, compared = 0, record_differing = 0,
+                       wrong_records    = 0;
+    double         largest_normal_force = 0, largest_record_error = 0;
+    bool           energies_equal = true;
+    AlignedDoubles u_sweep, u_passes, f_sweep = layout.make_vector(),
                                       f_passes = layout.make_vector();
     for (unsigned int step = 0; step < 24; ++step)
       {
@@ -135,12 +145,41 @@ namespace
             }
         u_passes = u_sweep;
         ExactSum energy_sweep, energy_passes;
+        // Every other step records the faces' normal forces, as a step
+        // that a history row follows does.
+        const bool record = step % 2 == 0;
+        if (record)
+          for (Law *law : {&swept, &passed})
+            law->record_normal_forces_of_next_step();
         sweep.internal_forces(u_sweep, f_sweep, &energy_sweep);
         passes.internal_forces(u_passes, f_passes, &energy_passes);
         for (std::size_t i = 0; i < n_owned; ++i)
           differing +=
             std::memcmp(&f_sweep[i], &f_passes[i], sizeof(double)) != 0;
         compared += n_owned;
+        const auto &recorded = swept.recorded_normal_forces();
+        wrong_records += (recorded.empty() == record) ||
+                         (passed.recorded_normal_forces().empty() == record);
+        if (record)
+          {
+            // The same in either order, and what the law's tractions from
+            // its advanced state give (to round-off: the law evaluates the
+            // point again).
+            const auto &other = passed.recorded_normal_forces();
+            record_differing +=
+              std::memcmp(recorded.data(),
+                          other.data(),
+                          recorded.size() * sizeof(double)) != 0;
+            const auto evaluated = swept.normal_forces(interfaces, u_sweep, {});
+            for (std::size_t i = 0; i < recorded.size(); ++i)
+              {
+                largest_normal_force =
+                  std::max(largest_normal_force, std::abs(evaluated[i]));
+                largest_record_error =
+                  std::max(largest_record_error,
+                           std::abs(recorded[i] - evaluated[i]));
+              }
+          }
         energies_equal =
           energies_equal && energy_sweep.value() == energy_passes.value();
       }
@@ -154,6 +193,86 @@ namespace
             " values differ)");
     check(energies_equal,
           label + ": the same strain energy from the grain forces' pass");
+    check(on_all_ranks(wrong_records) == 0,
+          label + ": the steps asked to record the normal forces, and only "
+                  "they, recorded them");
+    check(on_all_ranks(record_differing) == 0,
+          label + ": the recorded normal forces are the same bits in both "
+                  "orders");
+    largest_normal_force =
+      dealii::Utilities::MPI::max(largest_normal_force, MPI_COMM_WORLD);
+    largest_record_error =
+      dealii::Utilities::MPI::max(largest_record_error, MPI_COMM_WORLD);
+    check(largest_normal_force > 0 &&
+            largest_record_error <= 1e-12 * largest_normal_force,
+          label +
+            ": the recorded normal forces are the law's tractions "
+            "integrated (largest difference " +
+            to_text(largest_record_error) + " N of " +
+            to_text(largest_normal_force) + " N)");
+
+    // Then the time loop's step from the last state: the update of each
+    // block just before its forces against the update pass and the three
+    // passes, with mass damping and, where the cells share no nodes, the
+    // blended mass; the cells that other ranks read move first.
+    for (const double blend : {0., 0.5})
+      {
+        if (blend > 0 && assembly.ties.active())
+          continue;
+        MassMatrix mass;
+        mass.reinit(assembly.grain_assembly, nullptr, blend);
+        const CentralDifference integrator(2e5);
+        ExplicitOperator        stepped(assembly.grain_assembly,
+                                 interfaces,
+                                 swept,
+                                 nullptr,
+                                 &mass,
+                                 integrator);
+        ExplicitOperator        separate(assembly.grain_assembly,
+                                  interfaces,
+                                  passed,
+                                  nullptr,
+                                  &mass,
+                                  integrator);
+        separate.set_force_order(ExplicitOperator::ForceOrder::three_passes);
+        AlignedDoubles v_sweep = layout.make_vector(), v_passes;
+        for (std::size_t i = 0; i < n_owned; ++i)
+          v_sweep[i] = 1e-3 * std::cos(1e-2 * double(i));
+        v_passes                 = v_sweep;
+        unsigned long long moved = 0, state_differing = 0;
+        double             dissipated_sweep = 0, dissipated_passes = 0;
+        const double       dt = 1e-9;
+        for (unsigned int step = 1; step < 9; ++step)
+          {
+            dissipated_sweep +=
+              stepped
+                .advance_and_compute_forces(
+                  step, step * dt, dt, u_sweep, v_sweep, f_sweep)
+                .value();
+            dissipated_passes +=
+              separate
+                .advance_and_compute_forces(
+                  step, step * dt, dt, u_passes, v_passes, f_passes)
+                .value();
+            for (std::size_t i = 0; i < n_owned; ++i)
+              state_differing +=
+                (std::memcmp(&f_sweep[i], &f_passes[i], sizeof(double)) != 0) +
+                (std::memcmp(&v_sweep[i], &v_passes[i], sizeof(double)) != 0) +
+                (std::memcmp(&u_sweep[i], &u_passes[i], sizeof(double)) != 0);
+            moved += n_owned;
+          }
+        state_differing = on_all_ranks(state_differing);
+        check(state_differing == 0 && dissipated_sweep == dissipated_passes &&
+                dissipated_sweep > 0,
+              label + (blend > 0 ? ", blended mass" : ", lumped mass") +
+                ": 8 damped steps with the update in the sweep give the "
+                "update pass's displacement, velocity and forces bit for "
+                "bit (" +
+                std::to_string(state_differing) + " of " +
+                std::to_string(3 * on_all_ranks(moved)) +
+                " values differ) and the same damping dissipation (" +
+                to_text(dissipated_sweep) + " J on this rank)");
+      }
 
     const auto a = swept.damage_statistics(interfaces),
                b = passed.damage_statistics(interfaces);

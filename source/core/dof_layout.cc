@@ -225,6 +225,21 @@ namespace GrainFrac
         exchanges.push_back(std::move(exchange));
       }
     requests.resize(2 * exchanges.size());
+
+    // The batches of the cells sent, as ranges of consecutive batches.
+    std::vector<unsigned int> batches_sent;
+    for (const auto &exchange : exchanges)
+      for (const unsigned int slot : exchange.send_slots)
+        batches_sent.push_back(slot / simd_width);
+    std::sort(batches_sent.begin(), batches_sent.end());
+    sent_batches.clear();
+    for (const unsigned int b : batches_sent)
+      if (!sent_batches.empty() && b < sent_batches.back().second)
+        continue;
+      else if (!sent_batches.empty() && b == sent_batches.back().second)
+        ++sent_batches.back().second;
+      else
+        sent_batches.emplace_back(b, b + 1);
   }
 
 

@@ -11,8 +11,10 @@ namespace GrainFrac
     {
     }
 
+    const AlignedDoubles InterfaceLaw::no_record;
+
     void
-    InterfaceLaw::begin_all_forces()
+    InterfaceLaw::begin_all_forces(const InterfaceSet &interfaces)
     {
       // The names are asked for only when a record was requested, not in
       // every step.
@@ -25,13 +27,64 @@ namespace GrainFrac
           recorded_energy_sums.assign(n_energies, ExactSum());
           energy_record_requested = false;
         }
+      recording_normal_forces      = false;
+      normal_force_record_complete = false;
+      if (normal_force_record_requested)
+        {
+          recording_normal_forces = can_record_normal_forces();
+          if (recording_normal_forces)
+            recorded_normal_force_values.assign(
+              std::size_t(interfaces.n_batches()) * simd_width, 0.);
+          normal_force_record_requested = false;
+        }
     }
 
     void
     InterfaceLaw::end_all_forces()
     {
-      energy_record_complete = recording_energies;
-      recording_energies     = false;
+      energy_record_complete       = recording_energies;
+      recording_energies           = false;
+      normal_force_record_complete = recording_normal_forces;
+      recording_normal_forces      = false;
+    }
+
+    bool
+    InterfaceLaw::can_record_normal_forces() const
+    {
+      return false;
+    }
+
+    void
+    InterfaceLaw::restore_recorded_normal_forces(AlignedDoubles forces)
+    {
+      recorded_normal_force_values = std::move(forces);
+      normal_force_record_complete = true;
+    }
+
+    AlignedDoubles
+    InterfaceLaw::normal_forces(const InterfaceSet      &interfaces,
+                                const AlignedDoubles    &u,
+                                const std::vector<bool> &selected_batches) const
+    {
+      constexpr unsigned int W = simd_width, P = InterfaceSet::points_per_face;
+      const auto tractions = point_tractions(interfaces, u, selected_batches);
+      if (tractions.empty())
+        return {};
+      AlignedDoubles forces(std::size_t(interfaces.n_batches()) * W, 0.);
+      for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+        if (selected_batches.empty() || selected_batches[b])
+          for (unsigned int q = 0; q < P; ++q)
+            for (unsigned int l = 0; l < W; ++l)
+              {
+                const double *t =
+                  tractions.data() + ((std::size_t(b) * P + q) * W + l) * 3;
+                double normal_traction = 0;
+                for (unsigned int c = 0; c < 3; ++c)
+                  normal_traction += t[c] * interfaces.normal(b, q)[c * W + l];
+                forces[std::size_t(b) * W + l] +=
+                  normal_traction * interfaces.jxw(b, q)[l];
+              }
+      return forces;
     }
 
     void
@@ -41,7 +94,7 @@ namespace GrainFrac
       AlignedDoubles              &force,
       const std::function<void()> &after_inner_batches)
     {
-      begin_all_forces();
+      begin_all_forces(interfaces);
       const unsigned int n_inner = interfaces.n_inner_batches();
       add_forces(interfaces, u, force, 0, n_inner);
       if (after_inner_batches)
@@ -67,7 +120,7 @@ namespace GrainFrac
                   dealii::ExcMessage("The interfaces were not set up "
                                      "(InterfaceSet::reinit()) before the "
                                      "sweep of the explicit step."));
-      begin_all_forces();
+      begin_all_forces(interfaces);
       const unsigned int ghost_block = interfaces.n_sweep_blocks() - 1;
       for (unsigned int block = 0; block <= ghost_block; ++block)
         {

@@ -306,6 +306,26 @@ namespace GrainFrac
         finished = std::move(next);
       }
 
+    // The cells a face batch reads before their own block (its deferred
+    // sides: the other side's cells set its block), as ranges.
+    std::vector<bool> read_early(n_cell_batches, false);
+    for (unsigned int b = 0; b < batch_count; ++b)
+      if (batch_block[b] < ghost_block)
+        visit_sides(b, true, [&](const unsigned int c) {
+          if (c / K > batch_block[b])
+            read_early[c] = true;
+        });
+    early_read_batches.clear();
+    for (unsigned int c = 0; c < n_cell_batches; ++c)
+      if (read_early[c])
+        {
+          if (!early_read_batches.empty() &&
+              early_read_batches.back().second == c)
+            ++early_read_batches.back().second;
+          else
+            early_read_batches.emplace_back(c, c + 1);
+        }
+
     // Each pass in the order of the blocks, stable within a block; the
     // blocks' ranges.
     const unsigned int n_blocks = ghost_block + 1;

@@ -147,6 +147,19 @@ namespace GrainFrac
                       layout,
                       grains,
                       initial_velocity);
+
+    restored_dofs.clear();
+    for (unsigned int l = 0; l < loads.size(); ++l)
+      if (loads[l].plugin->kind() ==
+          BoundaryLoads::BoundaryLoad::Kind::kinematic)
+        for (unsigned int i = 0; i < loads[l].dofs.size(); ++i)
+          if (!loads[l].dofs[i].frictional)
+            restored_dofs.push_back({loads[l].dofs[i].offset, l, i});
+    std::stable_sort(restored_dofs.begin(),
+                     restored_dofs.end(),
+                     [](const RestoredDof &a, const RestoredDof &b) {
+                       return a.offset < b.offset;
+                     });
   }
 
   void
@@ -633,15 +646,53 @@ namespace GrainFrac
                                          AlignedDoubles &displacement,
                                          AlignedDoubles &velocity) const
   {
-    for (const auto &load : loads)
-      if (load.plugin->kind() == BoundaryLoads::BoundaryLoad::Kind::kinematic)
-        for (const auto &dof : load.dofs)
-          if (!dof.frictional)
-            {
-              displacement[dof.offset] +=
-                time_step * (dof.previous_velocity - velocity[dof.offset]);
-              velocity[dof.offset] = dof.previous_velocity;
-            }
+    restore(time_step,
+            displacement,
+            velocity,
+            restored_dofs.begin(),
+            restored_dofs.end());
+  }
+
+  void
+  BoundaryConditions::restore_prescribed(const double       time_step,
+                                         AlignedDoubles    &displacement,
+                                         AlignedDoubles    &velocity,
+                                         const unsigned int first_batch,
+                                         const unsigned int end_batch) const
+  {
+    const auto by_offset = [](const RestoredDof &dof,
+                              const std::size_t  offset) {
+      return dof.offset < offset;
+    };
+    restore(time_step,
+            displacement,
+            velocity,
+            std::lower_bound(restored_dofs.begin(),
+                             restored_dofs.end(),
+                             std::size_t(first_batch) *
+                               DofLayout::dofs_per_batch,
+                             by_offset),
+            std::lower_bound(restored_dofs.begin(),
+                             restored_dofs.end(),
+                             std::size_t(end_batch) * DofLayout::dofs_per_batch,
+                             by_offset));
+  }
+
+  void
+  BoundaryConditions::restore(
+    const double                                   time_step,
+    AlignedDoubles                                &displacement,
+    AlignedDoubles                                &velocity,
+    const std::vector<RestoredDof>::const_iterator begin,
+    const std::vector<RestoredDof>::const_iterator end) const
+  {
+    for (auto restored = begin; restored != end; ++restored)
+      {
+        const auto &dof = loads[restored->load].dofs[restored->dof];
+        displacement[dof.offset] +=
+          time_step * (dof.previous_velocity - velocity[dof.offset]);
+        velocity[dof.offset] = dof.previous_velocity;
+      }
   }
 
   void

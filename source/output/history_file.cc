@@ -96,7 +96,19 @@ namespace GrainFrac
       }
     line.push_back('\n');
     file.write(line.data(), line.size());
+    if (std::chrono::steady_clock::now() - last_flush >= flush_interval)
+      flush();
+    require(static_cast<bool>(file),
+            "Cannot write `history.csv' (is the disk full?).");
+  }
+
+  void
+  HistoryFile::flush()
+  {
+    if (!is_writer)
+      return;
     file.flush();
+    last_flush = std::chrono::steady_clock::now();
     require(static_cast<bool>(file),
             "Cannot write `history.csv' (is the disk full?).");
   }

@@ -61,6 +61,12 @@ namespace GrainFrac
          << "  \"step_ns_per_cell_step\": " << run.step_ns_per_cell_step
          << ",\n"
          << "  \"setup_time\": " << run.setup_time << ",\n"
+         << "  \"loop_ns_per_cell_step\": {";
+    for (std::size_t i = 0; i < run.loop_phases.size(); ++i)
+      json << (i == 0 ? "\n" : ",\n") << "    \""
+           << json_escaped(run.loop_phases[i].first)
+           << "\": " << run.loop_phases[i].second;
+    json << "\n  },\n"
          << "  \"summary\": {";
     for (std::size_t i = 0; i < run.summary.size(); ++i)
       json << (i == 0 ? "\n" : ",\n") << "    \"" << run.summary[i].first

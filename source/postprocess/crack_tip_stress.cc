@@ -79,15 +79,13 @@ namespace GrainFrac
     {
       constexpr unsigned int W = simd_width, P = InterfaceSet::points_per_face;
       const auto            &interfaces = simulator.interfaces();
-      const auto             tractions =
-        simulator.interface_law().point_tractions(interfaces,
-                                                  simulator.displacement(),
-                                                  batches_ahead);
-      // Collective: a rank without interfaces has no tractions either.
+      const auto forces = simulator.interface_normal_forces(batches_ahead);
+      // Collective: a rank without interfaces has no forces either.
       const bool unsupported =
-        dealii::Utilities::MPI::max(
-          tractions.empty() && interfaces.n_batches() > 0 ? 1 : 0,
-          simulator.communicator()) > 0;
+        dealii::Utilities::MPI::max(forces.empty() && interfaces.n_batches() > 0
+                                      ? 1
+                                      : 0,
+                                    simulator.communicator()) > 0;
       require(!unsupported,
               "Postprocess/" + name +
                 ": the interface law does not "
@@ -95,23 +93,23 @@ namespace GrainFrac
       // Force and area per segment, then both summed over the ranks.
       std::vector<ExactSum> local(2 * n_segments);
       for (const auto &[b, l, k] : faces_ahead)
-        for (unsigned int q = 0; q < P; ++q)
-          {
-            const double *t =
-              tractions.data() + ((std::size_t(b) * P + q) * W + l) * 3;
-            double normal_traction = 0;
-            for (unsigned int c = 0; c < 3; ++c)
-              normal_traction += t[c] * interfaces.normal(b, q)[c * W + l];
-            const double area = interfaces.jxw(b, q)[l];
-            local[2 * k] += normal_traction * area;
-            local[2 * k + 1] += area;
-          }
+        {
+          local[2 * k] += forces[std::size_t(b) * W + l];
+          for (unsigned int q = 0; q < P; ++q)
+            local[2 * k + 1] += interfaces.jxw(b, q)[l];
+        }
       const auto global = sums_over_ranks(local, simulator.communicator());
       for (unsigned int k = 0; k < n_segments; ++k)
         columns.emplace_back("crack_tip_stress_" + std::to_string(k + 1),
                              global[2 * k + 1] > 0
                                ? global[2 * k] / global[2 * k + 1]
                                : 0.);
+    }
+
+    bool
+    CrackTipStress::needs_interface_normal_forces() const
+    {
+      return true;
     }
 
     SummaryKind

@@ -1,4 +1,5 @@
 #include <grainfrac/core/error.h>
+#include <grainfrac/core/wall_time.h>
 #include <grainfrac/postprocess/crack_output.h>
 #include <grainfrac/postprocess/manager.h>
 #include <grainfrac/postprocess/solution_output.h>
@@ -77,10 +78,16 @@ namespace GrainFrac::Postprocessors
           add_output(std::make_unique<CrackOutput>(), crack_output_name);
       }
     // Asked every step (output_due()), so found once here.
-    any_writes_output = false;
+    any_writes_output       = false;
+    any_needs_normal_forces = false;
     for (const auto &member : members)
-      any_writes_output =
-        any_writes_output || member.postprocessor->writes_output();
+      {
+        any_writes_output =
+          any_writes_output || member.postprocessor->writes_output();
+        any_needs_normal_forces =
+          any_needs_normal_forces ||
+          member.postprocessor->needs_interface_normal_forces();
+      }
   }
 
   void
@@ -97,7 +104,8 @@ namespace GrainFrac::Postprocessors
   {
     for (auto &member : members)
       {
-        const std::size_t first = columns.size();
+        const ScopedWallTime timed(member.seconds);
+        const std::size_t    first = columns.size();
         member.postprocessor->evaluate(simulator, columns);
         for (std::size_t i = first; i < columns.size(); ++i)
           {
@@ -112,7 +120,10 @@ namespace GrainFrac::Postprocessors
   Manager::write_output(const SimulatorAccess &simulator)
   {
     for (auto &member : members)
-      member.postprocessor->write_output(simulator);
+      {
+        const ScopedWallTime timed(member.seconds);
+        member.postprocessor->write_output(simulator);
+      }
   }
 
   std::vector<std::string>
@@ -121,6 +132,7 @@ namespace GrainFrac::Postprocessors
     std::vector<std::string> unreached;
     for (auto &member : members)
       {
+        const ScopedWallTime timed(member.seconds);
         member.postprocessor->finish(simulator);
         for (const auto &sentence :
              member.postprocessor->unreached_results(simulator))
@@ -129,10 +141,25 @@ namespace GrainFrac::Postprocessors
     return unreached;
   }
 
+  std::vector<std::pair<std::string, double>>
+  Manager::wall_times() const
+  {
+    std::vector<std::pair<std::string, double>> times;
+    for (const auto &member : members)
+      times.emplace_back(member.postprocessor->name, member.seconds);
+    return times;
+  }
+
   bool
   Manager::writes_output() const
   {
     return any_writes_output;
+  }
+
+  bool
+  Manager::needs_interface_normal_forces() const
+  {
+    return any_needs_normal_forces;
   }
 
   void

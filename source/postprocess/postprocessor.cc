@@ -40,6 +40,12 @@ namespace GrainFrac
       return false;
     }
 
+    bool
+    Postprocessor::needs_interface_normal_forces() const
+    {
+      return false;
+    }
+
     std::pair<dealii::Point<3>, dealii::Point<3>>
     mesh_bounds(const SimulatorAccess &simulator)
     {

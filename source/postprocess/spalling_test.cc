@@ -205,50 +205,31 @@ namespace GrainFrac
       // The local strength: the mean normal traction over each section's
       // interfaces (tension positive), whose peak over the history rows is
       // what the section carried before it broke.
-      const auto &interfaces = simulator.interfaces();
-      const auto &law        = simulator.interface_law();
-      const auto  tractions  = law_has_damage
-                                 ? law.point_tractions(interfaces,
-                                                     simulator.displacement(),
-                                                     section_batches)
-                                 : std::vector<double>();
+      const auto forces = law_has_damage
+                            ? simulator.interface_normal_forces(section_batches)
+                            : AlignedDoubles();
       // Collective: the ranks decide together whether to sum (a rank
-      // without interfaces has no tractions either); a law that reports no
+      // without interfaces has no forces either); a law that reports no
       // tractions anywhere leaves the local strength at 0.
       const bool has_sections = std::any_of(face_section.begin(),
                                             face_section.end(),
                                             [](int k) { return k >= 0; });
       const bool reported =
-        dealii::Utilities::MPI::max(tractions.empty() ? 0 : 1,
+        dealii::Utilities::MPI::max(forces.empty() ? 0 : 1,
                                     simulator.communicator()) > 0;
-      require(!reported || dealii::Utilities::MPI::max(
-                             tractions.empty() && has_sections ? 1 : 0,
-                             simulator.communicator()) == 0,
+      require(!reported ||
+                dealii::Utilities::MPI::max(forces.empty() && has_sections ? 1
+                                                                           : 0,
+                                            simulator.communicator()) == 0,
               "Postprocess/" + name +
                 ": the interface law reports tractions on some ranks only.");
       if (reported)
         {
+          // Face by face, exactly: the same sums on any partition.
           std::vector<ExactSum> local_force(section_positions.size());
           for (std::size_t i = 0; i < face_section.size(); ++i)
             if (face_section[i] >= 0)
-              {
-                const unsigned int b = i / simd_width, l = i % simd_width;
-                for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
-                  {
-                    const double *t =
-                      tractions.data() +
-                      ((std::size_t(b) * InterfaceSet::points_per_face + q) *
-                         simd_width +
-                       l) *
-                        3;
-                    double normal_traction = 0;
-                    for (unsigned int c = 0; c < 3; ++c)
-                      normal_traction +=
-                        t[c] * interfaces.normal(b, q)[c * simd_width + l];
-                    local_force[face_section[i]] +=
-                      normal_traction * interfaces.jxw(b, q)[l];
-                  }
-              }
+              local_force[face_section[i]] += forces[i];
           const auto force =
             sums_over_ranks(local_force, simulator.communicator());
           for (unsigned int k = 0; k < section_positions.size(); ++k)
@@ -312,6 +293,12 @@ namespace GrainFrac
                 std::to_string(peaks.size()) + " sections, the bar " +
                 std::to_string(section_peak_traction.size()) + ".");
       section_peak_traction = peaks;
+    }
+
+    bool
+    SpallingTest::needs_interface_normal_forces() const
+    {
+      return true;
     }
 
     SummaryKind

@@ -72,6 +72,16 @@ namespace GrainFrac
       "If positive, the run stops after this many steps even "
       "before the End time (steps); for short checks of a case.");
     prm.declare_entry(
+      "Step order",
+      "one sweep",
+      dealii::Patterns::Selection("one sweep|three passes"),
+      "How the explicit step goes over the mesh. `one sweep', the default: "
+      "block by block, each block of cells updated, given its grain forces "
+      "and then the faces whose cells are ready, while it is in cache. "
+      "`three passes': the first versions' step, the update, then all "
+      "grains, then all faces: the same results bit for bit, and slower; "
+      "the reference that checks the sweep (doc/benchmark.md).");
+    prm.declare_entry(
       "Power iterations",
       "100",
       dealii::Patterns::Integer(5, 100000),
@@ -163,6 +173,7 @@ namespace GrainFrac
     time_stepping.consistent_mass_fraction =
       prm.get_double("Consistent mass fraction");
     time_stepping.power_iterations = prm.get_integer("Power iterations");
+    time_stepping.three_passes     = prm.get("Step order") == "three passes";
     time_stepping.maximum_steps    = prm.get_integer("Maximum number of steps");
     time_stepping.stability_check_interval =
       prm.get_integer("Stability check interval");

@@ -6,6 +6,7 @@
 #include <grainfrac/core/error.h>
 #include <grainfrac/core/expression.h>
 #include <grainfrac/core/input_files.h>
+#include <grainfrac/core/wall_time.h>
 #include <grainfrac/output/output_writer.h>
 #include <grainfrac/output/run_summary.h>
 #include <grainfrac/simulator/simulator.h>
@@ -269,6 +270,9 @@ namespace GrainFrac
                          parameters.time_stepping.consistent_mass_fraction);
     explicit_operator = std::make_unique<ExplicitOperator>(
       grain_assembly, interface_set, *law, &loads, &mass_operator, integrator);
+    if (parameters.time_stepping.three_passes)
+      explicit_operator->set_force_order(
+        ExplicitOperator::ForceOrder::three_passes);
 
     double local_speed = 0;
     for (unsigned int m = 0; m < model.materials.n_materials(); ++m)
@@ -689,15 +693,20 @@ namespace GrainFrac
     for (;;)
       {
         if (state.step != schedules.last_checkpoint_step || state.step == 0)
-          checkpoint_if_due();
+          {
+            const ScopedWallTime timed(timing.checkpoint_time);
+            checkpoint_if_due();
+          }
         postprocess_step();
         write_output();
-        report_progress();
+        {
+          const ScopedWallTime timed(timing.progress_time);
+          report_progress();
+        }
         if (is_last_step())
           break;
         const auto step_start = std::chrono::steady_clock::now();
         advance_one_step();
-        compute_step_forces();
         timing.step_time += std::chrono::duration<double>(
                               std::chrono::steady_clock::now() - step_start)
                               .count();
@@ -726,7 +735,10 @@ namespace GrainFrac
     const double step_seconds =
       dealii::Utilities::MPI::max(timing.step_time, mpi_communicator) /
       steps_run;
-    write_summary(wall_time, loop_time / steps_run, step_seconds);
+    write_summary(wall_time,
+                  loop_time / steps_run,
+                  step_seconds,
+                  loop_phases(loop_time, steps_run));
     pcout << "  " << state.step - first_step << " steps in " << std::fixed
           << std::setprecision(2) << loop_time << " s (" << std::setprecision(1)
           << 1e9 * loop_time /
@@ -789,29 +801,61 @@ namespace GrainFrac
             state.step >= parameters.time_stepping.maximum_steps);
   }
 
-  void
-  Simulator::compute_step_forces()
+  Simulator::StepRecords
+  Simulator::request_step_records()
   {
     // A step that a history row (or the stability check's first energy)
-    // follows takes the grains' strain energy and the interfaces' energies
-    // from its own force passes.
-    const bool energy_needed =
+    // follows takes the grains' strain energy, the interfaces' energies and
+    // the normal forces some postprocessors read from its own force passes.
+    StepRecords records;
+    records.energies =
       state.step == 0 || is_last_step() || schedules.history.due(state.time);
-    if (energy_needed)
+    records.normal_forces =
+      records.energies && postprocessors.needs_interface_normal_forces();
+    if (records.energies)
       {
         state.step_strain_energy = ExactSum();
         law->record_energies_of_next_step();
       }
+    if (records.normal_forces)
+      law->record_normal_forces_of_next_step();
+    return records;
+  }
+
+  void
+  Simulator::keep_step_records(const StepRecords records)
+  {
+    state.strain_energy_step =
+      records.energies ? state.step : state.invalid_step;
+    state.normal_force_step =
+      records.normal_forces && !law->recorded_normal_forces().empty()
+        ? state.step
+        : state.invalid_step;
+  }
+
+  void
+  Simulator::compute_step_forces()
+  {
+    const StepRecords records = request_step_records();
     explicit_operator->compute_step_forces(state.step,
                                            state.time,
                                            state.dt,
                                            state.d,
                                            state.v,
                                            state.f,
-                                           energy_needed
+                                           records.energies
                                              ? &state.step_strain_energy
                                              : nullptr);
-    state.strain_energy_step = energy_needed ? state.step : state.invalid_step;
+    keep_step_records(records);
+  }
+
+  AlignedDoubles
+  Simulator::interface_normal_forces(
+    const std::vector<bool> &selected_batches) const
+  {
+    if (state.normal_force_step == state.step)
+      return law->recorded_normal_forces();
+    return law->normal_forces(interface_set, state.d, selected_batches);
   }
 
   std::map<std::string, ExactSum>
@@ -837,12 +881,21 @@ namespace GrainFrac
   void
   Simulator::advance_one_step()
   {
-    const ExactSum dissipated = explicit_operator->advance(
-      state.step, state.dt, state.f, state.v, state.d);
-    if (integrator.damping_coefficient() > 0)
-      state.local_damping += dissipated;
+    const unsigned int previous_step = state.step;
     state.time += state.dt;
     ++state.step;
+    const StepRecords records = request_step_records();
+    const ExactSum dissipated = explicit_operator->advance_and_compute_forces(
+      previous_step,
+      state.time,
+      state.dt,
+      state.d,
+      state.v,
+      state.f,
+      records.energies ? &state.step_strain_energy : nullptr);
+    if (integrator.damping_coefficient() > 0)
+      state.local_damping += dissipated;
+    keep_step_records(records);
   }
 
   bool
@@ -864,6 +917,7 @@ namespace GrainFrac
 
     if (do_output || do_history || do_check)
       {
+        const ScopedWallTime timed(timing.check_time);
         explicit_operator->velocity_at_step(
           state.step, state.dt, state.v, state.f, state.velocity_at_step);
         const auto [kinetic, speed] =
@@ -880,6 +934,7 @@ namespace GrainFrac
         std::vector<SummaryKind> kinds   = {SummaryKind::final,
                                             SummaryKind::final};
         postprocessors.evaluate(SimulatorAccess(*this), columns, kinds);
+        const ScopedWallTime timed(timing.history_time);
         // The message is built only when it is needed: a row is written
         // every few steps.
         for (const auto &[name, value] : columns)
@@ -928,10 +983,41 @@ namespace GrainFrac
       }
   }
 
+  std::vector<std::pair<std::string, double>>
+  Simulator::loop_phases(const double       loop_time,
+                         const unsigned int steps_run) const
+  {
+    std::vector<std::pair<std::string, double>> phases = {
+      {"step", timing.step_time},
+      {"velocity and stability check", timing.check_time},
+      {"history rows", timing.history_time}};
+    for (const auto &[name, seconds] : postprocessors.wall_times())
+      phases.emplace_back("postprocessor " + name, seconds);
+    phases.emplace_back("checkpoints", timing.checkpoint_time);
+    phases.emplace_back("progress", timing.progress_time);
+    // The rest: the forces of the first step, the loop's own bookkeeping
+    // and the postprocessors' finish().
+    double timed = 0;
+    for (const auto &phase : phases)
+      timed += phase.second;
+    phases.emplace_back("rest", std::max(0., loop_time - timed));
+    // The slowest rank's time of each phase, per cell and step as the
+    // loop's figure is.
+    const double cell_steps =
+      double(steps_run) * grain_assembly.mesh().n_global_active_cells();
+    for (auto &phase : phases)
+      phase.second =
+        1e9 * dealii::Utilities::MPI::max(phase.second, mpi_communicator) /
+        cell_steps;
+    return phases;
+  }
+
   void
-  Simulator::write_summary(const double wall_time,
-                           const double seconds_per_step,
-                           const double step_seconds) const
+  Simulator::write_summary(
+    const double                                       wall_time,
+    const double                                       seconds_per_step,
+    const double                                       step_seconds,
+    const std::vector<std::pair<std::string, double>> &phases) const
   {
     if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) != 0)
       return;
@@ -948,6 +1034,7 @@ namespace GrainFrac
     run.wall_time = wall_time;
     run.ns_per_cell_step      = 1e9 * seconds_per_step / double(cells);
     run.step_ns_per_cell_step = 1e9 * step_seconds / double(cells);
+    run.loop_phases           = phases;
     for (const auto &phase : timing.setup_phases)
       run.setup_time += phase.second;
     run.summary  = run_output.summary_values.values();

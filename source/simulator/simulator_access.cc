@@ -123,6 +123,13 @@ namespace GrainFrac
     return simulator.local_interface_energies();
   }
 
+  AlignedDoubles
+  SimulatorAccess::interface_normal_forces(
+    const std::vector<bool> &selected_batches) const
+  {
+    return simulator.interface_normal_forces(selected_batches);
+  }
+
   const AlignedDoubles &
   SimulatorAccess::mass() const
   {

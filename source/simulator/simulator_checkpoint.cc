@@ -220,19 +220,19 @@ namespace GrainFrac
     // The law's history of every interface point: a face's one record is
     // written by the rank that counts it, and read by every rank that
     // evaluates it (a neighbour's shared face included).
+    std::vector<std::pair<unsigned int, unsigned int>> faces;
+    keys.clear();
+    for (unsigned int b = 0; b < interface_set.n_batches(); ++b)
+      for (unsigned int l = 0; l < simd_width; ++l)
+        if (archive.saving() ? interface_set.count_weight(b)[l] > 0
+                             : interface_set.face(b, l).area > 0)
+          {
+            keys.push_back(interface_set.face(b, l).key);
+            faces.emplace_back(b, l);
+          }
     if (const unsigned int face_width = law->n_saved_values_per_face();
         face_width > 0)
       {
-        std::vector<std::pair<unsigned int, unsigned int>> faces;
-        keys.clear();
-        for (unsigned int b = 0; b < interface_set.n_batches(); ++b)
-          for (unsigned int l = 0; l < simd_width; ++l)
-            if (archive.saving() ? interface_set.count_weight(b)[l] > 0
-                                 : interface_set.face(b, l).area > 0)
-              {
-                keys.push_back(interface_set.face(b, l).key);
-                faces.emplace_back(b, l);
-              }
         archive.records("interfaces",
                         keys,
                         face_width,
@@ -244,6 +244,38 @@ namespace GrainFrac
                             law->load_face_state(b, l, saved);
                         });
       }
+    // The normal forces the step recorded for the history row that follows
+    // the checkpoint: the resumed run's row reads them, as the
+    // uninterrupted run's does, since the law's state is already advanced.
+    bool restored_normal_forces = false;
+    if (postprocessors.needs_interface_normal_forces())
+      {
+        unsigned int recorded = state.normal_force_step == state.step ? 1 : 0;
+        archive.value("interface_normal_forces_recorded", recorded);
+        if (recorded == 1)
+          {
+            AlignedDoubles forces =
+              archive.saving()
+                ? law->recorded_normal_forces()
+                : AlignedDoubles(std::size_t(interface_set.n_batches()) *
+                                   simd_width,
+                                 0.);
+            archive.records("interface_normal_forces",
+                            keys,
+                            1,
+                            [&](std::size_t row, double *saved) {
+                              const auto [b, l] = faces[row];
+                              archive.transfer(
+                                *saved,
+                                forces[std::size_t(b) * simd_width + l]);
+                            });
+            if (!archive.saving())
+              {
+                law->restore_recorded_normal_forces(std::move(forces));
+                restored_normal_forces = true;
+              }
+          }
+      }
     std::vector<double> law_totals = law->rank_totals();
     archive.rank_sums("interface_law_totals", law_totals);
     if (!archive.saving() && !law_totals.empty())
@@ -253,6 +285,8 @@ namespace GrainFrac
 
     archive.value("time", state.time);
     archive.value("step", state.step);
+    if (restored_normal_forces)
+      state.normal_force_step = state.step;
     archive.value("time_step", state.dt);
     archive.value("reference_energy", state.reference_energy);
     schedules.output.serialize(archive, "next_output");
@@ -274,6 +308,8 @@ namespace GrainFrac
   {
     const std::string directory = checkpoint_directory();
     run_collectively(mpi_communicator, [&]() {
+      // The rows the checkpoint counts are in the file before it is.
+      run_output.history->flush();
       if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
         {
           std::error_code error;

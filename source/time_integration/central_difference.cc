@@ -1,5 +1,7 @@
 #include <grainfrac/time_integration/central_difference.h>
 
+#include <algorithm>
+
 namespace GrainFrac
 {
   CentralDifference::UpdateResult
@@ -10,15 +12,21 @@ namespace GrainFrac
                             const double          velocity_step,
                             const double          displacement_step,
                             AlignedDoubles       &velocity,
-                            AlignedDoubles       &displacement) const
+                            AlignedDoubles       &displacement,
+                            const unsigned int    first_batch,
+                            const unsigned int    end_batch) const
   {
     using V = VectorizedDouble;
+    // The range's entries, from the start of the range on.
+    const std::size_t first =
+      std::size_t(first_batch) * DofLayout::dofs_per_batch;
     const std::size_t n =
-      std::size_t(layout.n_owned_batches()) * DofLayout::dofs_per_batch;
-    double *__restrict v          = velocity.data();
-    double *__restrict d          = displacement.data();
-    const double *__restrict f    = force.data();
-    const double *__restrict invm = inverse_mass.data();
+      std::size_t(std::min(end_batch, layout.n_owned_batches()) - first_batch) *
+      DofLayout::dofs_per_batch;
+    double *__restrict v          = velocity.data() + first;
+    double *__restrict d          = displacement.data() + first;
+    const double *__restrict f    = force.data() + first;
+    const double *__restrict invm = inverse_mass.data() + first;
     UpdateResult result;
 
     if (alpha == 0)
@@ -37,7 +45,7 @@ namespace GrainFrac
     const auto factors = update_factors(velocity_step);
     const V    keep = broadcast(factors.keep), kick = broadcast(factors.kick);
     const V    dt_d            = broadcast(displacement_step);
-    const double *__restrict m = mass.data();
+    const double *__restrict m = mass.data() + first;
     const V work_factor        = broadcast(alpha * velocity_step);
     // One subtotal per cell (lane), summed over its degrees of freedom in a
     // fixed order and then exactly over the cells.
@@ -71,7 +79,9 @@ namespace GrainFrac
                             const double          velocity_step,
                             const double          displacement_step,
                             AlignedDoubles       &velocity,
-                            AlignedDoubles       &displacement) const
+                            AlignedDoubles       &displacement,
+                            const unsigned int    first_batch,
+                            const unsigned int    end_batch) const
   {
     using V                        = VectorizedDouble;
     constexpr unsigned int W       = simd_width;
@@ -81,7 +91,9 @@ namespace GrainFrac
             dt_d        = broadcast(displacement_step),
             work_factor = broadcast(alpha * velocity_step);
     UpdateResult result;
-    for (unsigned int b = 0; b < layout.n_owned_batches(); ++b)
+    for (unsigned int b = first_batch;
+         b < std::min(end_batch, layout.n_owned_batches());
+         ++b)
       {
         const std::size_t first    = std::size_t(b) * DofLayout::dofs_per_batch;
         double *__restrict v       = velocity.data() + first;

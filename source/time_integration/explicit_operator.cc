@@ -3,6 +3,7 @@
 #include <grainfrac/time_integration/explicit_operator.h>
 
 #include <algorithm>
+#include <functional>
 
 namespace GrainFrac
 {
@@ -16,6 +17,27 @@ namespace GrainFrac
     velocity_step_length(const unsigned int step, const double dt)
     {
       return step == 0 ? 0.5 * dt : dt;
+    }
+  } // namespace
+
+  namespace
+  {
+    using BatchRanges = std::vector<std::pair<unsigned int, unsigned int>>;
+
+    /** The union of two sorted lists of ranges, as one sorted list. */
+    BatchRanges
+    united_ranges(const BatchRanges &a, const BatchRanges &b)
+    {
+      BatchRanges all(a);
+      all.insert(all.end(), b.begin(), b.end());
+      std::sort(all.begin(), all.end());
+      BatchRanges united;
+      for (const auto &range : all)
+        if (!united.empty() && range.first <= united.back().second)
+          united.back().second = std::max(united.back().second, range.second);
+        else
+          united.push_back(range);
+      return united;
     }
   } // namespace
 
@@ -37,9 +59,11 @@ namespace GrainFrac
   }
 
   void
-  ExplicitOperator::internal_forces(AlignedDoubles &d,
-                                    AlignedDoubles &f,
-                                    ExactSum *const strain_energy)
+  ExplicitOperator::internal_forces(
+    AlignedDoubles                                        &d,
+    AlignedDoubles                                        &f,
+    ExactSum *const                                        strain_energy,
+    const std::function<void(unsigned int, unsigned int)> &before_cell_forces)
   {
     const auto &layout = assembly.layout();
     const auto &grains = assembly.grains();
@@ -53,11 +77,15 @@ namespace GrainFrac
         d,
         f,
         [&](const unsigned int first, const unsigned int end) {
+          if (before_cell_forces)
+            before_cell_forces(first, end);
           grains.apply(d, f, strain_energy, first, end);
         },
         finish_exchange);
     else
       {
+        if (before_cell_forces)
+          before_cell_forces(0, layout.n_owned_batches());
         grains.apply(d, f, strain_energy);
         law.add_all_forces(interfaces, d, f, finish_exchange);
       }
@@ -73,6 +101,13 @@ namespace GrainFrac
                           ExactSum *const strain_energy)
   {
     internal_forces(d, f, strain_energy);
+    add_tractions_and_sum_ties(time, f);
+  }
+
+  void
+  ExplicitOperator::add_tractions_and_sum_ties(const double    time,
+                                               AlignedDoubles &f) const
+  {
     if (loads != nullptr)
       loads->add_tractions(time, f);
     // A grain's coincident nodes are one node: each copy gets the sum of
@@ -92,6 +127,17 @@ namespace GrainFrac
                                         ExactSum *const    strain_energy)
   {
     apply(time, d, f, strain_energy);
+    apply_loads(step, time, dt, d, v, f);
+  }
+
+  void
+  ExplicitOperator::apply_loads(const unsigned int step,
+                                const double       time,
+                                const double       dt,
+                                AlignedDoubles    &d,
+                                AlignedDoubles    &v,
+                                AlignedDoubles    &f)
+  {
     if (loads == nullptr)
       return;
     // The prescribed velocities of the next half step, and the reactions and
@@ -112,6 +158,78 @@ namespace GrainFrac
                               f,
                               friction_scratch);
       }
+  }
+
+  ExactSum
+  ExplicitOperator::advance_and_compute_forces(const unsigned int step,
+                                               const double       next_time,
+                                               const double       dt,
+                                               AlignedDoubles    &d,
+                                               AlignedDoubles    &v,
+                                               AlignedDoubles    &f,
+                                               ExactSum *const    strain_energy)
+  {
+    if (force_order == ForceOrder::three_passes)
+      {
+        const ExactSum dissipated = advance(step, dt, f, v, d);
+        compute_step_forces(step + 1, next_time, dt, d, v, f, strain_energy);
+        return dissipated;
+      }
+    Assert(mass != nullptr, dealii::ExcInternalError());
+    const double velocity_step = velocity_step_length(step, dt);
+    const bool   damped        = time_integrator.damping_coefficient() != 0;
+    ExactSum     dissipated;
+    // What advance() does, on a range of batches.
+    const auto update = [&](const unsigned int first, const unsigned int end) {
+      if (first >= end)
+        return;
+      const auto result =
+        mass->update(time_integrator, f, velocity_step, dt, v, d, first, end);
+      if (damped)
+        {
+          dissipated += result.damping_dissipation;
+          if (loads != nullptr)
+            loads->restore_prescribed(dt, d, v, first, end);
+        }
+    };
+    // The cells that neighbouring ranks read move first, so that their
+    // displacement travels while the sweep runs, and so do those that a
+    // face reads before their own block (a deferred side); every other
+    // block of cells moves just before its grain forces, while its rows are
+    // in cache. The update of a batch reads only its own f_n, complete
+    // since the last step, and a face runs after the grain forces of the
+    // cells it adds to: no force of the new step reads a displacement of
+    // the old one.
+    const auto sent = united_ranges(assembly.layout().sent_batch_ranges(),
+                                    interfaces.cell_batches_read_early());
+    for (const auto &[first, end] : sent)
+      update(first, end);
+    const auto update_unsent = [&](const unsigned int first,
+                                   const unsigned int end) {
+      // The first sent range that ends after @p b.
+      auto range =
+        std::upper_bound(sent.begin(),
+                         sent.end(),
+                         first,
+                         [](const unsigned int                           b,
+                            const std::pair<unsigned int, unsigned int> &r) {
+                           return b < r.second;
+                         });
+      for (unsigned int b = first; b < end;)
+        if (range != sent.end() && range->first <= b)
+          b = range++->second;
+        else
+          {
+            const unsigned int stop =
+              range == sent.end() ? end : std::min(end, range->first);
+            update(b, stop);
+            b = stop;
+          }
+    };
+    internal_forces(d, f, strain_energy, update_unsent);
+    add_tractions_and_sum_ties(next_time, f);
+    apply_loads(step + 1, next_time, dt, d, v, f);
+    return dissipated;
   }
 
   ExactSum

@@ -105,7 +105,9 @@ namespace GrainFrac
                      const double             velocity_step,
                      const double             displacement_step,
                      AlignedDoubles          &velocity,
-                     AlignedDoubles          &displacement) const
+                     AlignedDoubles          &displacement,
+                     const unsigned int       first_batch,
+                     const unsigned int       end_batch) const
   {
     const auto &layout = assembly->layout();
     return blended_mass.active() ? integrator.update(layout,
@@ -114,7 +116,9 @@ namespace GrainFrac
                                                      velocity_step,
                                                      displacement_step,
                                                      velocity,
-                                                     displacement)
+                                                     displacement,
+                                                     first_batch,
+                                                     end_batch)
                                  : integrator.update(layout,
                                                      force,
                                                      inverse_lumped_mass,
@@ -122,6 +126,8 @@ namespace GrainFrac
                                                      velocity_step,
                                                      displacement_step,
                                                      velocity,
-                                                     displacement);
+                                                     displacement,
+                                                     first_batch,
+                                                     end_batch);
   }
 } // namespace GrainFrac

@@ -217,6 +217,17 @@ namespace GrainFrac
     std::size_t
     n_values_sent() const;
 
+    /**
+     * The owned batches with a cell that a neighbouring rank reads, as
+     * sorted ranges [first, end) of consecutive batches: those a step
+     * updates before it starts the exchange.
+     */
+    const std::vector<std::pair<unsigned int, unsigned int>> &
+    sent_batch_ranges() const
+    {
+      return sent_batches;
+    }
+
     /** Whether this rank has ghost cells (and so needs exchanges at all). */
     bool
     has_ghosts() const
@@ -247,9 +258,10 @@ namespace GrainFrac
       std::vector<unsigned int> send_slots, receive_slots;
       std::vector<double>       send_values, receive_values;
     };
-    MPI_Comm                         communicator = MPI_COMM_SELF;
-    mutable std::vector<Exchange>    exchanges;
-    mutable std::vector<MPI_Request> requests;
+    MPI_Comm                      communicator = MPI_COMM_SELF;
+    mutable std::vector<Exchange> exchanges;
+    std::vector<std::pair<unsigned int, unsigned int>> sent_batches;
+    mutable std::vector<MPI_Request>                   requests;
   };
 } // namespace GrainFrac
 

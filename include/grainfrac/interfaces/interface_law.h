@@ -188,6 +188,52 @@ namespace GrainFrac
       virtual std::map<std::string, ExactSum>
       recorded_energies() const;
 
+      /**
+       * Asks the next add_all_forces() (or add_forces_in_sweep()) to record
+       * each face's normal force, the integral of t.n over the face (N,
+       * tension positive), from the tractions the step itself applies: what
+       * the postprocessors that measure stresses on interfaces read at a
+       * history row, without evaluating the law once more. Laws whose
+       * add_forces() is not LawWithKernel's ignore the request.
+       */
+      void
+      record_normal_forces_of_next_step()
+      {
+        normal_force_record_requested = true;
+      }
+
+      /**
+       * The normal forces of the last add_all_forces() (entry batch *
+       * simd_width + lane; lanes that carry no face hold 0), if it recorded
+       * them; empty otherwise.
+       */
+      const AlignedDoubles &
+      recorded_normal_forces() const
+      {
+        return normal_force_record_complete ? recorded_normal_force_values
+                                            : no_record;
+      }
+
+      /**
+       * Makes @p forces (indexed as recorded_normal_forces()) the record of
+       * the last evaluation: a checkpoint's, on restart, so that the resumed
+       * run's first history row reads what the uninterrupted run read.
+       */
+      void
+      restore_recorded_normal_forces(AlignedDoubles forces);
+
+      /**
+       * The normal force of each face of @p selected_batches (all if empty)
+       * at @p u from the state as it is, without advancing it, from
+       * point_tractions(), indexed as recorded_normal_forces(), each the sum
+       * of its points' t.n JxW in the order of the points, as the step
+       * records it; empty if the law does not report tractions.
+       */
+      AlignedDoubles
+      normal_forces(const InterfaceSet      &interfaces,
+                    const AlignedDoubles    &u,
+                    const std::vector<bool> &selected_batches) const;
+
       // --- checkpoint and restart ------------------------------------------
 
       /**
@@ -230,9 +276,16 @@ namespace GrainFrac
        * requested record of the energies is summed by the passes between.
        */
       void
-      begin_all_forces();
+      begin_all_forces(const InterfaceSet &interfaces);
       void
       end_all_forces();
+
+      /**
+       * Whether add_forces() records normal forces when asked
+       * (LawWithKernel's does).
+       */
+      virtual bool
+      can_record_normal_forces() const;
 
       /**
        * The names of the energies the law's kernel integrates during a
@@ -246,6 +299,12 @@ namespace GrainFrac
       bool                  recording_energies      = false;
       bool                  energy_record_complete  = false;
       std::vector<ExactSum> recorded_energy_sums;
+      // The same for the faces' normal forces.
+      bool                        normal_force_record_requested = false;
+      bool                        recording_normal_forces       = false;
+      bool                        normal_force_record_complete  = false;
+      AlignedDoubles              recorded_normal_force_values;
+      static const AlignedDoubles no_record;
     };
 
     /** Whether @p Law's kernel provides energy densities (LawWithKernel). */
@@ -294,32 +353,48 @@ namespace GrainFrac
                  const unsigned int    end) override
       {
         auto &law = static_cast<Derived &>(*this);
-        if constexpr (HasEnergyDensities<Derived>::value)
-          if (this->recording_energies)
-            {
-              constexpr unsigned int           N = Derived::n_energy_densities;
-              InterfaceKernel::FaceIntegral<N> integral;
-              InterfaceKernel::dispatch(
-                interfaces,
-                u,
-                &force,
-                begin,
-                end,
-                [&](const unsigned int                      batch,
-                    const unsigned int                      q,
-                    const InterfaceKernel::PointKinematics &point,
-                    VectorizedDouble                        traction[3]) {
-                  law.traction(batch, q, point, traction);
-                  VectorizedDouble density[N];
-                  law.energy_densities(batch, q, point, density);
-                  integral.add(interfaces,
-                               batch,
-                               q,
-                               density,
-                               this->recorded_energy_sums.data());
-                });
-              return;
-            }
+        // A step that a history row follows records what the row reads.
+        if (this->recording_energies || this->recording_normal_forces)
+          {
+            constexpr unsigned int N = n_recorded_energies();
+            InterfaceKernel::FaceIntegral<std::max(N, 1u)> integral;
+            double *const                                  normal_forces =
+              this->recorded_normal_force_values.data();
+            InterfaceKernel::dispatch(
+              interfaces,
+              u,
+              &force,
+              begin,
+              end,
+              [&](const unsigned int                      batch,
+                  const unsigned int                      q,
+                  const InterfaceKernel::PointKinematics &point,
+                  VectorizedDouble                        traction[3]) {
+                law.traction(batch, q, point, traction);
+                if constexpr (N > 0)
+                  if (this->recording_energies)
+                    {
+                      VectorizedDouble density[N];
+                      law.energy_densities(batch, q, point, density);
+                      integral.add(interfaces,
+                                   batch,
+                                   q,
+                                   density,
+                                   this->recorded_energy_sums.data());
+                    }
+                if (this->recording_normal_forces)
+                  {
+                    const VectorizedDouble force_per_area =
+                      InterfaceKernel::normal_opening(traction, point.normal);
+                    const VectorizedDouble jxw = load(interfaces.jxw(batch, q));
+                    double *const          face_forces =
+                      normal_forces + std::size_t(batch) * simd_width;
+                    store(face_forces,
+                          load(face_forces) + force_per_area * jxw);
+                  }
+              });
+            return;
+          }
         InterfaceKernel::dispatch(
           interfaces,
           u,
@@ -335,6 +410,22 @@ namespace GrainFrac
       }
 
     protected:
+      bool
+      can_record_normal_forces() const override
+      {
+        return true;
+      }
+
+      /** How many energy densities the kernel records (0: none). */
+      static constexpr unsigned int
+      n_recorded_energies()
+      {
+        if constexpr (HasEnergyDensities<Derived>::value)
+          return Derived::n_energy_densities;
+        else
+          return 0;
+      }
+
       std::vector<std::string>
       step_energy_names() const override
       {

@@ -291,6 +291,20 @@ namespace GrainFrac
     static constexpr unsigned int sweep_block_cell_batches = 128;
 
     /**
+     * The owned cell batches that a face batch reads before the block of
+     * the batch itself: the deferred sides of faces that run in their other
+     * side's block (their forces wait in the stash). Sorted ranges [first,
+     * end) of consecutive batches: a step that updates each block of cells
+     * just before its forces updates these first
+     * (ExplicitOperator::advance_and_compute_forces()).
+     */
+    const std::vector<std::pair<unsigned int, unsigned int>> &
+    cell_batches_read_early() const
+    {
+      return early_read_batches;
+    }
+
+    /**
      * Blocks of the sweep, the last (ghost) block included; 0 before
      * reinit().
      */
@@ -433,10 +447,11 @@ namespace GrainFrac
     mutable AlignedDoubles      deferred_stash;
     // Per block of the sweep (and one past the last): the first face batch
     // and the first entry of deferred_batches of each pass.
-    std::vector<std::array<unsigned int, 3>> sweep_face_first;
-    std::vector<std::array<unsigned int, 3>> sweep_deferred_first;
-    InterfaceProperties                      face_properties;
-    double                                   time_step_limit = 0;
+    std::vector<std::array<unsigned int, 3>>           sweep_face_first;
+    std::vector<std::array<unsigned int, 3>>           sweep_deferred_first;
+    std::vector<std::pair<unsigned int, unsigned int>> early_read_batches;
+    InterfaceProperties                                face_properties;
+    double                                             time_step_limit = 0;
   };
 } // namespace GrainFrac
 

@@ -186,6 +186,18 @@ namespace GrainFrac
                        AlignedDoubles &velocity) const;
 
     /**
+     * restore_prescribed() on the components of the owned batches
+     * [first_batch, end_batch) only: the explicit step restores each block
+     * of cells just after its update.
+     */
+    void
+    restore_prescribed(double          time_step,
+                       AlignedDoubles &displacement,
+                       AlignedDoubles &velocity,
+                       unsigned int    first_batch,
+                       unsigned int    end_batch) const;
+
+    /**
      * Writes into @p velocity the prescribed components at the whole step:
      * v_0 at the first step, else the mean of the two half-step values.
      */
@@ -369,6 +381,23 @@ namespace GrainFrac
                  std::map<unsigned int, std::size_t> &record_of_slot);
 
     std::vector<ActiveLoad> loads;
+    // The components restore_prescribed() restores, (offset, load, dof)
+    // sorted by offset, in the order of the loads for one offset.
+    struct RestoredDof
+    {
+      std::size_t  offset;
+      unsigned int load;
+      unsigned int dof;
+    };
+    std::vector<RestoredDof> restored_dofs;
+
+    /** restore_prescribed() of the components [begin, end). */
+    void
+    restore(double                                   time_step,
+            AlignedDoubles                          &displacement,
+            AlignedDoubles                          &velocity,
+            std::vector<RestoredDof>::const_iterator begin,
+            std::vector<RestoredDof>::const_iterator end) const;
   };
 } // namespace GrainFrac
 

@@ -3,6 +3,7 @@
 
 #include <mpi.h>
 
+#include <chrono>
 #include <fstream>
 #include <string>
 #include <utility>
@@ -16,8 +17,12 @@ namespace GrainFrac
   /**
    * history.csv: one row per history time, `time`, `step`, then the columns
    * the postprocessors add, in the order of the first row. Rank 0 writes;
-   * the values are already reduced over all ranks. Rows are flushed so that
-   * a run that stops early keeps its history.
+   * the values are already reduced over all ranks. A row reaches the file
+   * at most flush_interval after it is written (a flush per row, a system
+   * call, costs a small case as much as its step), and all rows before
+   * every checkpoint (flush()) and when the file closes, which an error
+   * and a stop signal do too: a run that stops early keeps its history,
+   * and one can follow a run's rows as they come.
    */
   class HistoryFile
   {
@@ -36,6 +41,10 @@ namespace GrainFrac
     void
     write_row(const HistoryColumns &columns);
 
+    /** Writes the rows so far to the file (a checkpoint's rows). */
+    void
+    flush();
+
     /** Rows written so far, those kept on restart included. */
     std::size_t
     n_rows() const
@@ -52,6 +61,10 @@ namespace GrainFrac
     std::string   line; // the row being formatted, kept for its capacity
     std::vector<std::string> header;
     std::size_t              rows = 0;
+    /** The longest a written row waits before it reaches the file. */
+    static constexpr std::chrono::milliseconds flush_interval{10};
+    // The first row is flushed at once.
+    std::chrono::steady_clock::time_point last_flush;
   };
 } // namespace GrainFrac
 

@@ -25,6 +25,11 @@ namespace GrainFrac
     double               ns_per_cell_step      = 0; // the loop, output included
     double               step_ns_per_cell_step = 0; // the step alone
     double               setup_time            = 0; // s
+    /**
+     * ns_per_cell_step phase by phase (the step, the checks, the history
+     * rows, each postprocessor, ...), the slowest rank's time of each.
+     */
+    std::vector<std::pair<std::string, double>> loop_phases;
     /** One value of every history column (SummaryValues). */
     std::vector<std::pair<std::string, double>> summary;
     /** The sentences the run printed as warnings. */

@@ -35,6 +35,10 @@ namespace GrainFrac
       evaluate(const SimulatorAccess &simulator,
                HistoryColumns        &columns) override;
 
+      /** The forces on the plane come from the step's own face pass. */
+      bool
+      needs_interface_normal_forces() const override;
+
       SummaryKind
       summary_kind(const std::string &column) const override;
 

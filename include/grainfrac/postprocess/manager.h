@@ -12,6 +12,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace GrainFrac
@@ -82,6 +83,10 @@ namespace GrainFrac
       bool
       writes_output() const;
 
+      /** Whether any postprocessor reads the interfaces' normal forces. */
+      bool
+      needs_interface_normal_forces() const;
+
       /** Each postprocessor's state, under its name. */
       void
       save_state(SavedState &state) const;
@@ -89,15 +94,26 @@ namespace GrainFrac
       void
       load_state(const SavedState &state);
 
+      /**
+       * Wall time (s) each postprocessor has spent on this rank in
+       * evaluate(), write_output() and finish(), under its name: where a
+       * run's time beside the step goes (summary.json).
+       */
+      std::vector<std::pair<std::string, double>>
+      wall_times() const;
+
     private:
       struct Member
       {
         std::unique_ptr<Postprocessor> postprocessor;
         /** Prefix of its columns: `NAME:' for a named instance, else empty. */
         std::string column_prefix;
+        /** Its wall time so far (s), wall_times(). */
+        double seconds = 0;
       };
       std::vector<Member> members;
-      bool                any_writes_output = false;
+      bool                any_writes_output       = false;
+      bool                any_needs_normal_forces = false;
     };
   } // namespace Postprocessors
 } // namespace GrainFrac

@@ -63,6 +63,14 @@ namespace GrainFrac
       writes_output() const;
 
       /**
+       * Whether evaluate() reads SimulatorAccess::
+       * interface_normal_forces() (false by default): the steps that a
+       * history row follows then record them in their own face pass.
+       */
+      virtual bool
+      needs_interface_normal_forces() const;
+
+      /**
        * How summary.json condenses the column @p column that this
        * postprocessor adds: its maximum, its largest magnitude or its final
        * value. `final' unless a postprocessor says otherwise.

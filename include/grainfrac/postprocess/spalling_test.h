@@ -43,6 +43,10 @@ namespace GrainFrac
       evaluate(const SimulatorAccess &simulator,
                HistoryColumns        &columns) override;
 
+      /** The sections' forces come from the step's own face pass. */
+      bool
+      needs_interface_normal_forces() const override;
+
       SummaryKind
       summary_kind(const std::string &column) const override;
 

@@ -135,9 +135,21 @@ namespace GrainFrac
      */
     void
     solve_pre_stress();
-    /** The forces and loads of the current step. */
+    /** The forces and loads of the current step (the first). */
     void
     compute_step_forces();
+    /** What the force passes of the current step are asked to record. */
+    struct StepRecords
+    {
+      bool energies      = false;
+      bool normal_forces = false;
+    };
+    /** Asks the law for the records the step's history row will read. */
+    StepRecords
+    request_step_records();
+    /** Marks the records of @p records as those of the current step. */
+    void
+    keep_step_records(StepRecords records);
     /** Stability check and history row of the step (as scheduled). */
     void
     postprocess_step();
@@ -154,7 +166,11 @@ namespace GrainFrac
     void
     finish_run(std::chrono::steady_clock::time_point wall_start,
                unsigned int                          first_step);
-    /** The central difference update to the next step. */
+    /**
+     * The central difference update to the next step and that step's
+     * forces and loads, in one sweep (ExplicitOperator::
+     * advance_and_compute_forces()).
+     */
     void
     advance_one_step();
     bool
@@ -167,6 +183,10 @@ namespace GrainFrac
     /** This rank's interface energies at d (SimulatorAccess). */
     std::map<std::string, ExactSum>
     local_interface_energies() const;
+
+    /** This rank's interfaces' normal forces at d (SimulatorAccess). */
+    AlignedDoubles
+    interface_normal_forces(const std::vector<bool> &selected_batches) const;
     /**
      * Writes a checkpoint if one is due (step count, wall time, or a stop
      * signal on any rank); after a signal, stops the run. Collective; the
@@ -204,10 +224,19 @@ namespace GrainFrac
     stored_elastic_energy() const;
     void
     check_stability(double kinetic_energy, double max_speed) const;
+    /**
+     * Where the loop's time went (collective): each phase (the step, the
+     * checks, the history rows, every postprocessor, the checkpoints, the
+     * progress line, the rest) in ns per cell-step, the slowest rank's.
+     */
+    std::vector<std::pair<std::string, double>>
+    loop_phases(double loop_time, unsigned int steps_run) const;
     void
-    write_summary(double wall_time,
-                  double seconds_per_step,
-                  double step_seconds) const;
+    write_summary(
+      double                                             wall_time,
+      double                                             seconds_per_step,
+      double                                             step_seconds,
+      const std::vector<std::pair<std::string, double>> &phases) const;
 
     /** The model the parameters describe, beyond the run parameters. */
     struct Model
@@ -239,8 +268,11 @@ namespace GrainFrac
       double         max_wave_speed   = 0; // m/s; see check_stability()
       // The strain energy of this rank's grains at d, from the force pass
       // of step strain_energy_step (compute_step_forces()).
-      ExactSum                      step_strain_energy;
-      unsigned int                  strain_energy_step = invalid_step;
+      ExactSum     step_strain_energy;
+      unsigned int strain_energy_step = invalid_step;
+      // The step whose force pass recorded the interfaces' normal forces
+      // (InterfaceLaw::recorded_normal_forces()).
+      unsigned int                  normal_force_step = invalid_step;
       static constexpr unsigned int invalid_step =
         static_cast<unsigned int>(-1);
     };
@@ -261,6 +293,16 @@ namespace GrainFrac
       std::chrono::steady_clock::time_point loop_start;
       /** Wall time (s) this rank spent in the steps (update and forces). */
       double step_time = 0;
+      /**
+       * Wall time (s) this rank spent in the rest of the loop: the velocity
+       * at the step with its stability check, the history rows (beside the
+       * postprocessors' own time, which the manager keeps), the checkpoints
+       * and the progress line.
+       */
+      double check_time      = 0;
+      double history_time    = 0;
+      double checkpoint_time = 0;
+      double progress_time   = 0;
       /** Wall time (s) of each phase of setup(), the slowest rank's. */
       std::vector<std::pair<std::string, double>> setup_phases;
     };

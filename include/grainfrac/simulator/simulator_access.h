@@ -121,6 +121,19 @@ namespace GrainFrac
     std::map<std::string, ExactSum>
     local_interface_energies() const;
 
+    /**
+     * The normal force of each interface face of this rank at
+     * displacement(), the integral of t.n over the face (N, tension
+     * positive), entry batch * simd_width + lane (InterfaceLaw::
+     * recorded_normal_forces()): from the step's own face pass when it
+     * recorded them, which it does for the postprocessors that say they need
+     * them (Postprocessor::needs_interface_normal_forces()), else from the
+     * law's point_tractions() for @p selected_batches (all if empty). Empty
+     * if the law reports no tractions.
+     */
+    AlignedDoubles
+    interface_normal_forces(const std::vector<bool> &selected_batches) const;
+
     /** Lumped nodal mass (kg). */
     const AlignedDoubles &
     mass() const;

@@ -40,10 +40,14 @@ namespace GrainFrac
     {
     }
 
+    /** Every owned batch, as the batch range of update(). */
+    static constexpr unsigned int all_batches = static_cast<unsigned int>(-1);
+
     /**
      * Advances @p velocity by @p velocity_step (dt, or dt/2 in the first
      * step) and @p displacement by @p displacement_step, for the owned
-     * batches of @p layout.
+     * batches [first_batch, end_batch) of @p layout (all by default; the
+     * explicit step updates a block of cells just before its forces).
      */
     UpdateResult
     update(const DofLayout      &layout,
@@ -53,7 +57,9 @@ namespace GrainFrac
            double                velocity_step,
            double                displacement_step,
            AlignedDoubles       &velocity,
-           AlignedDoubles       &displacement) const;
+           AlignedDoubles       &displacement,
+           unsigned int          first_batch = 0,
+           unsigned int          end_batch   = all_batches) const;
 
     /**
      * The same step with the blended mass @p mass instead of the lumped one:
@@ -66,7 +72,9 @@ namespace GrainFrac
            double                velocity_step,
            double                displacement_step,
            AlignedDoubles       &velocity,
-           AlignedDoubles       &displacement) const;
+           AlignedDoubles       &displacement,
+           unsigned int          first_batch = 0,
+           unsigned int          end_batch   = all_batches) const;
 
     double
     damping_coefficient() const

@@ -9,6 +9,8 @@
 #include <grainfrac/time_integration/central_difference.h>
 #include <grainfrac/time_integration/mass_matrix.h>
 
+#include <functional>
+
 namespace GrainFrac
 {
   class BoundaryConditions;
@@ -59,7 +61,9 @@ namespace GrainFrac
     void
     internal_forces(AlignedDoubles &displacement,
                     AlignedDoubles &force,
-                    ExactSum       *strain_energy = nullptr);
+                    ExactSum       *strain_energy = nullptr,
+                    const std::function<void(unsigned int, unsigned int)>
+                      &before_cell_forces = {});
 
     /** How internal_forces() goes over the cells and faces. */
     enum class ForceOrder
@@ -109,6 +113,25 @@ namespace GrainFrac
                         ExactSum       *strain_energy = nullptr);
 
     /**
+     * One step of the time loop: advance() from step @p step to the next,
+     * then compute_step_forces() of step @p step + 1 at @p next_time, in
+     * one sweep: each block of cells moves just before its grain forces (the
+     * cells that other ranks read first, before their values are sent), so
+     * that the update reads f and writes d while the sweep has them in
+     * cache. The same bits as the two calls, which ForceOrder::three_passes
+     * makes (internal_forces(): a face waits for both its cells). Returns
+     * the energy the mass damping dissipated on this rank (J).
+     */
+    ExactSum
+    advance_and_compute_forces(unsigned int    step,
+                               double          next_time,
+                               double          time_step,
+                               AlignedDoubles &displacement,
+                               AlignedDoubles &velocity,
+                               AlignedDoubles &force,
+                               ExactSum       *strain_energy = nullptr);
+
+    /**
      * The central difference update from step @p step to the next: the
      * first velocity step is half as long. Returns the energy the mass
      * damping dissipated on this rank (J).
@@ -138,6 +161,19 @@ namespace GrainFrac
     }
 
   private:
+    /** apply() after internal_forces(): the tractions, then the ties. */
+    void
+    add_tractions_and_sum_ties(double time, AlignedDoubles &force) const;
+
+    /** compute_step_forces() after apply(): prescribed nodes, friction. */
+    void
+    apply_loads(unsigned int    step,
+                double          time,
+                double          time_step,
+                AlignedDoubles &displacement,
+                AlignedDoubles &velocity,
+                AlignedDoubles &force);
+
     const GrainAssembly         &assembly;
     const InterfaceSet          &interfaces;
     InterfaceLaws::InterfaceLaw &law;

@@ -82,14 +82,19 @@ namespace GrainFrac
     ExactSum
     kinetic_energy(const AlignedDoubles &velocity) const;
 
-    /** The central difference update of @p integrator with this mass. */
+    /**
+     * The central difference update of @p integrator with this mass, on the
+     * owned batches [first_batch, end_batch) (all by default).
+     */
     CentralDifference::UpdateResult
     update(const CentralDifference &integrator,
            const AlignedDoubles    &force,
            double                   velocity_step,
            double                   displacement_step,
            AlignedDoubles          &velocity,
-           AlignedDoubles          &displacement) const;
+           AlignedDoubles          &displacement,
+           unsigned int             first_batch = 0,
+           unsigned int end_batch = CentralDifference::all_batches) const;
 
   private:
     const GrainAssembly *assembly = nullptr;
