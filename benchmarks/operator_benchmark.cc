@@ -242,9 +242,12 @@ namespace
       // The same step with the forces in three passes over the whole arrays
       // (ExplicitOperator::ForceOrder::three_passes): the earlier step.
       double three_passes = 0;
-      double bytes        = 0; // moved per cell-step (bytes_per_cell_step)
-      double flops        = 0; // done per cell-step (flops_per_cell_step)
-      double resident     = 0; // memory of the process during the step (bytes)
+      // The same step with each chunk of cells updated inside the sweep
+      // (ExplicitOperator::UpdatePlacement::in_sweep).
+      double update_in_sweep = 0;
+      double bytes           = 0; // moved per cell-step (bytes_per_cell_step)
+      double flops           = 0; // done per cell-step (flops_per_cell_step)
+      double resident = 0; // memory of the process during the step (bytes)
     };
 
     /** The bar, refined twice from cells of four grains a side. */
@@ -632,8 +635,7 @@ namespace
     };
     const RunState at_start = save();
     Timings        timings;
-    // The time loop's step: each block of cells updated just before its
-    // forces, in one sweep.
+    // The time loop's step: the update, then the forces in one sweep.
     timings.full               = per_cell_step(steps, [&]() {
       step.advance_and_compute_forces(1, 0, dt, displacement, velocity, force);
     });
@@ -645,6 +647,14 @@ namespace
     // The first versions' step: the update pass, then the three passes.
     timings.three_passes = per_cell_step(steps, [&]() {
       passes.advance_and_compute_forces(
+        1, 0, dt, displacement, velocity, force);
+    });
+    restore(at_start);
+    ExplicitOperator chunked(
+      assembly, interfaces, law, nullptr, &lumped_mass, integrator);
+    chunked.set_update_placement(ExplicitOperator::UpdatePlacement::in_sweep);
+    timings.update_in_sweep = per_cell_step(steps, [&]() {
+      chunked.advance_and_compute_forces(
         1, 0, dt, displacement, velocity, force);
     });
     restore(after_sweep);
@@ -810,6 +820,8 @@ namespace
       << ", \"three_pass_ns_per_cell_step\": " << ns(ours.three_passes)
       << ", \"sweep_speedup_over_three_passes\": "
       << ours.three_passes / ours.full
+      << ", \"update_in_sweep_ns_per_cell_step\": " << ns(ours.update_in_sweep)
+      << ", \"update_in_sweep_speedup\": " << ours.full / ours.update_in_sweep
       << ", \"ghost_block_face_batch_share\": " << ghost_block_share
       << ", \"triad_bandwidth_GBps\": " << bandwidth * 1e-9
       << ", \"sparse_nonzeros_per_row\": "

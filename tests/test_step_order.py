@@ -1,8 +1,10 @@
-"""The time loop's one sweep (each block of cells updated just before its
-grain and face forces) against the first versions' step (the update pass,
-then all grains, then all faces: Time stepping/Step order = three passes):
-the same history.csv and summary.json byte for byte, with everything the
-update and the loads do between the blocks: mass damping with prescribed
+"""The time loop's one sweep (the update, then block by block the grain and
+face forces), and the same with each chunk of cells updated inside the
+sweep just before its grain forces, against the first versions' step (the
+update pass, then all grains, then all faces: Time stepping/Step order =
+three passes): the same history.csv and summary.json byte for byte, with
+everything the update and the loads do between the blocks: mass damping
+with prescribed
 nodes (restored block by block), frictional platens on a curved Gmsh
 cylinder, the blended mass, tractions, grains of many cells (tied nodes) on
 two ranks, where the cells on the partition boundary move before the
@@ -13,6 +15,7 @@ import os
 
 from grainfrac_testing import check, parameter_file, run
 
+ORDERS = ("one sweep", "update in the sweep", "three passes")
 TIMING = ("wall_time", "ns_per_cell_step", "step_ns_per_cell_step",
           "loop_ns_per_cell_step", "setup_time")
 
@@ -51,13 +54,16 @@ def non_timing_summary(folder):
 for label, name, settings, ranks in CASES:
     prm = parameter_file(name)
     outputs = {}
-    for order in ("one sweep", "three passes"):
+    for order in ORDERS:
         _, outputs[order] = run(prm, settings + ["Time stepping/Step order=" +
                                                  order], ranks=ranks)
-    sweep, passes = outputs["one sweep"], outputs["three passes"]
-    rows = read(sweep, "history.csv").count("\n") - 1
-    check(rows > 10 and read(sweep, "history.csv") == read(passes, "history.csv"),
-          "%s: history.csv of the sweep is the three passes' byte for byte "
-          "(%d rows)" % (label, rows))
-    check(non_timing_summary(sweep) == non_timing_summary(passes),
-          "%s: every non-timing entry of summary.json is the same" % label)
+    passes = outputs["three passes"]
+    rows = read(passes, "history.csv").count("\n") - 1
+    for order in ORDERS[:-1]:
+        check(rows > 10 and read(outputs[order], "history.csv") ==
+              read(passes, "history.csv"),
+              "%s: history.csv with %s is the three passes' byte for byte "
+              "(%d rows)" % (label, order, rows))
+        check(non_timing_summary(outputs[order]) == non_timing_summary(passes),
+              "%s: with %s every non-timing entry of summary.json is the "
+              "same" % (label, order))

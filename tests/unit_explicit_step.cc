@@ -234,6 +234,8 @@ namespace
                                   nullptr,
                                   &mass,
                                   integrator);
+        stepped.set_update_placement(
+          ExplicitOperator::UpdatePlacement::in_sweep);
         separate.set_force_order(ExplicitOperator::ForceOrder::three_passes);
         AlignedDoubles v_sweep = layout.make_vector(), v_passes;
         for (std::size_t i = 0; i < n_owned; ++i)

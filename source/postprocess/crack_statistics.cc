@@ -14,6 +14,19 @@ namespace GrainFrac
     }
 
     void
+    CrackStatistics::initialize(const SimulatorAccess &simulator)
+    {
+      const auto &interfaces = simulator.interfaces();
+      face_centres.assign(std::size_t(interfaces.n_batches()) * simd_width,
+                          dealii::Point<3>());
+      for (unsigned int b = 0; b < interfaces.n_batches(); ++b)
+        for (unsigned int l = 0; l < simd_width; ++l)
+          if (interfaces.count_weight(b)[l] != 0)
+            face_centres[std::size_t(b) * simd_width + l] =
+              interfaces.face_centre(b, l);
+    }
+
+    void
     CrackStatistics::evaluate(const SimulatorAccess &simulator,
                               HistoryColumns        &columns)
     {
@@ -56,8 +69,9 @@ namespace GrainFrac
               const double D = damage[std::size_t(b) * simd_width + l];
               if (interfaces.count_weight(b)[l] == 0 || D <= 0)
                 continue;
-              const double area   = interfaces.face(b, l).carried_area;
-              const auto   centre = interfaces.face_centre(b, l);
+              const double area = interfaces.face(b, l).carried_area;
+              const auto  &centre =
+                face_centres[std::size_t(b) * simd_width + l];
               *weight += area * D;
               for (unsigned int d = 0; d < 3; ++d)
                 moment[d] += area * D * centre[d];

@@ -74,13 +74,16 @@ namespace GrainFrac
     prm.declare_entry(
       "Step order",
       "one sweep",
-      dealii::Patterns::Selection("one sweep|three passes"),
-      "How the explicit step goes over the mesh. `one sweep', the default: "
-      "block by block, each block of cells updated, given its grain forces "
-      "and then the faces whose cells are ready, while it is in cache. "
-      "`three passes': the first versions' step, the update, then all "
-      "grains, then all faces: the same results bit for bit, and slower; "
-      "the reference that checks the sweep (doc/benchmark.md).");
+      dealii::Patterns::Selection("one sweep|update in the sweep|three passes"),
+      "How the explicit step goes over the mesh; all give the same results "
+      "bit for bit. `one sweep', the default: the update, then block by "
+      "block the grain forces and the faces whose cells are ready, while "
+      "the block is in cache. `update in the sweep': each chunk of cells "
+      "updated just before its grain forces (as fast within the run-to-run "
+      "spread on large meshes, 5 % slower at 64,000 grains: doc/"
+      "benchmark.md). `three passes': the first versions' step, the "
+      "update, all grains, then all faces; slower, the reference that "
+      "checks the others.");
     prm.declare_entry(
       "Power iterations",
       "100",
@@ -173,7 +176,7 @@ namespace GrainFrac
     time_stepping.consistent_mass_fraction =
       prm.get_double("Consistent mass fraction");
     time_stepping.power_iterations = prm.get_integer("Power iterations");
-    time_stepping.three_passes     = prm.get("Step order") == "three passes";
+    time_stepping.step_order       = prm.get("Step order");
     time_stepping.maximum_steps    = prm.get_integer("Maximum number of steps");
     time_stepping.stability_check_interval =
       prm.get_integer("Stability check interval");

@@ -270,9 +270,12 @@ namespace GrainFrac
                          parameters.time_stepping.consistent_mass_fraction);
     explicit_operator = std::make_unique<ExplicitOperator>(
       grain_assembly, interface_set, *law, &loads, &mass_operator, integrator);
-    if (parameters.time_stepping.three_passes)
+    if (parameters.time_stepping.step_order == "three passes")
       explicit_operator->set_force_order(
         ExplicitOperator::ForceOrder::three_passes);
+    if (parameters.time_stepping.step_order == "update in the sweep")
+      explicit_operator->set_update_placement(
+        ExplicitOperator::UpdatePlacement::in_sweep);
 
     double local_speed = 0;
     for (unsigned int m = 0; m < model.materials.n_materials(); ++m)

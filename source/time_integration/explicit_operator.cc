@@ -22,6 +22,16 @@ namespace GrainFrac
 
   namespace
   {
+    /**
+     * The cell batches updated at a time inside a block of the sweep, each
+     * chunk just before its grain forces. Measured (doc/benchmark.md, "The
+     * update in the sweep"): 16 batches made the elastic step at 512,000
+     * grains 1.05 to 1.07 times faster than the update as its own pass, and
+     * at 64,000 grains 0.96 times as fast; 64 batches gave 1.00 and 0.99,
+     * a whole block of 128 0.95 and 0.94.
+     */
+    constexpr unsigned int update_chunk_batches = 16;
+
     using BatchRanges = std::vector<std::pair<unsigned int, unsigned int>>;
 
     /** The union of two sorted lists of ranges, as one sorted list. */
@@ -77,9 +87,17 @@ namespace GrainFrac
         d,
         f,
         [&](const unsigned int first, const unsigned int end) {
-          if (before_cell_forces)
-            before_cell_forces(first, end);
-          grains.apply(d, f, strain_energy, first, end);
+          if (!before_cell_forces)
+            {
+              grains.apply(d, f, strain_energy, first, end);
+              return;
+            }
+          for (unsigned int b = first; b < end; b += update_chunk_batches)
+            {
+              const unsigned int stop = std::min(end, b + update_chunk_batches);
+              before_cell_forces(b, stop);
+              grains.apply(d, f, strain_energy, b, stop);
+            }
         },
         finish_exchange);
     else
@@ -169,7 +187,8 @@ namespace GrainFrac
                                                AlignedDoubles    &f,
                                                ExactSum *const    strain_energy)
   {
-    if (force_order == ForceOrder::three_passes)
+    if (force_order == ForceOrder::three_passes ||
+        update_placement == UpdatePlacement::own_pass)
       {
         const ExactSum dissipated = advance(step, dt, f, v, d);
         compute_step_forces(step + 1, next_time, dt, d, v, f, strain_energy);

@@ -32,7 +32,7 @@ namespace GrainFrac
       unsigned int maximum_steps;            // 0: no limit
       unsigned int power_iterations;
       unsigned int stability_check_interval; // steps
-      bool         three_passes; // Step order: the first versions' step
+      std::string  step_order; // one sweep, update in the sweep, three passes
     } time_stepping;
 
     /** Subsection `Output'. */

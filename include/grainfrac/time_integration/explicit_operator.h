@@ -56,7 +56,10 @@ namespace GrainFrac
      * ghost slots; brings the ghost slots of @p displacement up to date and
      * advances the law's history to it. With @p strain_energy, the grains'
      * strain energy on this rank is added there, from the same pass
-     * (ElasticGrainOperator::apply()).
+     * (ElasticGrainOperator::apply()). @p before_cell_forces(first, end),
+     * if given, runs on each range of owned cell batches just before their
+     * grain forces (the update of UpdatePlacement::in_sweep); the ghost
+     * exchange starts before it.
      */
     void
     internal_forces(AlignedDoubles &displacement,
@@ -82,6 +85,28 @@ namespace GrainFrac
     set_force_order(const ForceOrder order)
     {
       force_order = order;
+    }
+
+    /** Where advance_and_compute_forces() runs the update of one_sweep. */
+    enum class UpdatePlacement
+    {
+      /**
+       * As a pass of its own before the sweep of the forces (the default:
+       * measured as fast or faster, doc/benchmark.md, "The update in the
+       * sweep").
+       */
+      own_pass,
+      /**
+       * Inside the sweep, each chunk of cells just before its grain forces:
+       * the same bits.
+       */
+      in_sweep
+    };
+
+    void
+    set_update_placement(const UpdatePlacement placement)
+    {
+      update_placement = placement;
     }
 
     /**
@@ -114,13 +139,13 @@ namespace GrainFrac
 
     /**
      * One step of the time loop: advance() from step @p step to the next,
-     * then compute_step_forces() of step @p step + 1 at @p next_time, in
-     * one sweep: each block of cells moves just before its grain forces (the
-     * cells that other ranks read first, before their values are sent), so
-     * that the update reads f and writes d while the sweep has them in
-     * cache. The same bits as the two calls, which ForceOrder::three_passes
-     * makes (internal_forces(): a face waits for both its cells). Returns
-     * the energy the mass damping dissipated on this rank (J).
+     * then compute_step_forces() of step @p step + 1 at @p next_time. With
+     * UpdatePlacement::in_sweep in one sweep: each chunk of cells moves just
+     * before its grain forces (the cells that other ranks read, and those a
+     * face reads before their own block, first), so that the update reads f
+     * and writes d while the sweep has them in cache; the same bits as the
+     * two calls. Returns the energy the mass damping dissipated on this rank
+     * (J).
      */
     ExactSum
     advance_and_compute_forces(unsigned int    step,
@@ -180,7 +205,8 @@ namespace GrainFrac
     BoundaryConditions          *loads;
     const MassMatrix            *mass;
     CentralDifference            time_integrator;
-    ForceOrder                   force_order = ForceOrder::one_sweep;
+    ForceOrder                   force_order      = ForceOrder::one_sweep;
+    UpdatePlacement              update_placement = UpdatePlacement::own_pass;
     // The tied platen nodes' pressures (BoundaryConditions::apply_friction).
     AlignedDoubles friction_scratch;
   };
