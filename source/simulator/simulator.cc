@@ -998,8 +998,8 @@ namespace GrainFrac
       phases.emplace_back("postprocessor " + name, seconds);
     phases.emplace_back("checkpoints", timing.checkpoint_time);
     phases.emplace_back("progress", timing.progress_time);
-    // The rest: the forces of the first step, the loop's own bookkeeping
-    // and the postprocessors' finish().
+    // The rest: the forces of the first step and the loop's own
+    // bookkeeping.
     double timed = 0;
     for (const auto &phase : phases)
       timed += phase.second;

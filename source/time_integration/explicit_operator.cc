@@ -23,12 +23,10 @@ namespace GrainFrac
   namespace
   {
     /**
-     * The cell batches updated at a time inside a block of the sweep, each
-     * chunk just before its grain forces. Measured (doc/benchmark.md, "The
-     * update in the sweep"): 16 batches made the elastic step at 512,000
-     * grains 1.05 to 1.07 times faster than the update as its own pass, and
-     * at 64,000 grains 0.96 times as fast; 64 batches gave 1.00 and 0.99,
-     * a whole block of 128 0.95 and 0.94.
+     * The cell batches updated at a time inside a block of the sweep
+     * (UpdatePlacement::in_sweep), each chunk just before its grain forces:
+     * the best of the sizes measured (doc/benchmark.md, "The update in the
+     * sweep"; whole blocks of 128 were slower).
      */
     constexpr unsigned int update_chunk_batches = 16;
 
@@ -214,7 +212,7 @@ namespace GrainFrac
     // The cells that neighbouring ranks read move first, so that their
     // displacement travels while the sweep runs, and so do those that a
     // face reads before their own block (a deferred side); every other
-    // block of cells moves just before its grain forces, while its rows are
+    // chunk of cells moves just before its grain forces, while its rows are
     // in cache. The update of a batch reads only its own f_n, complete
     // since the last step, and a face runs after the grain forces of the
     // cells it adds to: no force of the new step reads a displacement of
@@ -225,7 +223,7 @@ namespace GrainFrac
       update(first, end);
     const auto update_unsent = [&](const unsigned int first,
                                    const unsigned int end) {
-      // The first sent range that ends after @p b.
+      // The first of the ranges moved first that ends after @p first.
       auto range =
         std::upper_bound(sent.begin(),
                          sent.end(),
