@@ -831,7 +831,7 @@ namespace GrainFrac
     state.strain_energy_step =
       records.energies ? state.step : state.invalid_step;
     state.normal_force_step =
-      records.normal_forces && !law->recorded_normal_forces().empty()
+      records.normal_forces && law->normal_forces_recorded()
         ? state.step
         : state.invalid_step;
   }
@@ -982,6 +982,9 @@ namespace GrainFrac
               << "%, " << std::setprecision(1) << std::max(0., left)
               << " s left   " << std::flush;
         std::cout.unsetf(std::ios_base::floatfield);
+        // The rows so far reach history.csv with the progress line at the
+        // latest (HistoryFile).
+        run_output.history->flush();
         schedules.progress.done();
       }
   }

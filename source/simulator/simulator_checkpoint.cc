@@ -250,7 +250,11 @@ namespace GrainFrac
     bool restored_normal_forces = false;
     if (postprocessors.needs_interface_normal_forces())
       {
-        unsigned int recorded = state.normal_force_step == state.step ? 1 : 0;
+        // The same on every rank (a rank without faces records nothing but
+        // has recorded); the maximum makes sure, since the records below are
+        // written by all ranks together.
+        unsigned int recorded = dealii::Utilities::MPI::max(
+          state.normal_force_step == state.step ? 1u : 0u, mpi_communicator);
         archive.value("interface_normal_forces_recorded", recorded);
         if (recorded == 1)
           {

@@ -10,6 +10,7 @@
 #include <grainfrac/interfaces/interface_kernel.h>
 #include <grainfrac/interfaces/interface_set.h>
 
+#include <algorithm>
 #include <functional>
 #include <iterator>
 #include <map>
@@ -207,6 +208,17 @@ namespace GrainFrac
        * simd_width + lane; lanes that carry no face hold 0), if it recorded
        * them; empty otherwise.
        */
+      /**
+       * Whether the last add_all_forces() recorded the normal forces: the
+       * same on every rank, a rank without faces included (whose record is
+       * empty).
+       */
+      bool
+      normal_forces_recorded() const
+      {
+        return normal_force_record_complete;
+      }
+
       const AlignedDoubles &
       recorded_normal_forces() const
       {

@@ -187,8 +187,8 @@ namespace GrainFrac
 
     /**
      * restore_prescribed() on the components of the owned batches
-     * [first_batch, end_batch) only: the explicit step restores each block
-     * of cells just after its update.
+     * [first_batch, end_batch) only: the explicit step with the update in
+     * the sweep restores each range of cells just after its update.
      */
     void
     restore_prescribed(double          time_step,

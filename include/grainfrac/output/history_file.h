@@ -17,12 +17,13 @@ namespace GrainFrac
   /**
    * history.csv: one row per history time, `time`, `step`, then the columns
    * the postprocessors add, in the order of the first row. Rank 0 writes;
-   * the values are already reduced over all ranks. A row reaches the file
-   * at most flush_interval after it is written (a flush per row, a system
-   * call, costs a small case as much as its step), and all rows before
-   * every checkpoint (flush()) and when the file closes, which an error
-   * and a stop signal do too: a run that stops early keeps its history,
-   * and one can follow a run's rows as they come.
+   * the values are already reduced over all ranks. The rows reach the file
+   * with the first row written flush_interval or more after the last
+   * flush (a flush per row, a system call, costs a small case as much as
+   * its step), with every progress line, before every checkpoint (flush())
+   * and when the file closes, which an error and a stop signal do too: a
+   * run that stops early keeps its history, and one can follow a run's
+   * rows as they come.
    */
   class HistoryFile
   {

@@ -46,8 +46,9 @@ namespace GrainFrac
     /**
      * Advances @p velocity by @p velocity_step (dt, or dt/2 in the first
      * step) and @p displacement by @p displacement_step, for the owned
-     * batches [first_batch, end_batch) of @p layout (all by default; the
-     * explicit step updates a block of cells just before its forces).
+     * batches [first_batch, end_batch) of @p layout (all by default; with
+     * the update in the sweep the explicit step updates each chunk of cells
+     * just before its forces).
      */
     UpdateResult
     update(const DofLayout      &layout,
