@@ -42,7 +42,7 @@ set(GRAINFRAC_TEST_ENVIRONMENT
   "OMPI_MCA_rmaps_base_oversubscribe=1")
 
 # Cases that hold on any partition run on one rank and again on three.
-set(GRAINFRAC_THREE_RANK_UNIT_TESTS sweep_versus_passes)
+set(GRAINFRAC_THREE_RANK_UNIT_TESTS sweep_versus_passes specimen_ties_split)
 foreach(unit_test ${GRAINFRAC_THREE_RANK_UNIT_TESTS})
   add_test(NAME unit/${unit_test}/np3
     COMMAND ${GRAINFRAC_MPIEXEC} -np 3 $<TARGET_FILE:grainfrac-unit-tests>
@@ -67,7 +67,7 @@ foreach(case wave_in_bar energy_conservation stability mpi_consistency
              heterogeneity_study uniaxial_compression restart input_fuzz
              named_instances benchmark_operators grain_structure granite_gbm pre_stress
              triaxial_compression dynamic_pre_stress strength_definitions
-             mineral_phases platen_friction step_order)
+             mineral_phases platen_friction step_order extrinsic_intact)
   add_test(NAME run/${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${case}.py)
   set_tests_properties(run/${case} PROPERTIES
@@ -118,7 +118,7 @@ set_tests_properties(run/spalling_dispersion PROPERTIES
 set_tests_properties(run/mpi_consistency run/weibull_partition
   run/heterogeneity_study run/spalling_bar run/restart run/input_fuzz
   run/hdf5_output run/benchmark_operators run/granite_gbm run/pre_stress
-  run/brazilian_test run/platen_friction run/step_order
+  run/brazilian_test run/platen_friction run/step_order run/extrinsic_intact
   PROPERTIES
   PROCESSORS 2)
 # The example plugins are built the way a user builds them: against GrainFrac

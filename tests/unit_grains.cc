@@ -781,4 +781,225 @@ namespace
                   " % of the Poisson-Voronoi structure");
       }
   }
+  // A specimen tied as one body (extrinsic insertion's start) and parted at
+  // inserted faces: each vertex's copies form the groups of the cells that
+  // intact faces through the vertex join, the same groups on every number
+  // of ranks, whether the faces come in one split or in two.
+  namespace
+  {
+    /** A group as the sorted (cell key, node) of its members. */
+    using CanonicalGroup = std::vector<std::pair<std::uint64_t, unsigned int>>;
+
+    /** Whether the face of key @p key is inserted in this test. */
+    bool
+    chosen_for_insertion(const std::uint64_t key, const double share)
+    {
+      return unit_interval(mix_bits(key + golden_gamma)) < share;
+    }
+
+    /**
+     * The groups of a specimen-wide tie of @p coarse after splitting it at
+     * the faces chosen_for_insertion() picks, in @p rounds calls of split()
+     * with the chosen faces of ever larger shares; every group once (on the
+     * rank that owns its smallest member), gathered on rank 0.
+     */
+    std::vector<CanonicalGroup>
+    parted_groups(const dealii::Triangulation<3> &coarse,
+                  const MPI_Comm                  communicator,
+                  const std::vector<double>      &shares,
+                  unsigned int                   &n_parted)
+    {
+      GrainAssembly assembly(communicator);
+      assembly.mesh().copy_triangulation(coarse);
+      GrainMaterials           materials;
+      dealii::ParameterHandler prm;
+      GrainMaterials::declare_parameters(prm);
+      materials.parse_parameters(prm);
+      assembly.distribute(materials, true, GrainNodeTies::Scope::specimen);
+      const auto &layout = assembly.layout();
+      n_parted           = 0;
+      for (const double share : shares)
+        {
+          std::vector<std::uint64_t> inserted;
+          for (unsigned int s = 0; s < layout.n_slots(); ++s)
+            if (!layout.is_padding(s))
+              {
+                const auto &cell = layout.cell(s);
+                for (const unsigned int f : cell->face_indices())
+                  if (!cell->at_boundary(f))
+                    {
+                      const unsigned int other = layout.slot(cell->neighbor(f));
+                      if (other == DofLayout::invalid_slot ||
+                          layout.cell_key(other) < layout.cell_key(s))
+                        continue;
+                      const std::uint64_t key = layout.cell_key(s) * 8 + f;
+                      if (chosen_for_insertion(key, share))
+                        inserted.push_back(key);
+                    }
+              }
+          std::sort(inserted.begin(), inserted.end());
+          n_parted += assembly.ties().split(inserted);
+        }
+      const auto &ties = assembly.ties();
+      // Per group: its size, then (cell key, node) pairs.
+      std::vector<std::uint64_t> flat;
+      for (unsigned int g = 0; g < ties.n_groups(); ++g)
+        {
+          CanonicalGroup group;
+          const auto [first, end] = ties.members(g);
+          for (const std::uint32_t *m = first; m != end; ++m)
+            {
+              const auto [slot, node] = GrainNodeTies::slot_and_node(*m);
+              group.emplace_back(layout.cell_key(slot), node);
+            }
+          std::sort(group.begin(), group.end());
+          // Counted on the rank that owns the smallest member.
+          const auto [slot, node] = GrainNodeTies::slot_and_node(
+            *std::min_element(first, end, [&](const auto a, const auto b) {
+              const auto sa = GrainNodeTies::slot_and_node(a);
+              const auto sb = GrainNodeTies::slot_and_node(b);
+              return std::make_pair(layout.cell_key(sa.first), sa.second) <
+                     std::make_pair(layout.cell_key(sb.first), sb.second);
+            }));
+          (void)node;
+          if (layout.is_ghost(slot))
+            continue;
+          flat.push_back(group.size());
+          for (const auto &[key, n] : group)
+            {
+              flat.push_back(key);
+              flat.push_back(n);
+            }
+        }
+      const auto gathered = dealii::Utilities::MPI::gather(communicator, flat);
+      std::vector<CanonicalGroup> groups;
+      for (const auto &part : gathered)
+        for (std::size_t i = 0; i < part.size();)
+          {
+            const std::size_t size = std::size_t(part[i++]);
+            CanonicalGroup    group;
+            for (std::size_t k = 0; k < size; ++k, i += 2)
+              group.emplace_back(part[i], unsigned(part[i + 1]));
+            groups.push_back(group);
+          }
+      std::sort(groups.begin(), groups.end());
+      return groups;
+    }
+  } // namespace
+
+  GRAINFRAC_UNIT_TEST(specimen_ties_split)
+  {
+    const unsigned int rank =
+      dealii::Utilities::MPI::this_mpi_process(MPI_COMM_WORLD);
+    // A bar of 6 x 3 x 3 cells parted at its middle cross-section: every
+    // vertex off that plane is one group of all its copies; on the plane,
+    // the copies of each side form one group where a side has two or more:
+    // the 4 inner vertices of the 4 x 4 plane and its 8 edge vertices part
+    // into two groups each, its 4 corners (one copy a side) leave the ties.
+    {
+      dealii::Triangulation<3> bar;
+      dealii::GridGenerator::subdivided_hyper_rectangle(bar,
+                                                        {6, 3, 3},
+                                                        dealii::Point<3>(),
+                                                        {0.06, 0.03, 0.03});
+      GrainAssembly assembly(MPI_COMM_WORLD);
+      assembly.mesh().copy_triangulation(bar);
+      GrainMaterials           materials;
+      dealii::ParameterHandler prm;
+      GrainMaterials::declare_parameters(prm);
+      materials.parse_parameters(prm);
+      assembly.distribute(materials, true, GrainNodeTies::Scope::specimen);
+      const auto                &layout = assembly.layout();
+      std::vector<std::uint64_t> middle;
+      for (unsigned int s = 0; s < layout.n_slots(); ++s)
+        if (!layout.is_padding(s) &&
+            std::abs(layout.cell(s)->center()[0] - 0.025) < 1e-9)
+          {
+            // The key is the minus (smaller-key) cell's and its face's.
+            const auto        &cell  = layout.cell(s);
+            const unsigned int other = layout.slot(cell->neighbor(1));
+            if (other == DofLayout::invalid_slot)
+              continue; // a ghost whose neighbour this rank does not hold
+            middle.push_back(layout.cell_key(other) < layout.cell_key(s)
+                               ? layout.cell_key(other) * 8 +
+                                   cell->neighbor_of_neighbor(1)
+                               : layout.cell_key(s) * 8 + 1);
+          }
+      std::sort(middle.begin(), middle.end());
+      const auto count_groups = [&]() {
+        unsigned long long counted = 0, copies = 0;
+        const auto        &ties = assembly.ties();
+        for (unsigned int g = 0; g < ties.n_groups(); ++g)
+          {
+            const auto [first, end] = ties.members(g);
+            // Once, on the rank that owns the first member (members are in
+            // key order).
+            if (layout.is_ghost(GrainNodeTies::slot_and_node(*first).first))
+              continue;
+            ++counted;
+            copies += end - first;
+          }
+        return std::make_pair(
+          dealii::Utilities::MPI::sum(counted, MPI_COMM_WORLD),
+          dealii::Utilities::MPI::sum(copies, MPI_COMM_WORLD));
+      };
+      const auto [before, copies_before] = count_groups();
+      // Vertices of a 7 x 4 x 4 grid with more than one copy: all but the
+      // 8 corners.
+      check(before == 7 * 4 * 4 - 8 && copies_before == 6 * 3 * 3 * 8 - 8,
+            "the whole bar tied: " + std::to_string(before) + " groups of " +
+              std::to_string(copies_before) + " copies (expected 104 and 424)");
+      const unsigned int parted =
+        dealii::Utilities::MPI::sum(assembly.ties().split(middle) > 0 ? 1u : 0u,
+                                    MPI_COMM_WORLD);
+      const auto [after, copies_after] = count_groups();
+      check(parted > 0 && after == before + 12 - 4 &&
+              copies_after == copies_before - 4 * 2,
+            "parted at the middle cross-section: " + std::to_string(after) +
+              " groups of " + std::to_string(copies_after) +
+              " copies (expected 112 and 416)");
+      // Every group's members are on one side.
+      bool one_side = true;
+      for (unsigned int g = 0; g < assembly.ties().n_groups(); ++g)
+        {
+          const auto [first, end] = assembly.ties().members(g);
+          const auto side         = [&](const std::uint32_t m) {
+            return layout.cell(GrainNodeTies::slot_and_node(m).first)
+                     ->center()[0] < 0.03;
+          };
+          for (const std::uint32_t *m = first; m != end; ++m)
+            one_side = one_side && side(*m) == side(*first);
+        }
+      check(one_side, "no group joins copies across the parted section");
+    }
+
+    // Random faces of a flattened ball (cells of several orientations),
+    // inserted in one split or in two: the groups gathered from all ranks
+    // equal those of the same mesh on one rank.
+    const auto   ball        = flattened_ball();
+    unsigned int parted_here = 0, parted_serial = 0, parted_twice = 0;
+    const auto groups = parted_groups(ball, MPI_COMM_WORLD, {0.3}, parted_here);
+    const auto in_two_rounds =
+      parted_groups(ball, MPI_COMM_WORLD, {0.1, 0.3}, parted_twice);
+    if (rank == 0)
+      {
+        const auto serial =
+          parted_groups(ball, MPI_COMM_SELF, {0.3}, parted_serial);
+        std::size_t tied_copies = 0;
+        for (const auto &group : serial)
+          tied_copies += group.size();
+        check(parted_serial > 1000 && groups == serial,
+              "the groups of " +
+                std::to_string(
+                  dealii::Utilities::MPI::n_mpi_processes(MPI_COMM_WORLD)) +
+                " rank(s) are those of one (" + std::to_string(groups.size()) +
+                " against " + std::to_string(serial.size()) + " groups, " +
+                std::to_string(tied_copies) + " tied copies, " +
+                std::to_string(parted_serial) + " groups parted)");
+        check(in_two_rounds == serial,
+              "split in two rounds (10 % of the faces, then 30 %) gives the "
+              "groups of one round");
+      }
+  }
+
 } // namespace

@@ -25,16 +25,21 @@ namespace GrainFrac
   }
 
   void
-  GrainAssembly::distribute(const GrainMaterials &materials,
-                            const bool            build_operator)
+  GrainAssembly::distribute(const GrainMaterials      &materials,
+                            const bool                 build_operator,
+                            const GrainNodeTies::Scope tie_scope)
   {
     grain_materials = materials;
     if (dofs.n_dofs() == 0)
       distribute_dofs();
-    // The cells of a grain of many cells share their nodes: the layout
-    // numbers them so that GrainNodeTies can make them one node.
+    // The cells of a grain of many cells share their nodes (all cells do in
+    // a specimen that starts continuous): the layout holds the ghost cells
+    // around each owned vertex so that GrainNodeTies can make them one node.
     DofLayout::SharesNodes shares_nodes;
-    if (grains_of_cells.ties_nodes())
+    if (tie_scope == GrainNodeTies::Scope::specimen)
+      shares_nodes = [](const DofLayout::CellIterator &,
+                        const DofLayout::CellIterator &) { return true; };
+    else if (grains_of_cells.ties_nodes())
       shares_nodes = [this](const DofLayout::CellIterator &a,
                             const DofLayout::CellIterator &b) {
         return grains_of_cells.shares_nodes(a, b);
@@ -45,7 +50,7 @@ namespace GrainFrac
                        shares_nodes);
     if (build_operator)
       build_grain_operator();
-    node_ties.reinit(cell_layout, grains_of_cells);
+    node_ties.reinit(cell_layout, grains_of_cells, tie_scope);
   }
 
   void

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <tuple>
+#include <unordered_map>
 
 namespace GrainFrac
 {
@@ -18,7 +19,9 @@ namespace GrainFrac
   }
 
   void
-  GrainNodeTies::reinit(const DofLayout &layout, const GrainMap &grains)
+  GrainNodeTies::reinit(const DofLayout &layout,
+                        const GrainMap  &grains,
+                        const Scope      scope)
   {
     this->layout = &layout;
     group_start.clear();
@@ -32,7 +35,7 @@ namespace GrainFrac
                                         communicator) < 4294967296.,
             "GrainNodeTies: more than 2^32 nodal values on one rank; run on "
             "more ranks.");
-    if (grains.ties_nodes())
+    if (grains.ties_nodes() || scope == Scope::specimen)
       {
         // (grain, vertex, cell key, node, offset) of every node copy.
         using Copy = std::tuple<std::uint64_t,
@@ -47,7 +50,9 @@ namespace GrainFrac
             {
               const auto &cell = layout.cell(s);
               for (unsigned int n = 0; n < DofLayout::nodes_per_cell; ++n)
-                copies.emplace_back(grains.grain_id(cell),
+                copies.emplace_back(scope == Scope::specimen
+                                      ? std::uint64_t(0)
+                                      : grains.grain_id(cell),
                                     cell->vertex_index(n),
                                     layout.cell_key(s),
                                     n,
@@ -104,10 +109,187 @@ namespace GrainFrac
         if (group_start.size() == 1)
           group_start.clear();
       }
+    index_groups();
     any_rank_ties =
       dealii::Utilities::MPI::max(n_groups() > 0 ? 1 : 0, communicator) > 0;
     any_rank_shares =
       dealii::Utilities::MPI::max(shares ? 1 : 0, communicator) > 0;
+  }
+
+  void
+  GrainNodeTies::index_groups()
+  {
+    group_of_copy.assign(std::size_t(layout->n_slots()) *
+                           DofLayout::nodes_per_cell,
+                         no_group);
+    for (unsigned int g = 0; g < n_groups(); ++g)
+      for (std::uint32_t m = group_start[g]; m < group_start[g + 1]; ++m)
+        {
+          const auto [slot, node] = slot_and_node(member_offsets[m]);
+          group_of_copy[std::size_t(slot) * DofLayout::nodes_per_cell + node] =
+            g;
+        }
+  }
+
+  namespace
+  {
+    /** Find of a union-find over indices, with path halving. */
+    unsigned int
+    root_of(std::vector<unsigned int> &parent, unsigned int i)
+    {
+      while (parent[i] != i)
+        i = parent[i] = parent[parent[i]];
+      return i;
+    }
+
+    /**
+     * The face of a hexahedron's reference cell in direction @p d that
+     * holds its vertex @p n (lexicographic numbering: bit d of n is the
+     * side).
+     */
+    unsigned int
+    face_through_vertex(const unsigned int n, const unsigned int d)
+    {
+      return 2 * d + ((n >> d) & 1u);
+    }
+  } // namespace
+
+  unsigned int
+  GrainNodeTies::split(const std::vector<std::uint64_t> &inserted_faces)
+  {
+    Assert(std::is_sorted(inserted_faces.begin(), inserted_faces.end()),
+           dealii::ExcMessage("inserted face keys must be sorted"));
+    if (n_groups() == 0 || inserted_faces.empty())
+      return 0;
+    if (slot_of_cell_key.empty())
+      for (unsigned int s = 0; s < layout->n_slots(); ++s)
+        if (!layout->is_padding(s))
+          slot_of_cell_key.emplace(layout->cell_key(s), s);
+
+    const auto is_inserted = [&](const std::uint64_t key) {
+      return std::binary_search(inserted_faces.begin(),
+                                inserted_faces.end(),
+                                key);
+    };
+    // The groups at the vertices of the faces inserted since the last
+    // call: found from each face's minus cell, present on this rank
+    // wherever a group at one of its vertices is (a group has an owned
+    // member, and the layout holds every cell around an owned cell's
+    // vertices).
+    std::vector<bool> affected(n_groups(), false);
+    bool              any_affected = false;
+    for (auto key = inserted_faces.begin(); key != inserted_faces.end(); ++key)
+      {
+        if (std::binary_search(parted_faces.begin(), parted_faces.end(), *key))
+          continue;
+        const auto minus = slot_of_cell_key.find(*key / 8);
+        if (minus == slot_of_cell_key.end())
+          continue;
+        const unsigned int face = *key % 8, direction = face / 2;
+        for (unsigned int n = 0; n < DofLayout::nodes_per_cell; ++n)
+          if (face_through_vertex(n, direction) == face)
+            {
+              const unsigned int g = group_of_copy[std::size_t(minus->second) *
+                                                     DofLayout::nodes_per_cell +
+                                                   n];
+              if (g != no_group)
+                affected[g] = any_affected = true;
+            }
+      }
+    parted_faces = inserted_faces;
+    if (!any_affected)
+      return 0;
+
+    std::vector<std::uint32_t> new_start = {0}, new_members;
+    new_members.reserve(member_offsets.size());
+    std::vector<std::uint8_t> new_prescribed;
+    unsigned int              n_parted = 0;
+    for (unsigned int g = 0; g < n_groups(); ++g)
+      {
+        const std::uint32_t first = group_start[g], end = group_start[g + 1];
+        if (!affected[g])
+          {
+            new_members.insert(new_members.end(),
+                               member_offsets.begin() + first,
+                               member_offsets.begin() + end);
+            new_start.push_back(new_members.size());
+            if (!prescribed_components.empty())
+              new_prescribed.push_back(prescribed_components[g]);
+            continue;
+          }
+        // Join the members whose cells meet in a face through the vertex
+        // that is not inserted.
+        const unsigned int        size = end - first;
+        std::vector<unsigned int> parent(size);
+        for (unsigned int i = 0; i < size; ++i)
+          parent[i] = i;
+        for (unsigned int i = 0; i < size; ++i)
+          {
+            const auto [slot, node] = slot_and_node(member_offsets[first + i]);
+            const auto &cell        = layout->cell(slot);
+            for (unsigned int d = 0; d < 3; ++d)
+              {
+                const unsigned int f = face_through_vertex(node, d);
+                if (cell->at_boundary(f))
+                  continue;
+                const unsigned int other = layout->slot(cell->neighbor(f));
+                if (other == DofLayout::invalid_slot)
+                  continue;
+                const bool this_is_minus =
+                  layout->cell_key(slot) < layout->cell_key(other);
+                if (!this_is_minus)
+                  continue; // the face is looked at from its minus side
+                if (is_inserted(layout->cell_key(slot) * 8 + f))
+                  continue;
+                for (unsigned int j = 0; j < size; ++j)
+                  if (slot_and_node(member_offsets[first + j]).first == other)
+                    parent[root_of(parent, i)] = root_of(parent, j);
+              }
+          }
+        // The parts, each in the order of the group's members.
+        std::vector<unsigned int> roots;
+        for (unsigned int i = 0; i < size; ++i)
+          roots.push_back(root_of(parent, i));
+        std::vector<unsigned int> distinct = roots;
+        std::sort(distinct.begin(), distinct.end());
+        distinct.erase(std::unique(distinct.begin(), distinct.end()),
+                       distinct.end());
+        if (distinct.size() > 1)
+          ++n_parted;
+        // Parts in the order of their first member.
+        std::vector<std::pair<unsigned int, unsigned int>> first_of_part;
+        for (const unsigned int r : distinct)
+          first_of_part.emplace_back(
+            unsigned(std::find(roots.begin(), roots.end(), r) - roots.begin()),
+            r);
+        std::sort(first_of_part.begin(), first_of_part.end());
+        for (const auto &part : first_of_part)
+          {
+            const std::size_t before = new_members.size();
+            bool              owned  = false;
+            for (unsigned int i = 0; i < size; ++i)
+              if (roots[i] == part.second)
+                {
+                  new_members.push_back(member_offsets[first + i]);
+                  owned = owned || member_offsets[first + i] < owned_end;
+                }
+            if (new_members.size() - before < 2 || !owned)
+              {
+                new_members.resize(before);
+                continue;
+              }
+            new_start.push_back(new_members.size());
+            if (!prescribed_components.empty())
+              new_prescribed.push_back(prescribed_components[g]);
+          }
+      }
+    group_start.swap(new_start);
+    member_offsets.swap(new_members);
+    prescribed_components.swap(new_prescribed);
+    if (group_start.size() == 1)
+      group_start.clear();
+    index_groups();
+    return n_parted;
   }
 
   void

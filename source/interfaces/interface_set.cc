@@ -82,12 +82,13 @@ namespace GrainFrac
                        const GrainMaterials                  &materials,
                        const GrainMap                        &grain_map,
                        const StiffnessParameters             &parameters,
-                       const InterfaceProperties::Parameters &properties)
+                       const InterfaceProperties::Parameters &properties,
+                       const FaceFilter                      &present)
   {
     this->layout = &layout;
     nodal        = parameters.nodal_integration;
 
-    std::vector<FaceCandidate>     candidates = find_faces(grain_map);
+    std::vector<FaceCandidate>     candidates = find_faces(grain_map, present);
     const std::vector<std::size_t> index_of_candidate =
       arrange_batches(candidates);
     allocate_batches();
@@ -106,7 +107,8 @@ namespace GrainFrac
   }
 
   std::vector<InterfaceSet::FaceCandidate>
-  InterfaceSet::find_faces(const GrainMap &grain_map) const
+  InterfaceSet::find_faces(const GrainMap   &grain_map,
+                           const FaceFilter &present) const
   {
     // The faces with the reference direction of each side.
     const DofLayout           &layout = *this->layout;
@@ -131,6 +133,11 @@ namespace GrainFrac
             if (inner && !this_is_minus)
               continue;
             const unsigned int neighbor_face = cell->neighbor_of_neighbor(f);
+            if (present &&
+                !present(this_is_minus ? layout.cell_key(s) * 8 + f
+                                       : layout.cell_key(neighbor_slot) * 8 +
+                                           neighbor_face))
+              continue;
             if (this_is_minus)
               candidates.push_back(
                 FaceCandidate{s, neighbor_slot, f, neighbor_face, inner});

@@ -38,8 +38,14 @@ namespace GrainFrac
     json << "{\n"
          << "  \"cells\": " << run.cells << ",\n"
          << "  \"grains\": " << structure.n_grains << ",\n"
-         << "  \"interfaces\": " << run.interfaces << ",\n"
-         << "  \"grain_structure\": {\n"
+         << "  \"interfaces\": " << run.interfaces << ",\n";
+    // Said of extrinsic runs only: the intrinsic summary stays as it was.
+    if (run.insertion == "extrinsic")
+      json << "  \"insertion\": \"extrinsic\",\n"
+           << "  \"tied_faces\": " << run.tied_faces << ",\n"
+           << "  \"inserted_interface_time_step_limit\": "
+           << run.limits.candidate_interface << ",\n";
+    json << "  \"grain_structure\": {\n"
          << "    \"mean_grain_size\": " << structure.mean_grain_size << ",\n"
          << "    \"mean_equivalent_diameter\": "
          << structure.mean_equivalent_diameter << ",\n"

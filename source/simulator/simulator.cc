@@ -71,6 +71,19 @@ namespace GrainFrac
                       "The traction-separation law of the cohesive interfaces "
                       "on every face between two grains." +
                         InterfaceLaws::Registry::instance().documentation());
+    prm.declare_entry(
+      "Insertion",
+      "intrinsic",
+      dealii::Patterns::Selection("intrinsic|extrinsic"),
+      "How the interfaces come to be (no unit). intrinsic: every face "
+      "between two grains carries an interface from the start, with its "
+      "initial stiffness (the paper's model). extrinsic: the specimen starts "
+      "as one continuous body, the nodes of every face tied as inside a "
+      "grain of many cells, with no interface compliance and the stable "
+      "step of the continuum (doc/method.md, \"Extrinsic insertion\"). "
+      "The insertion of interfaces where the stress reaches the strength is "
+      "not in this version: extrinsic runs the intact body only, with Law = "
+      "linear elastic.");
     InterfaceSet::StiffnessParameters::declare_parameters(prm);
     InterfaceProperties::Parameters::declare_parameters(prm);
     InterfaceLaws::Registry::instance().declare_all_parameters(prm);
@@ -129,6 +142,13 @@ namespace GrainFrac
 
     prm.enter_subsection("Interfaces");
     const std::string law_name = prm.get("Law");
+    model.extrinsic            = prm.get("Insertion") == "extrinsic";
+    require(!model.extrinsic || law_name == "linear elastic",
+            "Interfaces/Insertion = extrinsic with Law = " + law_name +
+              ": this version ties every face and inserts no interface yet, "
+              "so a law that breaks would never act. Use Law = linear "
+              "elastic for the intact continuous body, or Insertion = "
+              "intrinsic.");
     model.stiffness_parameters.parse_parameters(prm);
     model.interface_properties.parse_parameters(prm);
     law = InterfaceLaws::Registry::instance().create_and_parse(law_name,
@@ -234,25 +254,50 @@ namespace GrainFrac
     check_grain_structure();
     end_phase("grain structure");
 
-    grain_assembly.distribute(model.materials);
+    // Extrinsic insertion starts from one continuous body: every face tied.
+    grain_assembly.distribute(model.materials,
+                              true,
+                              model.extrinsic ? GrainNodeTies::Scope::specimen
+                                              : GrainNodeTies::Scope::grains);
     const auto &layout = grain_assembly.layout();
     end_phase("layout and grains");
+    const auto count_interfaces = [this](const InterfaceSet &set) {
+      unsigned long long counted = 0;
+      for (unsigned int b = 0; b < set.n_batches(); ++b)
+        for (unsigned int l = 0; l < simd_width; ++l)
+          counted += set.count_weight(b)[l] > 0 ? 1 : 0;
+      return dealii::Utilities::MPI::sum(counted, mpi_communicator);
+    };
+    // Extrinsic: the faces that could become interfaces, counted and with
+    // the stable step their initial stiffness would need once inserted;
+    // the run's set holds the inserted ones (none yet).
+    double candidate_step_limit = std::numeric_limits<double>::max();
+    if (model.extrinsic)
+      {
+        InterfaceSet candidates;
+        candidates.reinit(layout,
+                          grain_assembly.grains(),
+                          grain_assembly.materials(),
+                          grain_assembly.grain_map(),
+                          model.stiffness_parameters,
+                          model.interface_properties);
+        candidate_count = count_interfaces(candidates);
+        candidate_step_limit =
+          dealii::Utilities::MPI::min(candidates.local_time_step_limit(),
+                                      mpi_communicator);
+      }
     interface_set.reinit(layout,
                          grain_assembly.grains(),
                          grain_assembly.materials(),
                          grain_assembly.grain_map(),
                          model.stiffness_parameters,
-                         model.interface_properties);
+                         model.interface_properties,
+                         model.extrinsic
+                           ? InterfaceSet::FaceFilter(
+                               [](const std::uint64_t) { return false; })
+                           : InterfaceSet::FaceFilter());
     law->initialize(interface_set);
-    interface_count = dealii::Utilities::MPI::sum(
-      [&]() {
-        unsigned long long counted = 0;
-        for (unsigned int b = 0; b < interface_set.n_batches(); ++b)
-          for (unsigned int l = 0; l < simd_width; ++l)
-            counted += interface_set.count_weight(b)[l] > 0 ? 1 : 0;
-        return counted;
-      }(),
-      mpi_communicator);
+    interface_count = count_interfaces(interface_set);
     end_phase("interfaces");
 
     state.d                = layout.make_vector();
@@ -295,6 +340,8 @@ namespace GrainFrac
                                 mass_operator.blended(),
                                 mpi_communicator,
                                 parameters.time_stepping.power_iterations);
+    if (model.extrinsic)
+      limits.candidate_interface = candidate_step_limit;
     end_phase("stable step");
     choose_time_step();
     report_setup();
@@ -425,11 +472,22 @@ namespace GrainFrac
             pcout << "  warning: " << warning.str() << "\n";
           }
       }
+    if (model.extrinsic)
+      pcout << "  extrinsic insertion: the specimen starts continuous, "
+            << candidate_count
+            << " faces tied (the faces that intrinsic insertion would make "
+               "interfaces), none inserted\n";
     pcout << std::scientific << std::setprecision(4)
-          << "  stable step: bulk limit h_e/c_p = " << limits.bulk
-          << " s, interface limit = "
-          << limits.interface << " s, eigenvalue limit (grains + interfaces) = "
-          << limits.eigenvalue_step << " s (" << limits.iterations
+          << "  stable step: bulk limit h_e/c_p = " << limits.bulk;
+    if (model.extrinsic)
+      pcout << " s, interface limit of the tied faces once inserted = "
+            << limits.candidate_interface
+            << " s, eigenvalue limit (grains, faces tied) = ";
+    else
+      pcout
+        << " s, interface limit = "
+        << limits.interface << " s, eigenvalue limit (grains + interfaces) = ";
+    pcout << limits.eigenvalue_step << " s (" << limits.iterations
           << " power iterations, last relative change " << limits.last_change
           << ")\n"
           << "  time step used: " << state.dt << " s"
@@ -1031,6 +1089,8 @@ namespace GrainFrac
     RunSummary run;
     run.cells           = cells;
     run.interfaces      = interface_count;
+    run.insertion       = model.extrinsic ? "extrinsic" : "intrinsic";
+    run.tied_faces      = candidate_count;
     run.grain_structure = grain_assembly.grain_map().statistics();
     run.ranks     = dealii::Utilities::MPI::n_mpi_processes(mpi_communicator);
     run.steps     = state.step;

@@ -70,13 +70,16 @@ namespace GrainFrac
      * Distributes the degrees of freedom (unless distribute_dofs() did),
      * lays out the cells (those of one
      * grain sharing their nodes) and builds the grain operator with the
-     * moduli of @p materials and the ties. With @p build_grain_operator
+     * moduli of @p materials and the ties (of @p tie_scope: the grains of
+     * many cells, or the whole specimen for extrinsic insertion). With
+     * @p build_grain_operator
      * false the operator is left for build_grain_operator(), so that a test
      * can watch it refuse a cell. Collective.
      */
     void
     distribute(const GrainMaterials &materials,
-               bool                  build_grain_operator = true);
+               bool                  build_grain_operator = true,
+               GrainNodeTies::Scope  tie_scope = GrainNodeTies::Scope::grains);
 
     /** Builds (or rebuilds) the grain operator from the layout. */
     void
@@ -112,9 +115,16 @@ namespace GrainFrac
       return grain_operator;
     }
 
-    /** The tied nodes of the grains of many cells. */
+    /** The tied nodes of the grains of many cells (or of the specimen). */
     const GrainNodeTies &
     ties() const
+    {
+      return node_ties;
+    }
+
+    /** The ties, for extrinsic insertion, which parts them. */
+    GrainNodeTies &
+    ties()
     {
       return node_ties;
     }

@@ -6,6 +6,7 @@
 #include <grainfrac/grains/grain_map.h>
 
 #include <cstdint>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -33,13 +34,44 @@ namespace GrainFrac
   class GrainNodeTies
   {
   public:
+    /** Which coincident copies are one node. */
+    enum class Scope
+    {
+      /** Those of the cells of one grain of many cells. */
+      grains,
+      /**
+       * All of them: the specimen is one continuous body, as extrinsic
+       * insertion starts it (split() then parts the copies where a face
+       * has been inserted).
+       */
+      specimen
+    };
+
     /**
      * Finds the groups among the owned and ghost cells of @p layout, which
      * must hold every ghost cell that shares a node with an owned cell of
-     * its grain (DofLayout::reinit with the grains' share_nodes). Collective.
+     * its grain, or of the specimen with Scope::specimen (DofLayout::reinit
+     * with the matching shares_nodes). Collective.
      */
     void
-    reinit(const DofLayout &layout, const GrainMap &grains);
+    reinit(const DofLayout &layout,
+           const GrainMap  &grains,
+           Scope            scope = Scope::grains);
+
+    /**
+     * Parts the copies of every group that @p inserted_faces separate: the
+     * copies of a vertex stay one node where their cells are joined,
+     * directly or through other cells around the vertex, by faces that
+     * contain the vertex and are not inserted. @p inserted_faces holds the
+     * keys (InterfaceSet::FaceInfo::key) of all faces inserted so far, on
+     * every rank, sorted. Each part keeps its members' order, so that its
+     * sum is the same on every rank that holds a member. A copy left alone
+     * leaves the ties. Returns the number of groups that were parted on this
+     * rank. Not collective; mark_prescribed() and tie_inverse_mass() must
+     * follow (their results depend on the groups).
+     */
+    unsigned int
+    split(const std::vector<std::uint64_t> &inserted_faces);
 
     /** Whether any rank has nodes to tie. */
     bool
@@ -115,14 +147,26 @@ namespace GrainFrac
     slot_and_node(std::size_t offset);
 
   private:
+    /** Fills group_of_copy from the groups. */
+    void
+    index_groups();
+
+    static constexpr unsigned int no_group = static_cast<unsigned int>(-1);
+
     const DofLayout           *layout = nullptr;
     std::vector<std::uint32_t> group_start;
     std::vector<std::uint32_t> member_offsets;
     // Bit c set: component c of the group is prescribed.
     std::vector<std::uint8_t> prescribed_components;
-    std::size_t               owned_end       = 0; // offsets below are owned
-    bool                      any_rank_ties   = false;
-    bool                      any_rank_shares = false;
+    // The group of each copy, [slot * 8 + node]; no_group if untied.
+    std::vector<unsigned int> group_of_copy;
+    // The cells of the layout by key, for split() (built on first use).
+    std::unordered_map<std::uint64_t, unsigned int> slot_of_cell_key;
+    // The inserted faces split() has already parted the groups at.
+    std::vector<std::uint64_t> parted_faces;
+    std::size_t                owned_end       = 0; // offsets below are owned
+    bool                       any_rank_ties   = false;
+    bool                       any_rank_shares = false;
   };
 } // namespace GrainFrac
 

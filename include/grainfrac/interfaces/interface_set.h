@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 namespace GrainFrac
@@ -86,10 +87,14 @@ namespace GrainFrac
       bool intragranular;
     };
 
+    /** Whether the face of a key (FaceInfo::key) belongs to the set. */
+    using FaceFilter = std::function<bool(std::uint64_t face_key)>;
+
     /**
      * Finds the faces between grains on this rank and assigns them their
      * stiffnesses and @p properties (by default: one type, homogeneous, no
-     * initial cracks).
+     * initial cracks). With @p present, only the faces it accepts (with
+     * extrinsic insertion, the inserted ones).
      */
     void
     reinit(const DofLayout                       &layout,
@@ -97,7 +102,8 @@ namespace GrainFrac
            const GrainMaterials                  &materials,
            const GrainMap                        &grain_map,
            const StiffnessParameters             &parameters,
-           const InterfaceProperties::Parameters &properties = {});
+           const InterfaceProperties::Parameters &properties = {},
+           const FaceFilter                      &present    = {});
 
     /** Type, Weibull factor and initial-crack flag of every face and point. */
     const InterfaceProperties &
@@ -374,7 +380,7 @@ namespace GrainFrac
 
     /** The faces between grains this rank evaluates, each once. */
     std::vector<FaceCandidate>
-    find_faces(const GrainMap &grain_map) const;
+    find_faces(const GrainMap &grain_map, const FaceFilter &present) const;
 
     /**
      * Orders @p candidates into whole batches of like faces and sets the

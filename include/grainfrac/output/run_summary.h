@@ -15,6 +15,8 @@ namespace GrainFrac
   {
     unsigned long long   cells      = 0;
     unsigned long long   interfaces = 0;
+    std::string          insertion  = "intrinsic"; // Interfaces/Insertion
+    unsigned long long   tied_faces = 0; // extrinsic: faces not inserted
     GrainMap::Statistics grain_structure;
     unsigned int         ranks     = 1;
     unsigned int         steps     = 0;

@@ -249,6 +249,8 @@ namespace GrainFrac
       InterfaceProperties::Parameters          interface_properties;
       StaticSolver::Parameters                 pre_stress;
       std::string                              initial_velocity_expression;
+      /** Interfaces/Insertion = extrinsic: the specimen starts continuous. */
+      bool extrinsic = false;
     };
 
     /**
@@ -335,9 +337,11 @@ namespace GrainFrac
     std::string parameters_text; // the used parameters, as in parameters.prm
     Model       model;
 
-    GrainAssembly                                grain_assembly;
-    InterfaceSet                                 interface_set;
-    unsigned long long                           interface_count = 0;
+    GrainAssembly      grain_assembly;
+    InterfaceSet       interface_set;
+    unsigned long long interface_count = 0;
+    // Extrinsic insertion: the faces that start tied and could be inserted.
+    unsigned long long                           candidate_count = 0;
     std::unique_ptr<InterfaceLaws::InterfaceLaw> law;
     BoundaryConditions                           loads;
     MassMatrix                                   mass_operator;

@@ -19,6 +19,12 @@ namespace GrainFrac
     /** The node-pair spring estimate of METHOD 2 for the interfaces. */
     double interface = 0;
     /**
+     * Extrinsic insertion: the same estimate for the faces that start tied,
+     * the limit their interfaces' initial stiffness would set once they
+     * are all inserted (0 with intrinsic insertion).
+     */
+    double candidate_interface = 0;
+    /**
      * 2 / sqrt(lambda_max) of M^{-1} K, grains and interfaces together,
      * from a power iteration (with a margin of eigenvalue_margin on
      * lambda_max): the honest limit of the central difference.
