@@ -78,6 +78,7 @@
 #include <grainfrac/time_integration/central_difference.h>
 #include <grainfrac/time_integration/explicit_operator.h>
 #include <grainfrac/time_integration/mass_matrix.h>
+#include <grainfrac/time_integration/stable_time_step.h>
 
 #include "benchmark_common.h"
 #include "flop_counter.h"
@@ -364,6 +365,17 @@ namespace
      */
     std::string
     fused_figures(const Timings &ours, double dt);
+
+    /**
+     * Extrinsic insertion (issue 30) on the same bar: the intact body (every
+     * face tied, no interface in the step: grain forces, the ties' sums,
+     * the update) against @p one_cell_step, the intrinsic elastic step of
+     * the same run; the same body with 10 % of its faces inserted (the
+     * cohesive law's extrinsic branch on them, their nodes untied); and the
+     * stable step of the intact body against the intrinsic one.
+     */
+    std::string
+    extrinsic_figures(double one_cell_step, double dt) const;
 
     /**
      * Grains of many cells: the same bar as a Voronoi structure of about 27
@@ -995,6 +1007,123 @@ namespace
   }
 
   std::string
+  OperatorBenchmark::extrinsic_figures(const double one_cell_step,
+                                       const double dt) const
+  {
+    GrainAssembly body(MPI_COMM_WORLD);
+    build_bar(body);
+    body.distribute(materials, true, GrainNodeTies::Scope::specimen);
+    const auto  &body_layout = body.layout();
+    InterfaceSet none;
+    none.reinit(body_layout,
+                body.grains(),
+                materials,
+                body.grain_map(),
+                stiffness,
+                {},
+                [](const std::uint64_t) { return false; });
+    InterfaceLaws::LinearElasticLaw no_law;
+    no_law.initialize(none);
+    MassMatrix body_mass;
+    body_mass.reinit(body, nullptr, 0.);
+    AlignedDoubles displacement = random_displacement(body_layout),
+                   velocity     = body_layout.make_vector(),
+                   body_force   = body_layout.make_vector();
+    const auto time_step_of     = [&](const InterfaceSet          &faces,
+                                  InterfaceLaws::InterfaceLaw &faces_law,
+                                  const MassMatrix            &mass) {
+      ExplicitOperator step(body, faces, faces_law, nullptr, &mass, integrator);
+      return per_cell_step(steps, [&]() {
+        step.apply(0, displacement, body_force);
+        step.advance(1, dt, body_force, velocity, displacement);
+      });
+    };
+    const double intact = time_step_of(none, no_law, body_mass);
+
+    constexpr unsigned int iterations   = 40;
+    const double           intact_limit = estimate_stable_time_step(body_layout,
+                                                          body.grains(),
+                                                          none,
+                                                          body.ties(),
+                                                          body_mass.blended(),
+                                                          MPI_COMM_WORLD,
+                                                          iterations)
+                                  .eigenvalue_step;
+    const double intrinsic_limit =
+      estimate_stable_time_step(assembly.layout(),
+                                assembly.grains(),
+                                interfaces,
+                                assembly.ties(),
+                                lumped_mass.blended(),
+                                MPI_COMM_WORLD,
+                                iterations)
+        .eigenvalue_step;
+
+    // A tenth of the faces inserted, chosen by key (the same on any
+    // partition), their nodes untied, the cohesive law's extrinsic branch
+    // on them from a zero traction.
+    InterfaceSet candidates;
+    candidates.reinit(
+      body_layout, body.grains(), materials, body.grain_map(), stiffness);
+    std::vector<std::uint64_t> chosen;
+    for (unsigned int b = 0; b < candidates.n_batches(); ++b)
+      for (unsigned int l = 0; l < simd_width; ++l)
+        if (candidates.face(b, l).area > 0 &&
+            unit_interval(mix_bits(candidates.face(b, l).key + 7)) < 0.1)
+          chosen.push_back(candidates.face(b, l).key);
+    std::vector<std::uint64_t> inserted;
+    for (const auto &part :
+         dealii::Utilities::MPI::all_gather(MPI_COMM_WORLD, chosen))
+      inserted.insert(inserted.end(), part.begin(), part.end());
+    std::sort(inserted.begin(), inserted.end());
+    inserted.erase(std::unique(inserted.begin(), inserted.end()),
+                   inserted.end());
+    body.ties().split(inserted);
+    MassMatrix parted_mass;
+    parted_mass.reinit(body, nullptr, 0.);
+    InterfaceSet inserted_faces;
+    inserted_faces.reinit(body_layout,
+                          body.grains(),
+                          materials,
+                          body.grain_map(),
+                          stiffness,
+                          {},
+                          [&](const std::uint64_t key) {
+                            return std::binary_search(inserted.begin(),
+                                                      inserted.end(),
+                                                      key);
+                          });
+    dealii::ParameterHandler law_prm;
+    InterfaceLaws::MixedModeCohesiveLaw::declare_parameters(law_prm);
+    InterfaceLaws::MixedModeCohesiveLaw extrinsic_law;
+    extrinsic_law.parse_parameters(law_prm);
+    extrinsic_law.enable_extrinsic_insertion();
+    extrinsic_law.initialize(inserted_faces);
+    const double zero_traction[3] = {0., 0., 0.};
+    for (unsigned int b = 0; b < inserted_faces.n_batches(); ++b)
+      for (unsigned int l = 0; l < simd_width; ++l)
+        if (inserted_faces.face(b, l).area > 0)
+          extrinsic_law.insert_face(b, l, zero_traction);
+    displacement = random_displacement(body_layout);
+    const double tenth =
+      time_step_of(inserted_faces, extrinsic_law, parted_mass);
+
+    std::ostringstream figures;
+    figures << ", \"extrinsic_intact_ns_per_cell_step\": " << 1e9 * intact
+            << ", \"extrinsic_intact_over_intrinsic\": "
+            << intact / one_cell_step
+            << ", \"extrinsic_tenth_inserted_ns_per_cell_step\": "
+            << 1e9 * tenth << ", \"extrinsic_tenth_inserted_over_intrinsic\": "
+            << tenth / one_cell_step
+            << ", \"extrinsic_inserted_faces\": " << inserted.size()
+            << ", \"extrinsic_stable_step_s\": " << intact_limit
+            << ", \"intrinsic_stable_step_s\": " << intrinsic_limit
+            << ", \"extrinsic_stable_step_ratio\": "
+            << intact_limit / intrinsic_limit;
+    return figures.str();
+  }
+
+  std::string
   OperatorBenchmark::voronoi_figures(const double one_cell_step,
                                      const double dt) const
   {
@@ -1198,6 +1327,7 @@ namespace
     std::string figures = matrix_free_figures(ours, dt);
     figures += fused_figures(ours, dt);
     figures += voronoi_figures(ours.full, dt);
+    figures += extrinsic_figures(ours.full, dt);
     figures += curved_figures(ours.full, dt);
     figures += blended_figures(ours, dt);
     const double reference = time_dealii_step(std::max(1u, steps / 50),

@@ -67,7 +67,8 @@ foreach(case wave_in_bar energy_conservation stability mpi_consistency
              heterogeneity_study uniaxial_compression restart input_fuzz
              named_instances benchmark_operators grain_structure granite_gbm pre_stress
              triaxial_compression dynamic_pre_stress strength_definitions
-             mineral_phases platen_friction step_order extrinsic_intact)
+             mineral_phases platen_friction step_order extrinsic_intact
+             extrinsic_insertion)
   add_test(NAME run/${case}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_${case}.py)
   set_tests_properties(run/${case} PROPERTIES
@@ -119,6 +120,7 @@ set_tests_properties(run/mpi_consistency run/weibull_partition
   run/heterogeneity_study run/spalling_bar run/restart run/input_fuzz
   run/hdf5_output run/benchmark_operators run/granite_gbm run/pre_stress
   run/brazilian_test run/platen_friction run/step_order run/extrinsic_intact
+  run/extrinsic_insertion
   PROPERTIES
   PROCESSORS 2)
 # The example plugins are built the way a user builds them: against GrainFrac

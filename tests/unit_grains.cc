@@ -790,6 +790,22 @@ namespace
     /** A group as the sorted (cell key, node) of its members. */
     using CanonicalGroup = std::vector<std::pair<std::uint64_t, unsigned int>>;
 
+    /**
+     * @p assembly on @p coarse, one grain a cell, every coincident node tied
+     * (extrinsic insertion's start), with the default materials.
+     */
+    void
+    tie_specimen(GrainAssembly                  &assembly,
+                 const dealii::Triangulation<3> &coarse)
+    {
+      assembly.mesh().copy_triangulation(coarse);
+      GrainMaterials           materials;
+      dealii::ParameterHandler prm;
+      GrainMaterials::declare_parameters(prm);
+      materials.parse_parameters(prm);
+      assembly.distribute(materials, true, GrainNodeTies::Scope::specimen);
+    }
+
     /** Whether the face of key @p key is inserted in this test. */
     bool
     chosen_for_insertion(const std::uint64_t key, const double share)
@@ -810,12 +826,7 @@ namespace
                   unsigned int                   &n_parted)
     {
       GrainAssembly assembly(communicator);
-      assembly.mesh().copy_triangulation(coarse);
-      GrainMaterials           materials;
-      dealii::ParameterHandler prm;
-      GrainMaterials::declare_parameters(prm);
-      materials.parse_parameters(prm);
-      assembly.distribute(materials, true, GrainNodeTies::Scope::specimen);
+      tie_specimen(assembly, coarse);
       const auto &layout = assembly.layout();
       n_parted           = 0;
       for (const double share : shares)
@@ -903,12 +914,7 @@ namespace
                                                         dealii::Point<3>(),
                                                         {0.06, 0.03, 0.03});
       GrainAssembly assembly(MPI_COMM_WORLD);
-      assembly.mesh().copy_triangulation(bar);
-      GrainMaterials           materials;
-      dealii::ParameterHandler prm;
-      GrainMaterials::declare_parameters(prm);
-      materials.parse_parameters(prm);
-      assembly.distribute(materials, true, GrainNodeTies::Scope::specimen);
+      tie_specimen(assembly, bar);
       const auto                &layout = assembly.layout();
       std::vector<std::uint64_t> middle;
       for (unsigned int s = 0; s < layout.n_slots(); ++s)

@@ -1,3 +1,4 @@
+#include <grainfrac/core/error.h>
 #include <grainfrac/interfaces/interface_law.h>
 
 #include <algorithm>
@@ -214,6 +215,30 @@ namespace GrainFrac
     void
     InterfaceLaw::save_face_state(unsigned int, unsigned int, double *) const
     {
+    }
+
+    void
+    InterfaceLaw::enable_extrinsic_insertion()
+    {
+      throw InputError(
+        "Interfaces/Insertion = extrinsic: this interface law has no "
+        "extrinsic branch; use Law = cohesive mixed mode.");
+    }
+
+    double
+    InterfaceLaw::insertion_measure(unsigned int,
+                                    double,
+                                    const double *,
+                                    const double *) const
+    {
+      Assert(false, dealii::ExcInternalError());
+      return 0;
+    }
+
+    void
+    InterfaceLaw::insert_face(unsigned int, unsigned int, const double *)
+    {
+      Assert(false, dealii::ExcInternalError());
     }
 
     void

@@ -211,7 +211,8 @@ namespace GrainFrac
       // delta_eff^2 / that sum. The largest separation so far must be inside
       // it too, or an unloaded point would miss damage at a new mode mix.
       const V damage_now = load(state + damage * W);
-      Mask    elastic    = damage_now == 0.;
+      // Extrinsic points have no elastic path: all take the whole law.
+      Mask elastic = (damage_now == 0.) & (V{} == broadcast(extrinsic_flag()));
       // Set below whenever a lane can be elastic. Not zero-initialised: GCC
       // clears such an array with rep stos, whose stores the vector code
       // then waited for (a fifth of this function's time).
@@ -433,7 +434,10 @@ namespace GrainFrac
       // Traction and stored energy of the last step. An intact point may
       // have come through the elastic path, which keeps only the jump: both
       // follow from it.
-      const auto   was_intact = damage_old == 0.;
+      // An extrinsic point keeps its traction and energy from the start
+      // (the traction of its insertion); an intrinsic one may have come
+      // through the elastic path.
+      const auto   was_intact = (damage_old == 0.) & (zero == extrinsic_flag());
       const Number old_normal =
         InterfaceKernel::normal_opening(last_jump, p.normal);
       const Number old_opening = max(old_normal, zero),
@@ -469,9 +473,93 @@ namespace GrainFrac
       Number     damage_new = damage_old;
       Number     cohesive_traction[3];
       Number     cohesive_energy = zero;
+      Number     tension_weight = elastic_normal, shear_weight = elastic_shear;
       for (unsigned int c = 0; c < 3; ++c)
         cohesive_traction[c] = zero;
-      if (any_lane(softening))
+      if (extrinsic && any_lane(softening))
+        {
+          // The extrinsic branch (doc/method.md, "Extrinsic insertion"): no
+          // elastic part; from its insertion the point softens linearly in
+          // the largest effective separation kappa, t = (1 - D) / kappa
+          // (t_c <delta_n> n + S delta_s) with S = c + sigma_n tan(phi),
+          // D = kappa / delta_c, so that on loading the traction lies on
+          // the onset surface scaled by (1 - D) and, on a radial path, the
+          // work to D = 1 is the fracture energy of the mode mix. Unloading
+          // is secant, capped by k_t and k_s so that the stable step of the
+          // interfaces bounds it. Until the point first separates it holds
+          // the traction it was inserted with.
+          const Number shear_strength = p.cohesion + contact * p.tan_friction;
+          const Number effective2     = opening * opening + shear2;
+          const Number effective      = sqrt(effective2);
+          const auto   separated      = effective2 > 0.;
+          tension_weight              = p.tensile_strength * opening * opening;
+          shear_weight                = shear_strength * shear2;
+          Number       final_separation;
+          const Number weight_sum = tension_weight + shear_weight;
+          if (benzeggagh_kenane)
+            {
+              const Number ratio =
+                select(weight_sum > 0., shear_weight / weight_sum, one);
+              const Number energy =
+                p.mode_I_energy + (p.mode_II_energy - p.mode_I_energy) *
+                                    (linear_propagation
+                                       ? ratio
+                                       : power(ratio, propagation_exponent));
+              final_separation =
+                2. * effective2 * energy / select(separated, weight_sum, one);
+            }
+          else if (linear_propagation)
+            final_separation = 2. * effective2 /
+                               select(separated,
+                                      tension_weight / p.mode_I_energy +
+                                        shear_weight / p.mode_II_energy,
+                                      one);
+          else
+            final_separation =
+              2. * effective2 *
+              power(select(separated,
+                           power(tension_weight / p.mode_I_energy,
+                                 propagation_exponent) +
+                             power(shear_weight / p.mode_II_energy,
+                                   propagation_exponent),
+                           one),
+                    -1. / propagation_exponent);
+          final_separation = select(separated,
+                                    final_separation,
+                                    2. * p.mode_II_energy / shear_strength);
+          kappa_new = select(softening, max(kappa_old, effective), kappa_old);
+          const Number candidate =
+            min(one, kappa_new / max(final_separation, zero + 1e-300));
+          damage_new              = select(softening & separated,
+                              max(damage_old, candidate),
+                              damage_old);
+          const Number intact     = one - damage_new;
+          const Number safe_kappa = select(kappa_new > 0., kappa_new, one);
+          // The secant, capped by k_t and k_s: below the separation at
+          // which the cap acts (t_c / k_t, the intrinsic onset) the point
+          // is elastic, so that a face that has barely opened neither
+          // chatters nor asks for a step shorter than the interfaces' own.
+          const Number normal_stiffness =
+            min(intact * p.tensile_strength / safe_kappa, p.k_t);
+          const Number shear_stiffness =
+            min(intact * shear_strength / safe_kappa, p.k_s);
+          // Held: the jump is still exactly zero (the copies were tied up
+          // to this step). A point that closes before it ever separates
+          // has contact only.
+          const auto held = (kappa_new == 0.) & (closing == 0.);
+          for (unsigned int c = 0; c < 3; ++c)
+            cohesive_traction[c] =
+              select(held,
+                     last_traction[c],
+                     shear_stiffness * shear[c] +
+                       (normal_stiffness * opening - contact) * p.normal[c]);
+          cohesive_energy = select(held,
+                                   zero,
+                                   0.5 * (normal_stiffness * opening * opening +
+                                          shear_stiffness * shear2)) +
+                            0.5 * p.k_penalty * closing * closing;
+        }
+      else if (any_lane(softening))
         {
           // Onset and final separation of the current mode mix. With
           // q = (<delta_n> / delta_ct)^2 + (delta_s / delta_c)^2 the
@@ -528,19 +616,9 @@ namespace GrainFrac
             min(one,
                 final_separation * (kappa_new - onset) /
                   (kappa_new * (final_separation - onset)));
-          damage_new       = select(softening & (kappa_new > onset),
+          damage_new = select(softening & (kappa_new > onset),
                               max(damage_old, candidate),
                               damage_old);
-          const auto fails = softening & (damage_new >= 1.);
-          mode             = select(fails,
-                        select(opening >= sqrt(shear2),
-                               zero + tensile_crack,
-                               zero + shear_crack),
-                        mode);
-          for (unsigned int c = 0; c < 3; ++c)
-            // Friction starts from the current shear separation.
-            slip[c] = select(fails, shear[c], slip[c]);
-
           // Intact or softening: the secant law with penalty contact.
           const Number intact = one - damage_new;
           for (unsigned int c = 0; c < 3; ++c)
@@ -550,6 +628,17 @@ namespace GrainFrac
           cohesive_energy =
             0.5 * intact * elastic_sum + 0.5 * p.k_penalty * closing * closing;
         }
+
+      // A point that fails in this step: its mode, and friction from the
+      // current shear separation.
+      const auto fails = softening & (damage_new >= 1.);
+      mode             = select(fails,
+                    select(opening >= sqrt(shear2),
+                           zero + tensile_crack,
+                           zero + shear_crack),
+                    mode);
+      for (unsigned int c = 0; c < 3; ++c)
+        slip[c] = select(fails, shear[c], slip[c]);
 
       // A crack: contact in compression, Coulomb friction in shear, by an
       // elastic predictor and a return to the friction cone; the slip stays
@@ -597,9 +686,10 @@ namespace GrainFrac
       for (unsigned int c = 0; c < 3; ++c)
         work +=
           0.5 * (old_traction[c] + traction[c]) * (p.jump[c] - last_jump[c]);
-      const Number dissipation = work - (energy - old_energy);
+      const Number dissipation  = work - (energy - old_energy);
+      const Number weight_total = tension_weight + shear_weight;
       const Number tension_share =
-        select(elastic_sum > 0., elastic_normal / elastic_sum, zero);
+        select(weight_total > 0., tension_weight / weight_total, zero);
       dissipated[0] = select(softening, tension_share * dissipation, zero);
       dissipated[1] =
         select(softening, (one - tension_share) * dissipation, zero);
@@ -856,11 +946,62 @@ namespace GrainFrac
       const V opening = max(normal_jumps, V{}),
               closing = max(-normal_jumps, V{});
       const V D       = load(state + damage * W);
-      density[0] =
-        D < 1.
-          ? 0.5 * (1 - D) * (point.k_t * opening * opening + point.k_s * shear2)
-          : 0.5 * point.k_s * relative2;
-      density[1] = 0.5 * point.k_penalty * closing * closing;
+      density[1]      = 0.5 * point.k_penalty * closing * closing;
+      // The extrinsic branch has no closed form in the jump alone (its
+      // secant depends on kappa): its energy is the one the step stored.
+      const V softening_energy =
+        extrinsic ? load(state + previous_stored_energy * W) - density[1]
+                  : 0.5 * (1 - D) *
+                      (point.k_t * opening * opening + point.k_s * shear2);
+      density[0] = D < 1. ? softening_energy : 0.5 * point.k_s * relative2;
+    }
+
+    void
+    MixedModeCohesiveLaw::enable_extrinsic_insertion()
+    {
+      extrinsic = true;
+    }
+
+    double
+    MixedModeCohesiveLaw::insertion_measure(const unsigned int type,
+                                            const double       strength_factor,
+                                            const double       traction[3],
+                                            const double       normal[3]) const
+    {
+      const InterfaceType &strengths       = types[type];
+      const double         normal_traction = traction[0] * normal[0] +
+                                     traction[1] * normal[1] +
+                                     traction[2] * normal[2];
+      double shear2 = 0;
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          const double s = traction[c] - normal_traction * normal[c];
+          shear2 += s * s;
+        }
+      const double tensile = strengths.tensile_strength * strength_factor;
+      const double cohesion =
+        strengths.cohesion * (scale_cohesion ? strength_factor : 1.);
+      const double shear_strength =
+        cohesion + std::max(-normal_traction, 0.) * strengths.tan_friction;
+      const double normal_ratio = std::max(normal_traction, 0.) / tensile;
+      return normal_ratio * normal_ratio +
+             shear2 / (shear_strength * shear_strength);
+    }
+
+    void
+    MixedModeCohesiveLaw::insert_face(const unsigned int batch,
+                                      const unsigned int lane,
+                                      const double       traction[3])
+    {
+      Assert(extrinsic, dealii::ExcInternalError());
+      for (unsigned int q = 0; q < InterfaceSet::points_per_face; ++q)
+        {
+          double *const state = state_values.data() + state_index(batch, q, 0);
+          for (unsigned int v = 0; v < n_state_variables; ++v)
+            state[v * simd_width + lane] = 0.;
+          for (unsigned int c = 0; c < 3; ++c)
+            state[(previous_traction_x + c) * simd_width + lane] = traction[c];
+        }
     }
 
     std::map<std::string, ExactSum>

@@ -45,6 +45,9 @@ namespace GrainFrac
            << "  \"tied_faces\": " << run.tied_faces << ",\n"
            << "  \"inserted_interface_time_step_limit\": "
            << run.limits.candidate_interface << ",\n";
+    if (run.limits.inserted_eigenvalue_step > 0)
+      json << "  \"inserted_eigenvalue_time_step_limit\": "
+           << run.limits.inserted_eigenvalue_step << ",\n";
     json << "  \"grain_structure\": {\n"
          << "    \"mean_grain_size\": " << structure.mean_grain_size << ",\n"
          << "    \"mean_equivalent_diameter\": "

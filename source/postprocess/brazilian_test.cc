@@ -69,6 +69,12 @@ namespace GrainFrac
     void
     BrazilianTest::initialize(const SimulatorAccess &simulator)
     {
+      // It keeps per-face data of the interface set as it is at the start.
+      require(
+        !simulator.inserts_interfaces(),
+        "Postprocess/brazilian test does not follow interfaces inserted during "
+        "the run yet (Interfaces/Insertion = extrinsic); remove it from "
+        "the List of postprocessors, or use Insertion = intrinsic.");
       load_index = active_load_index(simulator,
                                      load_name,
                                      "Postprocess/" + name + "/Load");

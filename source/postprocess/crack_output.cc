@@ -54,6 +54,8 @@ namespace GrainFrac::Postprocessors
     const auto            &layout     = simulator.dof_layout();
     const auto            &u          = simulator.displacement();
     const auto             damage     = law.face_damage(interfaces);
+    // Extrinsic insertion: when each face became an interface (s).
+    const bool inserted = simulator.inserts_interfaces();
 
     // Openings at the integration points, from the same kinematics the
     // law sees.
@@ -93,7 +95,7 @@ namespace GrainFrac::Postprocessors
           patch.n_subdivisions = 1;
           patch.reference_cell = dealii::ReferenceCells::Quadrilateral;
           patch.patch_index    = patches.size();
-          patch.data.reinit(n_crack_fields, 4);
+          patch.data.reinit(n_crack_fields + (inserted ? 1 : 0), 4);
           for (unsigned int v = 0; v < 4; ++v)
             {
               // Vertex v of the face is next to integration point q = v.
@@ -109,6 +111,9 @@ namespace GrainFrac::Postprocessors
               patch.data(strength_field, v) =
                 interfaces.properties().strength_factor(b, v, l);
               patch.data(type_field, v) = interfaces.properties().type(b, l);
+              if (inserted)
+                patch.data(n_crack_fields, v) =
+                  simulator.insertion_time(face.key);
               const std::uint32_t minus =
                                     interfaces.minus_offsets(b)[v * W + l],
                                   plus = interfaces.plus_offsets(b)[v * W + l];
@@ -125,18 +130,20 @@ namespace GrainFrac::Postprocessors
           patches.push_back(std::move(patch));
         }
 
-    const std::vector<std::string> names = {"damage",
-                                            "failure_mode",
-                                            "normal_opening",
-                                            "shear_opening",
-                                            "strength_factor",
-                                            "interface_type",
-                                            "opening",
-                                            "opening",
-                                            "opening",
-                                            "displacement",
-                                            "displacement",
-                                            "displacement"};
+    std::vector<std::string> names = {"damage",
+                                      "failure_mode",
+                                      "normal_opening",
+                                      "shear_opening",
+                                      "strength_factor",
+                                      "interface_type",
+                                      "opening",
+                                      "opening",
+                                      "opening",
+                                      "displacement",
+                                      "displacement",
+                                      "displacement"};
+    if (inserted)
+      names.emplace_back("insertion_time");
     const std::vector<std::tuple<
       unsigned int,
       unsigned int,

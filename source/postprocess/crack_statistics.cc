@@ -16,6 +16,12 @@ namespace GrainFrac
     void
     CrackStatistics::initialize(const SimulatorAccess &simulator)
     {
+      interfaces_changed(simulator);
+    }
+
+    void
+    CrackStatistics::interfaces_changed(const SimulatorAccess &simulator)
+    {
       const auto &interfaces = simulator.interfaces();
       face_centres.assign(std::size_t(interfaces.n_batches()) * simd_width,
                           dealii::Point<3>());

@@ -98,6 +98,13 @@ namespace GrainFrac::Postprocessors
   }
 
   void
+  Manager::interfaces_changed(const SimulatorAccess &simulator)
+  {
+    for (auto &member : members)
+      member.postprocessor->interfaces_changed(simulator);
+  }
+
+  void
   Manager::evaluate(const SimulatorAccess    &simulator,
                     HistoryColumns           &columns,
                     std::vector<SummaryKind> &kinds)

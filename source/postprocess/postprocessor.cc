@@ -20,6 +20,11 @@ namespace GrainFrac
     }
 
     void
+    Postprocessor::interfaces_changed(const SimulatorAccess &)
+    {
+    }
+
+    void
     Postprocessor::evaluate(const SimulatorAccess &, HistoryColumns &)
     {
     }

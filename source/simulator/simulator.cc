@@ -21,6 +21,7 @@
 #include <iomanip>
 #include <limits>
 #include <sstream>
+#include <unordered_map>
 
 namespace GrainFrac
 {
@@ -79,11 +80,12 @@ namespace GrainFrac
       "between two grains carries an interface from the start, with its "
       "initial stiffness (the paper's model). extrinsic: the specimen starts "
       "as one continuous body, the nodes of every face tied as inside a "
-      "grain of many cells, with no interface compliance and the stable "
-      "step of the continuum (doc/method.md, \"Extrinsic insertion\"). "
-      "The insertion of interfaces where the stress reaches the strength is "
-      "not in this version: extrinsic runs the intact body only, with Law = "
-      "linear elastic.");
+      "grain of many cells, with no interface compliance; a face is "
+      "inserted (its nodes untied, an interface of the law's extrinsic "
+      "branch put on it, starting at the traction it carried) once the "
+      "traction from its two cells' mean stress reaches the law's onset. "
+      "With Law = linear elastic nothing is inserted. doc/method.md, "
+      "\"Extrinsic insertion\".");
     InterfaceSet::StiffnessParameters::declare_parameters(prm);
     InterfaceProperties::Parameters::declare_parameters(prm);
     InterfaceLaws::Registry::instance().declare_all_parameters(prm);
@@ -143,18 +145,24 @@ namespace GrainFrac
     prm.enter_subsection("Interfaces");
     const std::string law_name = prm.get("Law");
     model.extrinsic            = prm.get("Insertion") == "extrinsic";
-    require(!model.extrinsic || law_name == "linear elastic",
-            "Interfaces/Insertion = extrinsic with Law = " + law_name +
-              ": this version ties every face and inserts no interface yet, "
-              "so a law that breaks would never act. Use Law = linear "
-              "elastic for the intact continuous body, or Insertion = "
-              "intrinsic.");
     model.stiffness_parameters.parse_parameters(prm);
     model.interface_properties.parse_parameters(prm);
     law = InterfaceLaws::Registry::instance().create_and_parse(law_name,
                                                                "interface law",
                                                                prm);
     prm.leave_subsection();
+    // A law that breaks gets its faces inserted; the linear law leaves the
+    // body intact (a continuum without interface compliance).
+    inserting = model.extrinsic && law->has_damage();
+    if (inserting)
+      {
+        law->enable_extrinsic_insertion();
+        require(!parameters.checkpointing.periodic(),
+                "Checkpointing with Interfaces/Insertion = extrinsic: a "
+                "checkpoint does not hold the inserted faces yet. Set "
+                "Checkpointing/Steps between checkpoints and Wall time "
+                "between checkpoints to 0, or use Insertion = intrinsic.");
+      }
 
     model.pre_stress.parse_parameters(prm);
     // The static problem treats every interface as intact and elastic.
@@ -269,22 +277,17 @@ namespace GrainFrac
       return dealii::Utilities::MPI::sum(counted, mpi_communicator);
     };
     // Extrinsic: the faces that could become interfaces, counted and with
-    // the stable step their initial stiffness would need once inserted;
-    // the run's set holds the inserted ones (none yet).
+    // the stable step their stiffness would need once inserted; the run's
+    // set holds the inserted ones (none at the start).
     double candidate_step_limit = std::numeric_limits<double>::max();
     if (model.extrinsic)
       {
-        InterfaceSet candidates;
-        candidates.reinit(layout,
-                          grain_assembly.grains(),
-                          grain_assembly.materials(),
-                          grain_assembly.grain_map(),
-                          model.stiffness_parameters,
-                          model.interface_properties);
-        candidate_count = count_interfaces(candidates);
-        candidate_step_limit =
-          dealii::Utilities::MPI::min(candidates.local_time_step_limit(),
-                                      mpi_communicator);
+        insertion.reinit(grain_assembly,
+                         model.stiffness_parameters,
+                         model.interface_properties);
+        candidate_count      = count_interfaces(insertion.candidates());
+        candidate_step_limit = dealii::Utilities::MPI::min(
+          insertion.candidates().local_time_step_limit(), mpi_communicator);
       }
     interface_set.reinit(layout,
                          grain_assembly.grains(),
@@ -342,6 +345,24 @@ namespace GrainFrac
                                 parameters.time_stepping.power_iterations);
     if (model.extrinsic)
       limits.candidate_interface = candidate_step_limit;
+    if (inserting)
+      {
+        // Once faces are inserted they can close, and their contact penalty
+        // and unloading stiffness are those of intrinsic interfaces: the
+        // step must also be stable with every candidate face inserted, the
+        // cells joined only inside grains of many cells.
+        GrainNodeTies grain_ties;
+        grain_ties.reinit(layout, grain_assembly.grain_map());
+        limits.inserted_eigenvalue_step =
+          estimate_stable_time_step(layout,
+                                    grain_assembly.grains(),
+                                    insertion.candidates(),
+                                    grain_ties,
+                                    mass_operator.blended(),
+                                    mpi_communicator,
+                                    parameters.time_stepping.power_iterations)
+            .eigenvalue_step;
+      }
     end_phase("stable step");
     choose_time_step();
     report_setup();
@@ -390,7 +411,10 @@ namespace GrainFrac
   void
   Simulator::choose_time_step()
   {
-    const double stable_step = limits.eigenvalue_step;
+    const double stable_step =
+      inserting
+        ? std::min(limits.eigenvalue_step, limits.inserted_eigenvalue_step)
+        : limits.eigenvalue_step;
     if (parameters.time_stepping.fixed_time_step > 0)
       {
         state.dt = parameters.time_stepping.fixed_time_step;
@@ -476,7 +500,11 @@ namespace GrainFrac
       pcout << "  extrinsic insertion: the specimen starts continuous, "
             << candidate_count
             << " faces tied (the faces that intrinsic insertion would make "
-               "interfaces), none inserted\n";
+               "interfaces)"
+            << (inserting ? ", inserted where the stress reaches the law's "
+                            "onset"
+                          : "; the linear law inserts none")
+            << "\n";
     pcout << std::scientific << std::setprecision(4)
           << "  stable step: bulk limit h_e/c_p = " << limits.bulk;
     if (model.extrinsic)
@@ -487,7 +515,13 @@ namespace GrainFrac
       pcout
         << " s, interface limit = "
         << limits.interface << " s, eigenvalue limit (grains + interfaces) = ";
-    pcout << limits.eigenvalue_step << " s (" << limits.iterations
+    if (inserting)
+      pcout << limits.eigenvalue_step
+            << " s, eigenvalue limit with every tied face inserted = "
+            << limits.inserted_eigenvalue_step;
+    else
+      pcout << limits.eigenvalue_step;
+    pcout << " s (" << limits.iterations
           << " power iterations, last relative change " << limits.last_change
           << ")\n"
           << "  time step used: " << state.dt << " s"
@@ -766,11 +800,14 @@ namespace GrainFrac
         }
         if (is_last_step())
           break;
-        const auto step_start = std::chrono::steady_clock::now();
+        const auto   step_start       = std::chrono::steady_clock::now();
+        const double insertion_before = timing.insertion_time;
         advance_one_step();
+        // The insertion inside the step is its own phase.
         timing.step_time += std::chrono::duration<double>(
                               std::chrono::steady_clock::now() - step_start)
-                              .count();
+                              .count() -
+                            (timing.insertion_time - insertion_before);
       }
     finish_run(wall_start, first_step);
   }
@@ -945,6 +982,22 @@ namespace GrainFrac
     const unsigned int previous_step = state.step;
     state.time += state.dt;
     ++state.step;
+    if (inserting)
+      {
+        // The faces are inserted at d_n+1, before its forces, so that the
+        // forces and the masses of the update that follows see the same
+        // ties.
+        const ExactSum dissipated = explicit_operator->advance(
+          previous_step, state.dt, state.f, state.v, state.d);
+        if (integrator.damping_coefficient() > 0)
+          state.local_damping += dissipated;
+        {
+          const ScopedWallTime timed(timing.insertion_time);
+          insert_interfaces();
+        }
+        compute_step_forces();
+        return;
+      }
     const StepRecords records = request_step_records();
     const ExactSum dissipated = explicit_operator->advance_and_compute_forces(
       previous_step,
@@ -957,6 +1010,60 @@ namespace GrainFrac
     if (integrator.damping_coefficient() > 0)
       state.local_damping += dissipated;
     keep_step_records(records);
+  }
+
+  void
+  Simulator::insert_interfaces()
+  {
+    const auto found = insertion.find_new_faces(state.d, state.time, *law);
+    if (found.empty())
+      return;
+    // The law's history of the faces inserted before, by key: the set is
+    // rebuilt, its batches and lanes change.
+    const unsigned int n_values = law->n_saved_values_per_face();
+    std::unordered_map<std::uint64_t, std::vector<double>> kept;
+    for (unsigned int b = 0; b < interface_set.n_batches(); ++b)
+      for (unsigned int l = 0; l < simd_width; ++l)
+        {
+          const auto &face = interface_set.face(b, l);
+          if (face.area == 0)
+            continue;
+          auto &values = kept[face.key];
+          values.resize(n_values);
+          law->save_face_state(b, l, values.data());
+        }
+    const auto totals = law->rank_totals();
+
+    insertion.insert(found);
+    grain_assembly.ties().split(insertion.inserted_keys());
+    mass_operator.reinit(grain_assembly,
+                         &loads,
+                         parameters.time_stepping.consistent_mass_fraction);
+    interface_set.reinit(grain_assembly.layout(),
+                         grain_assembly.grains(),
+                         grain_assembly.materials(),
+                         grain_assembly.grain_map(),
+                         model.stiffness_parameters,
+                         model.interface_properties,
+                         [this](const std::uint64_t key) {
+                           return insertion.is_inserted(key);
+                         });
+    law->initialize(interface_set);
+    law->set_rank_totals(totals);
+    for (unsigned int b = 0; b < interface_set.n_batches(); ++b)
+      for (unsigned int l = 0; l < simd_width; ++l)
+        {
+          const auto &face = interface_set.face(b, l);
+          if (face.area == 0)
+            continue;
+          const auto before = kept.find(face.key);
+          if (before != kept.end())
+            law->load_face_state(b, l, before->second.data());
+          else
+            law->insert_face(b, l, insertion.insertion_of(face.key).traction);
+        }
+    interface_count = insertion.inserted_keys().size();
+    postprocessors.interfaces_changed(SimulatorAccess(*this));
   }
 
   bool
@@ -1053,6 +1160,7 @@ namespace GrainFrac
   {
     std::vector<std::pair<std::string, double>> phases = {
       {"step", timing.step_time},
+      {"insertion", timing.insertion_time},
       {"velocity and stability check", timing.check_time},
       {"history rows", timing.history_time}};
     for (const auto &[name, seconds] : postprocessors.wall_times())

@@ -69,6 +69,18 @@ namespace GrainFrac
     return simulator.interface_count;
   }
 
+  bool
+  SimulatorAccess::inserts_interfaces() const
+  {
+    return simulator.inserting;
+  }
+
+  double
+  SimulatorAccess::insertion_time(const std::uint64_t face_key) const
+  {
+    return simulator.insertion.insertion_of(face_key).time;
+  }
+
   const GrainMaterials &
   SimulatorAccess::materials() const
   {

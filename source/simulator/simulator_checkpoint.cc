@@ -312,6 +312,10 @@ namespace GrainFrac
   {
     const std::string directory = checkpoint_directory();
     run_collectively(mpi_communicator, [&]() {
+      // (A stop signal's checkpoint; periodic ones are refused up front.)
+      require(!inserting,
+              "No checkpoint written: with Interfaces/Insertion = extrinsic a "
+              "checkpoint does not hold the inserted faces yet.");
       // The rows the checkpoint counts are in the file before it is.
       run_output.history->flush();
       if (dealii::Utilities::MPI::this_mpi_process(mpi_communicator) == 0)
@@ -373,6 +377,9 @@ namespace GrainFrac
   Simulator::ContinuedOutput
   Simulator::restore_checkpoint(const std::string &used_parameters)
   {
+    require(!inserting,
+            "--resume with Interfaces/Insertion = extrinsic: checkpoints do "
+            "not hold the inserted faces yet; run from the beginning.");
     const auto names =
       complete_checkpoints(checkpoint_directory(), mpi_communicator);
     require(!names.empty(),

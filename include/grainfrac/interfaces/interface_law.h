@@ -249,6 +249,36 @@ namespace GrainFrac
       // --- checkpoint and restart ------------------------------------------
 
       /**
+       * Extrinsic insertion (Interfaces/Insertion = extrinsic): makes every
+       * face of the law's set run the law's extrinsic branch, which starts
+       * at the traction the face was inserted with. Laws that cannot
+       * refuse with an InputError (the default).
+       */
+      virtual void
+      enable_extrinsic_insertion();
+
+      /**
+       * The law's onset criterion at a traction @p traction (Pa) on a face
+       * of unit normal @p normal, of interface type @p type, at a point of
+       * Weibull factor @p strength_factor: 1 or more where an interface is
+       * to be inserted. Only for laws that enable_extrinsic_insertion().
+       */
+      virtual double
+      insertion_measure(unsigned int type,
+                        double       strength_factor,
+                        const double traction[3],
+                        const double normal[3]) const;
+
+      /**
+       * Starts the state of face @p lane of @p batch, just inserted, at the
+       * traction @p traction (Pa) the continuous body carried there.
+       */
+      virtual void
+      insert_face(unsigned int batch,
+                  unsigned int lane,
+                  const double traction[3]);
+
+      /**
        * How many doubles of history a face keeps (all its points together):
        * what a checkpoint stores per face under the face's partition-
        * independent key. 0 (the default) for a law without history.

@@ -166,7 +166,39 @@ namespace GrainFrac
                      std::size_t       stride,
                      double            traction[3]) const;
 
+      void
+      enable_extrinsic_insertion() override;
+
+      /**
+       * (<t_n> / t_c)^2 + (t_s / S)^2 with the point's Weibull factor, S =
+       * c + <-t_n> tan(phi_c): the quadratic onset criterion of the law.
+       */
+      double
+      insertion_measure(unsigned int type,
+                        double       strength_factor,
+                        const double traction[3],
+                        const double normal[3]) const override;
+
+      /**
+       * Starts the extrinsic branch at every point of the face: no damage,
+       * no separation, the traction @p traction held until it separates.
+       */
+      void
+      insert_face(unsigned int batch,
+                  unsigned int lane,
+                  const double traction[3]) override;
+
     private:
+      /** Whether the law runs its extrinsic branch (on every face). */
+      bool extrinsic = false;
+
+      /** extrinsic as a number, for the selects of the batched law. */
+      double
+      extrinsic_flag() const
+      {
+        return extrinsic ? 1. : 0.;
+      }
+
       /** Strengths and energies of one interface type. */
       struct InterfaceType
       {

@@ -26,6 +26,10 @@ namespace GrainFrac
       void
       initialize(const SimulatorAccess &simulator) override;
 
+      /** The face centres of the faces as they are now. */
+      void
+      interfaces_changed(const SimulatorAccess &simulator) override;
+
       void
       evaluate(const SimulatorAccess &simulator,
                HistoryColumns        &columns) override;

@@ -58,6 +58,10 @@ namespace GrainFrac
       void
       initialize(const SimulatorAccess &simulator);
 
+      /** Postprocessor::interfaces_changed() of every member. Collective. */
+      void
+      interfaces_changed(const SimulatorAccess &simulator);
+
       /**
        * Appends every postprocessor's columns to @p columns and, for each,
        * how summary.json condenses it to @p kinds.

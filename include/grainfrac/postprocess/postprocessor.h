@@ -36,6 +36,15 @@ namespace GrainFrac
       virtual void
       initialize(const SimulatorAccess &simulator);
 
+      /**
+       * Called when extrinsic insertion has added faces to the interface
+       * set (SimulatorAccess::interfaces(): its batches and lanes are then
+       * new), for a postprocessor that keeps something per face; nothing by
+       * default. Collective.
+       */
+      virtual void
+      interfaces_changed(const SimulatorAccess &simulator);
+
       /** Appends this postprocessor's columns; none by default. */
       virtual void
       evaluate(const SimulatorAccess &simulator, HistoryColumns &columns);

@@ -13,6 +13,7 @@
 #include <grainfrac/grains/grain_map.h>
 #include <grainfrac/grains/grain_materials.h>
 #include <grainfrac/grains/grain_node_ties.h>
+#include <grainfrac/interfaces/extrinsic_insertion.h>
 #include <grainfrac/interfaces/interface_law.h>
 #include <grainfrac/interfaces/interface_set.h>
 #include <grainfrac/loading/boundary_conditions.h>
@@ -173,6 +174,15 @@ namespace GrainFrac
      */
     void
     advance_one_step();
+
+    /**
+     * Extrinsic insertion at d_n, between the update and the forces of a
+     * step: inserts the faces whose traction reached the law's onset,
+     * unties their nodes, and rebuilds the interface set with them.
+     * Collective.
+     */
+    void
+    insert_interfaces();
     bool
     is_last_step() const;
 
@@ -301,7 +311,12 @@ namespace GrainFrac
        * postprocessors' own time, which the manager keeps), the checkpoints
        * and the progress line.
        */
-      double check_time      = 0;
+      double check_time = 0;
+      /**
+       * Wall time (s) of extrinsic insertion (the criterion, the ties, the
+       * rebuilt interfaces), taken out of step_time.
+       */
+      double insertion_time  = 0;
       double history_time    = 0;
       double checkpoint_time = 0;
       double progress_time   = 0;
@@ -341,7 +356,10 @@ namespace GrainFrac
     InterfaceSet       interface_set;
     unsigned long long interface_count = 0;
     // Extrinsic insertion: the faces that start tied and could be inserted.
-    unsigned long long                           candidate_count = 0;
+    unsigned long long candidate_count = 0;
+    // Extrinsic insertion with a law that breaks: faces are inserted.
+    bool                                         inserting = false;
+    ExtrinsicInsertion                           insertion;
     std::unique_ptr<InterfaceLaws::InterfaceLaw> law;
     BoundaryConditions                           loads;
     MassMatrix                                   mass_operator;

@@ -17,6 +17,7 @@
 
 #include <mpi.h>
 
+#include <cstdint>
 #include <map>
 #include <string>
 
@@ -79,6 +80,21 @@ namespace GrainFrac
     /** Interfaces of the whole specimen (faces between grains). */
     unsigned long long
     n_global_interfaces() const;
+
+    /**
+     * Whether interfaces are inserted during the run (Interfaces/Insertion
+     * = extrinsic with a law that breaks): interfaces() then gains faces,
+     * and Postprocessor::interfaces_changed() follows each insertion.
+     */
+    bool
+    inserts_interfaces() const;
+
+    /**
+     * The time (s) of the step at which the face of key @p face_key was
+     * inserted; only where inserts_interfaces(), for a face of interfaces().
+     */
+    double
+    insertion_time(std::uint64_t face_key) const;
 
     const GrainMaterials &
     materials() const;

@@ -25,6 +25,11 @@ namespace GrainFrac
      */
     double candidate_interface = 0;
     /**
+     * Extrinsic insertion with a law that breaks: eigenvalue_step of the
+     * specimen with every tied face inserted (0 otherwise).
+     */
+    double inserted_eigenvalue_step = 0;
+    /**
      * 2 / sqrt(lambda_max) of M^{-1} K, grains and interfaces together,
      * from a power iteration (with a margin of eigenvalue_margin on
      * lambda_max): the honest limit of the central difference.
