@@ -18,11 +18,15 @@ over the separation 2 G_I / t_c. Asserted:
   fracture dissipation reaches G_I A,
 - the energy balance closes through insertion and softening: the error
   stays within 1e-3 of the external work,
-- the run on 2 and 3 ranks gives history.csv byte for byte."""
+- the run on 2 and 3 ranks gives history.csv byte for byte,
+- the Weibull bar of parameter_files/pulled_bar_weibull.prm, extrinsic,
+  pulled fast enough to break in many places: its energy balance closes
+  within 1e-3 of the work, and its history on 3 ranks is that of 1 rank,
+  byte for byte."""
 
 import os
 
-from grainfrac_testing import check, history, run, summary
+from grainfrac_testing import check, history, parameter_file, run, summary
 
 E, rho, t_c, G_I = 60e9, 2700.0, 10e6, 50.0
 length, width = 0.04, 0.01
@@ -107,3 +111,22 @@ for ranks in (2, 3):
         check(stream.read() == one_rank,
               "history.csv on %d ranks is that of 1 rank, byte for byte"
               % ranks)
+
+# The Weibull bar: insertions on many steps, faces split between ranks.
+weibull = {}
+for ranks in (1, 3):
+    _, weibull[ranks] = run(parameter_file("pulled_bar_weibull.prm"), [
+        "Interfaces/Insertion=extrinsic", "Output/Write solution=false"],
+        ranks=ranks)
+w = history(weibull[1])
+inserted = summary(weibull[1])["interfaces"]
+imbalance = max(abs(e) for e in w["energy_balance_error"][5:])
+check(inserted > 1000 and w["tensile_cracks"][-1] > 16 and imbalance < 1e-3,
+      "Weibull bar: %d faces inserted, %d tensile cracks, energy balance "
+      "error at most %.2e of the work" % (inserted, w["tensile_cracks"][-1],
+                                         imbalance))
+with open(os.path.join(weibull[1], "history.csv")) as one, \
+        open(os.path.join(weibull[3], "history.csv")) as three:
+    check(one.read() == three.read(),
+          "Weibull bar: history.csv on 3 ranks is that of 1 rank, byte for "
+          "byte")

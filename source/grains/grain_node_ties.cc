@@ -197,6 +197,8 @@ namespace GrainFrac
             }
       }
     parted_faces = inserted_faces;
+    parted_groups.clear();
+    released_copies.clear();
     if (!any_affected)
       return 0;
 
@@ -275,9 +277,13 @@ namespace GrainFrac
                 }
             if (new_members.size() - before < 2 || !owned)
               {
+                released_copies.insert(released_copies.end(),
+                                       new_members.begin() + before,
+                                       new_members.end());
                 new_members.resize(before);
                 continue;
               }
+            parted_groups.push_back(new_start.size() - 1);
             new_start.push_back(new_members.size());
             if (!prescribed_components.empty())
               new_prescribed.push_back(prescribed_components[g]);

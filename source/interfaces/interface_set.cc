@@ -88,7 +88,75 @@ namespace GrainFrac
     this->layout = &layout;
     nodal        = parameters.nodal_integration;
 
-    std::vector<FaceCandidate>     candidates = find_faces(grain_map, present);
+    build(find_faces(grain_map, present),
+          grains,
+          materials,
+          grain_map,
+          parameters,
+          properties);
+  }
+
+  void
+  InterfaceSet::reinit_subset(const InterfaceSet                    &all,
+                              const ElasticGrainOperator            &grains,
+                              const GrainMaterials                  &materials,
+                              const GrainMap                        &grain_map,
+                              const StiffnessParameters             &parameters,
+                              const InterfaceProperties::Parameters &properties,
+                              const FaceFilter                      &present)
+  {
+    layout = all.layout;
+    nodal  = parameters.nodal_integration;
+    // find_faces() meets each face from an owned cell in the order of the
+    // slots and face numbers: from the minus cell if it is owned, else from
+    // the plus cell. The same order here gives the same batches.
+    std::vector<std::pair<std::pair<unsigned int, unsigned int>, FaceCandidate>>
+      found;
+    for (unsigned int b = 0; b < all.n_batches(); ++b)
+      for (unsigned int l = 0; l < simd_width; ++l)
+        {
+          const FaceInfo &face = all.face(b, l);
+          if (face.area == 0 || !present(face.key))
+            continue;
+          const unsigned int plus_face =
+            layout->cell(face.minus_slot)
+              ->neighbor_of_neighbor(face.minus_face_no);
+          const bool minus_owned = !layout->is_ghost(face.minus_slot),
+                     plus_owned  = !layout->is_ghost(face.plus_slot);
+          const FaceCandidate candidate{face.minus_slot,
+                                        face.plus_slot,
+                                        face.minus_face_no,
+                                        plus_face,
+                                        minus_owned && plus_owned};
+          found.emplace_back(minus_owned
+                               ? std::make_pair(face.minus_slot,
+                                                face.minus_face_no)
+                               : std::make_pair(face.plus_slot, plus_face),
+                             candidate);
+        }
+    std::sort(found.begin(), found.end(), [](const auto &a, const auto &b) {
+      return a.first < b.first;
+    });
+    std::vector<FaceCandidate> candidates;
+    candidates.reserve(found.size());
+    for (const auto &entry : found)
+      candidates.push_back(entry.second);
+    build(std::move(candidates),
+          grains,
+          materials,
+          grain_map,
+          parameters,
+          properties);
+  }
+
+  void
+  InterfaceSet::build(std::vector<FaceCandidate>             candidates,
+                      const ElasticGrainOperator            &grains,
+                      const GrainMaterials                  &materials,
+                      const GrainMap                        &grain_map,
+                      const StiffnessParameters             &parameters,
+                      const InterfaceProperties::Parameters &properties)
+  {
     const std::vector<std::size_t> index_of_candidate =
       arrange_batches(candidates);
     allocate_batches();

@@ -86,6 +86,14 @@ namespace GrainFrac
       "traction from its two cells' mean stress reaches the law's onset. "
       "With Law = linear elastic nothing is inserted. doc/method.md, "
       "\"Extrinsic insertion\".");
+    prm.declare_entry(
+      "Insertion check interval",
+      "1",
+      dealii::Patterns::Integer(1),
+      "Extrinsic insertion: steps between two checks of the criterion "
+      "(steps). Each check costs about a grain pass; a face can then be "
+      "inserted up to this many steps late, with a traction that overshot "
+      "its strength (doc/method.md, \"Extrinsic insertion\").");
     InterfaceSet::StiffnessParameters::declare_parameters(prm);
     InterfaceProperties::Parameters::declare_parameters(prm);
     InterfaceLaws::Registry::instance().declare_all_parameters(prm);
@@ -145,6 +153,8 @@ namespace GrainFrac
     prm.enter_subsection("Interfaces");
     const std::string law_name = prm.get("Law");
     model.extrinsic            = prm.get("Insertion") == "extrinsic";
+    model.insertion_check_interval =
+      prm.get_integer("Insertion check interval");
     model.stiffness_parameters.parse_parameters(prm);
     model.interface_properties.parse_parameters(prm);
     law = InterfaceLaws::Registry::instance().create_and_parse(law_name,
@@ -991,10 +1001,11 @@ namespace GrainFrac
           previous_step, state.dt, state.f, state.v, state.d);
         if (integrator.damping_coefficient() > 0)
           state.local_damping += dissipated;
-        {
-          const ScopedWallTime timed(timing.insertion_time);
-          insert_interfaces();
-        }
+        if (state.step % model.insertion_check_interval == 0)
+          {
+            const ScopedWallTime timed(timing.insertion_time);
+            insert_interfaces();
+          }
         compute_step_forces();
         return;
       }
@@ -1036,18 +1047,16 @@ namespace GrainFrac
 
     insertion.insert(found);
     grain_assembly.ties().split(insertion.inserted_keys());
-    mass_operator.reinit(grain_assembly,
-                         &loads,
-                         parameters.time_stepping.consistent_mass_fraction);
-    interface_set.reinit(grain_assembly.layout(),
-                         grain_assembly.grains(),
-                         grain_assembly.materials(),
-                         grain_assembly.grain_map(),
-                         model.stiffness_parameters,
-                         model.interface_properties,
-                         [this](const std::uint64_t key) {
-                           return insertion.is_inserted(key);
-                         });
+    mass_operator.retie_parted_groups(&loads);
+    interface_set.reinit_subset(insertion.candidates(),
+                                grain_assembly.grains(),
+                                grain_assembly.materials(),
+                                grain_assembly.grain_map(),
+                                model.stiffness_parameters,
+                                model.interface_properties,
+                                [this](const std::uint64_t key) {
+                                  return insertion.is_inserted(key);
+                                });
     law->initialize(interface_set);
     law->set_rank_totals(totals);
     for (unsigned int b = 0; b < interface_set.n_batches(); ++b)

@@ -11,7 +11,9 @@ namespace GrainFrac
                      const BoundaryConditions *loads,
                      const double              consistent_fraction)
   {
-    assembly            = &grain_assembly;
+    assembly          = &grain_assembly;
+    assembly_for_ties = &grain_assembly;
+    exchanged_mass.clear();
     const auto &layout  = grain_assembly.layout();
     const auto &ties    = grain_assembly.ties();
     const auto &mass    = grain_assembly.grains().lumped_mass();
@@ -45,6 +47,46 @@ namespace GrainFrac
                         consistent_fraction);
     if (blended_mass.active())
       blended_scratch = layout.make_vector();
+  }
+
+  void
+  MassMatrix::retie_parted_groups(const BoundaryConditions *loads)
+  {
+    Assert(!blended_mass.active(), dealii::ExcInternalError());
+    const auto &ties   = assembly->ties();
+    const auto &mass   = assembly->grains().lumped_mass();
+    const auto &layout = assembly->layout();
+    if (exchanged_mass.empty())
+      {
+        exchanged_mass = mass;
+        layout.exchange_ghosts_start(exchanged_mass);
+        layout.exchange_ghosts_finish(exchanged_mass);
+      }
+    constexpr std::size_t stride = DofLayout::component_stride;
+    // A parted group: one over its members' mass, summed in their order as
+    // GrainNodeTies::sum_over_groups() sums it.
+    for (const unsigned int g : ties.last_parted_groups())
+      {
+        const auto [first, end] = ties.members(g);
+        double total[3]         = {0., 0., 0.};
+        for (const std::uint32_t *m = first; m != end; ++m)
+          for (unsigned int c = 0; c < 3; ++c)
+            total[c] += exchanged_mass[*m + c * stride];
+        for (const std::uint32_t *m = first; m != end; ++m)
+          for (unsigned int c = 0; c < 3; ++c)
+            inverse_lumped_mass[*m + c * stride] =
+              total[c] > 0 ? 1. / total[c] : 0.;
+      }
+    // A copy alone again: its own mass (none in a ghost slot).
+    for (const std::uint32_t m : ties.last_released_copies())
+      for (unsigned int c = 0; c < 3; ++c)
+        {
+          const std::size_t i    = m + c * stride;
+          inverse_lumped_mass[i] = mass[i] > 0 ? 1. / mass[i] : 0.;
+        }
+    if (loads != nullptr)
+      loads->constrain_inverse_mass(inverse_lumped_mass);
+    assembly_for_ties->mark_prescribed_ties(inverse_lumped_mass);
   }
 
   void

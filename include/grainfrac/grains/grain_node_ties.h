@@ -124,6 +124,20 @@ namespace GrainFrac
     sum_over_groups(AlignedDoubles &values,
                     Components      which = Components::all) const;
 
+    /** The groups the last split() made by parting groups. */
+    const std::vector<unsigned int> &
+    last_parted_groups() const
+    {
+      return parted_groups;
+    }
+
+    /** The copies (x offsets) the last split() left alone, untied. */
+    const std::vector<std::uint32_t> &
+    last_released_copies() const
+    {
+      return released_copies;
+    }
+
     unsigned int
     n_groups() const
     {
@@ -162,6 +176,9 @@ namespace GrainFrac
     std::vector<unsigned int> group_of_copy;
     // The cells of the layout by key, for split() (built on first use).
     std::unordered_map<std::uint64_t, unsigned int> slot_of_cell_key;
+    // What the last split() changed (last_parted_groups(), ...).
+    std::vector<unsigned int>  parted_groups;
+    std::vector<std::uint32_t> released_copies;
     // The inserted faces split() has already parted the groups at.
     std::vector<std::uint64_t> parted_faces;
     std::size_t                owned_end       = 0; // offsets below are owned

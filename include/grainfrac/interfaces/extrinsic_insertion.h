@@ -5,6 +5,7 @@
 #include <grainfrac/interfaces/interface_law.h>
 #include <grainfrac/interfaces/interface_set.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <unordered_map>
 #include <vector>
@@ -75,7 +76,7 @@ namespace GrainFrac
     bool
     is_inserted(const std::uint64_t key) const
     {
-      return inserted.count(key) > 0;
+      return std::binary_search(keys.begin(), keys.end(), key);
     }
 
     /** What face @p key was inserted with; it must be inserted. */
@@ -86,6 +87,25 @@ namespace GrainFrac
     }
 
   private:
+    /**
+     * A candidate face this rank decides (its minus cell is owned), with
+     * what the criterion reads, gathered once: the set's face normals are
+     * computed from the cells on demand, far too slowly for every step.
+     */
+    struct Decided
+    {
+      std::uint64_t key;
+      unsigned int  minus_slot, plus_slot, type;
+      double        normal[3];
+      // The smallest Weibull factor of the face's points: the traction is
+      // one for the face, so the weakest point reaches the onset first.
+      double weakest_factor;
+      bool   inserted;
+    };
+
+    std::vector<Decided> decided;
+    // The cells' mean stresses, carried to the ghosts (a scratch).
+    mutable AlignedDoubles                          carried_stresses;
     const GrainAssembly                            *assembly = nullptr;
     InterfaceSet                                    candidate_set;
     std::vector<std::uint64_t>                      keys;

@@ -105,6 +105,21 @@ namespace GrainFrac
            const InterfaceProperties::Parameters &properties = {},
            const FaceFilter                      &present    = {});
 
+    /**
+     * reinit() with @p present on the faces of @p all, a set built on the
+     * same layout without a filter: the same set, in the same order, found
+     * from @p all's faces instead of the mesh's cells (extrinsic insertion
+     * rebuilds its set this way at every step that inserts).
+     */
+    void
+    reinit_subset(const InterfaceSet                    &all,
+                  const ElasticGrainOperator            &grains,
+                  const GrainMaterials                  &materials,
+                  const GrainMap                        &grain_map,
+                  const StiffnessParameters             &parameters,
+                  const InterfaceProperties::Parameters &properties,
+                  const FaceFilter                      &present);
+
     /** Type, Weibull factor and initial-crack flag of every face and point. */
     const InterfaceProperties &
     properties() const
@@ -381,6 +396,15 @@ namespace GrainFrac
     /** The faces between grains this rank evaluates, each once. */
     std::vector<FaceCandidate>
     find_faces(const GrainMap &grain_map, const FaceFilter &present) const;
+
+    /** Builds the set from @p candidates, as found by find_faces(). */
+    void
+    build(std::vector<FaceCandidate>             candidates,
+          const ElasticGrainOperator            &grains,
+          const GrainMaterials                  &materials,
+          const GrainMap                        &grain_map,
+          const StiffnessParameters             &parameters,
+          const InterfaceProperties::Parameters &properties);
 
     /**
      * Orders @p candidates into whole batches of like faces and sets the

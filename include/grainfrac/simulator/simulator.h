@@ -261,6 +261,8 @@ namespace GrainFrac
       std::string                              initial_velocity_expression;
       /** Interfaces/Insertion = extrinsic: the specimen starts continuous. */
       bool extrinsic = false;
+      /** Steps between two checks of the insertion criterion. */
+      unsigned int insertion_check_interval = 1;
     };
 
     /**

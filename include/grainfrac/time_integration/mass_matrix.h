@@ -38,6 +38,16 @@ namespace GrainFrac
            const BoundaryConditions *loads,
            double                    consistent_fraction);
 
+    /**
+     * After GrainNodeTies::split() of the assembly's ties: the inverse
+     * masses of the copies whose groups were parted or which left the ties,
+     * the same bits reinit() would give, without going over every node
+     * (extrinsic insertion, at every step that inserts). The lumped mass,
+     * not the blend. Not collective.
+     */
+    void
+    retie_parted_groups(const BoundaryConditions *loads);
+
     /** Whether the mass is the blend (else the lumped mass). */
     bool
     is_blended() const
@@ -98,8 +108,13 @@ namespace GrainFrac
 
   private:
     const GrainAssembly *assembly = nullptr;
-    AlignedDoubles       inverse_lumped_mass;
-    BlendedMass          blended_mass;
+    // The same assembly, whose ties' prescribed marks follow the masses.
+    GrainAssembly *assembly_for_ties = nullptr;
+    AlignedDoubles inverse_lumped_mass;
+    // The lumped mass with the ghost copies' from their owners, for
+    // retie_parted_groups() (filled on its first call).
+    AlignedDoubles exchanged_mass;
+    BlendedMass    blended_mass;
     // M^{-1} f or M v of the blended mass, between two uses.
     mutable AlignedDoubles blended_scratch;
   };
