@@ -816,14 +816,16 @@ namespace
     /**
      * The groups of a specimen-wide tie of @p coarse after splitting it at
      * the faces chosen_for_insertion() picks, in @p rounds calls of split()
-     * with the chosen faces of ever larger shares; every group once (on the
-     * rank that owns its smallest member), gathered on rank 0.
+     * with the chosen faces of ever larger shares; the groups of all ranks,
+     * gathered on rank 0, each once; @p consistent says whether no node
+     * copy is in two different groups on two ranks.
      */
     std::vector<CanonicalGroup>
     parted_groups(const dealii::Triangulation<3> &coarse,
                   const MPI_Comm                  communicator,
                   const std::vector<double>      &shares,
-                  unsigned int                   &n_parted)
+                  unsigned int                   &n_parted,
+                  bool                           &consistent)
     {
       GrainAssembly assembly(communicator);
       tie_specimen(assembly, coarse);
@@ -848,8 +850,14 @@ namespace
                         inserted.push_back(key);
                     }
               }
-          std::sort(inserted.begin(), inserted.end());
-          n_parted += assembly.ties().split(inserted);
+          // As in a run: every rank gets every rank's keys.
+          std::vector<std::uint64_t> all;
+          for (const auto &part :
+               dealii::Utilities::MPI::all_gather(communicator, inserted))
+            all.insert(all.end(), part.begin(), part.end());
+          std::sort(all.begin(), all.end());
+          all.erase(std::unique(all.begin(), all.end()), all.end());
+          n_parted += assembly.ties().split(all);
         }
       const auto &ties = assembly.ties();
       // Per group: its size, then (cell key, node) pairs.
@@ -864,17 +872,6 @@ namespace
               group.emplace_back(layout.cell_key(slot), node);
             }
           std::sort(group.begin(), group.end());
-          // Counted on the rank that owns the smallest member.
-          const auto [slot, node] = GrainNodeTies::slot_and_node(
-            *std::min_element(first, end, [&](const auto a, const auto b) {
-              const auto sa = GrainNodeTies::slot_and_node(a);
-              const auto sb = GrainNodeTies::slot_and_node(b);
-              return std::make_pair(layout.cell_key(sa.first), sa.second) <
-                     std::make_pair(layout.cell_key(sb.first), sb.second);
-            }));
-          (void)node;
-          if (layout.is_ghost(slot))
-            continue;
           flat.push_back(group.size());
           for (const auto &[key, n] : group)
             {
@@ -893,7 +890,15 @@ namespace
               group.emplace_back(part[i], unsigned(part[i + 1]));
             groups.push_back(group);
           }
+      // Every rank's copy of each group, from all ranks: a copy of a node
+      // must be in the same group on every rank that holds it.
       std::sort(groups.begin(), groups.end());
+      groups.erase(std::unique(groups.begin(), groups.end()), groups.end());
+      std::map<std::pair<std::uint64_t, unsigned int>, std::size_t> group_of;
+      consistent = true;
+      for (std::size_t g = 0; g < groups.size(); ++g)
+        for (const auto &member : groups[g])
+          consistent = group_of.emplace(member, g).second && consistent;
       return groups;
     }
   } // namespace
@@ -984,13 +989,17 @@ namespace
     // equal those of the same mesh on one rank.
     const auto   ball        = flattened_ball();
     unsigned int parted_here = 0, parted_serial = 0, parted_twice = 0;
-    const auto groups = parted_groups(ball, MPI_COMM_WORLD, {0.3}, parted_here);
-    const auto in_two_rounds =
-      parted_groups(ball, MPI_COMM_WORLD, {0.1, 0.3}, parted_twice);
+    bool         consistent = false, consistent_twice = false, unused = false;
+    const auto   groups =
+      parted_groups(ball, MPI_COMM_WORLD, {0.3}, parted_here, consistent);
+    const auto in_two_rounds = parted_groups(
+      ball, MPI_COMM_WORLD, {0.1, 0.3}, parted_twice, consistent_twice);
     if (rank == 0)
       {
+        check(consistent && consistent_twice,
+              "every rank that holds a node copy has it in the same group");
         const auto serial =
-          parted_groups(ball, MPI_COMM_SELF, {0.3}, parted_serial);
+          parted_groups(ball, MPI_COMM_SELF, {0.3}, parted_serial, unused);
         std::size_t tied_copies = 0;
         for (const auto &group : serial)
           tied_copies += group.size();

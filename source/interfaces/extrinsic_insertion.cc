@@ -4,6 +4,7 @@
 #include <grainfrac/interfaces/extrinsic_insertion.h>
 
 #include <algorithm>
+#include <type_traits>
 
 namespace GrainFrac
 {
@@ -98,7 +99,8 @@ namespace GrainFrac
                                        time});
       }
 
-    // Every rank gets every rank's finds.
+    // Every rank gets every rank's finds, as bytes of a plain struct.
+    static_assert(std::is_trivially_copyable_v<InsertedFace>);
     const MPI_Comm     communicator = layout.get_communicator();
     const int          count        = int(found.size() * sizeof(InsertedFace));
     const unsigned int n_ranks =

@@ -167,6 +167,12 @@ namespace GrainFrac
     if (inserting)
       {
         law->enable_extrinsic_insertion();
+        require(model.interface_properties.initial_crack_boxes.empty() &&
+                  model.interface_properties.initial_crack_fraction == 0,
+                "Interfaces/Insertion = extrinsic with Interfaces/Initial "
+                "cracks or Initial crack fraction: initial cracks would be "
+                "faces inserted broken at the start, which this version does "
+                "not do. Remove them, or use Insertion = intrinsic.");
         require(!parameters.checkpointing.periodic(),
                 "Checkpointing with Interfaces/Insertion = extrinsic: a "
                 "checkpoint does not hold the inserted faces yet. Set "

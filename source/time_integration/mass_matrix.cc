@@ -14,6 +14,7 @@ namespace GrainFrac
     assembly          = &grain_assembly;
     assembly_for_ties = &grain_assembly;
     exchanged_mass.clear();
+    mass_exchanged      = false;
     const auto &layout  = grain_assembly.layout();
     const auto &ties    = grain_assembly.ties();
     const auto &mass    = grain_assembly.grains().lumped_mass();
@@ -56,8 +57,9 @@ namespace GrainFrac
     const auto &ties   = assembly->ties();
     const auto &mass   = assembly->grains().lumped_mass();
     const auto &layout = assembly->layout();
-    if (exchanged_mass.empty())
+    if (!mass_exchanged)
       {
+        mass_exchanged = true;
         exchanged_mass = mass;
         layout.exchange_ghosts_start(exchanged_mass);
         layout.exchange_ghosts_finish(exchanged_mass);

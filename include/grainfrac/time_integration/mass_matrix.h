@@ -114,6 +114,7 @@ namespace GrainFrac
     // The lumped mass with the ghost copies' from their owners, for
     // retie_parted_groups() (filled on its first call).
     AlignedDoubles exchanged_mass;
+    bool           mass_exchanged = false;
     BlendedMass    blended_mass;
     // M^{-1} f or M v of the blended mass, between two uses.
     mutable AlignedDoubles blended_scratch;
