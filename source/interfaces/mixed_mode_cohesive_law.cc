@@ -400,6 +400,18 @@ namespace GrainFrac
     } // namespace
 
     template <typename Number>
+    Number
+    MixedModeCohesiveLaw::benzeggagh_kenane_energy(
+      const PointData<Number> &p,
+      const Number             shear_ratio) const
+    {
+      return p.mode_I_energy + (p.mode_II_energy - p.mode_I_energy) *
+                                 (linear_propagation
+                                    ? shear_ratio
+                                    : power(shear_ratio, propagation_exponent));
+    }
+
+    template <typename Number>
     void
     MixedModeCohesiveLaw::evaluate(const PointData<Number> &p,
                                    double *const            state,
@@ -498,13 +510,8 @@ namespace GrainFrac
           const Number weight_sum = tension_weight + shear_weight;
           if (benzeggagh_kenane)
             {
-              const Number ratio =
-                select(weight_sum > 0., shear_weight / weight_sum, one);
-              const Number energy =
-                p.mode_I_energy + (p.mode_II_energy - p.mode_I_energy) *
-                                    (linear_propagation
-                                       ? ratio
-                                       : power(ratio, propagation_exponent));
+              const Number energy = benzeggagh_kenane_energy(
+                p, select(weight_sum > 0., shear_weight / weight_sum, one));
               final_separation =
                 2. * effective2 * energy / select(separated, weight_sum, one);
             }
@@ -581,13 +588,8 @@ namespace GrainFrac
           Number final_separation;
           if (benzeggagh_kenane)
             {
-              const Number ratio =
-                select(elastic_sum > 0., elastic_shear / elastic_sum, one);
-              const Number energy =
-                p.mode_I_energy + (p.mode_II_energy - p.mode_I_energy) *
-                                    (linear_propagation
-                                       ? ratio
-                                       : power(ratio, propagation_exponent));
+              const Number energy = benzeggagh_kenane_energy(
+                p, select(elastic_sum > 0., elastic_shear / elastic_sum, one));
               final_separation =
                 2. * effective2 * energy / (onset * elastic_sum);
             }

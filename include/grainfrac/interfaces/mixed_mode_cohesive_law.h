@@ -220,6 +220,15 @@ namespace GrainFrac
       };
 
       /**
+       * G_I + (G_II - G_I) r^eta, Benzeggagh and Kenane's fracture energy at
+       * the shear share r of the mode mix.
+       */
+      template <typename Number>
+      Number
+      benzeggagh_kenane_energy(const PointData<Number> &p,
+                               Number                   shear_ratio) const;
+
+      /**
        * The law, written once for Number = double (one point, used by
        * evaluate_point()) and Number = VectorizedDouble (a batch of points):
        * the traction at p.jump, the energy dissipated per area in tension,
