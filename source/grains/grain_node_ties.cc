@@ -4,6 +4,7 @@
 #include <grainfrac/grains/grain_node_ties.h>
 
 #include <algorithm>
+#include <iterator>
 #include <tuple>
 #include <unordered_map>
 
@@ -176,12 +177,16 @@ namespace GrainFrac
     // wherever a group at one of its vertices is (a group has an owned
     // member, and the layout holds every cell around an owned cell's
     // vertices).
+    std::vector<std::uint64_t> new_faces;
+    std::set_difference(inserted_faces.begin(),
+                        inserted_faces.end(),
+                        parted_faces.begin(),
+                        parted_faces.end(),
+                        std::back_inserter(new_faces));
     std::vector<bool> affected(n_groups(), false);
     bool              any_affected = false;
-    for (auto key = inserted_faces.begin(); key != inserted_faces.end(); ++key)
+    for (auto key = new_faces.begin(); key != new_faces.end(); ++key)
       {
-        if (std::binary_search(parted_faces.begin(), parted_faces.end(), *key))
-          continue;
         const auto minus = slot_of_cell_key.find(*key / 8);
         if (minus == slot_of_cell_key.end())
           continue;

@@ -70,11 +70,7 @@ namespace GrainFrac
     BrazilianTest::initialize(const SimulatorAccess &simulator)
     {
       // It keeps per-face data of the interface set as it is at the start.
-      require(
-        !simulator.inserts_interfaces(),
-        "Postprocess/brazilian test does not follow interfaces inserted during "
-        "the run yet (Interfaces/Insertion = extrinsic); remove it from "
-        "the List of postprocessors, or use Insertion = intrinsic.");
+      require_interfaces_from_the_start(simulator, name);
       load_index = active_load_index(simulator,
                                      load_name,
                                      "Postprocess/" + name + "/Load");

@@ -50,11 +50,7 @@ namespace GrainFrac
     CrackTipStress::initialize(const SimulatorAccess &simulator)
     {
       // It keeps per-face data of the interface set as it is at the start.
-      require(!simulator.inserts_interfaces(),
-              "Postprocess/crack tip stress does not follow interfaces "
-              "inserted during "
-              "the run yet (Interfaces/Insertion = extrinsic); remove it from "
-              "the List of postprocessors, or use Insertion = intrinsic.");
+      require_interfaces_from_the_start(simulator, name);
       constexpr unsigned int W          = simd_width;
       const auto            &interfaces = simulator.interfaces();
       faces_ahead.clear();

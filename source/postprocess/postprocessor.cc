@@ -25,6 +25,17 @@ namespace GrainFrac
     }
 
     void
+    require_interfaces_from_the_start(const SimulatorAccess &simulator,
+                                      const std::string     &name)
+    {
+      require(!simulator.inserts_interfaces(),
+              "Postprocess/" + name +
+                " does not follow interfaces inserted during the run yet "
+                "(Interfaces/Insertion = extrinsic); remove it from the List "
+                "of postprocessors, or use Insertion = intrinsic.");
+    }
+
+    void
     Postprocessor::evaluate(const SimulatorAccess &, HistoryColumns &)
     {
     }

@@ -69,11 +69,7 @@ namespace GrainFrac
     SpallingTest::initialize(const SimulatorAccess &simulator)
     {
       // It keeps per-face data of the interface set as it is at the start.
-      require(
-        !simulator.inserts_interfaces(),
-        "Postprocess/spalling test does not follow interfaces inserted during "
-        "the run yet (Interfaces/Insertion = extrinsic); remove it from "
-        "the List of postprocessors, or use Insertion = intrinsic.");
+      require_interfaces_from_the_start(simulator, name);
       density                      = simulator.materials().material(0).density;
       const auto           &layout = simulator.dof_layout();
       std::set<std::size_t> offsets;

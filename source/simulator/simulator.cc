@@ -1002,7 +1002,8 @@ namespace GrainFrac
       {
         // The faces are inserted at d_n+1, before its forces, so that the
         // forces and the masses of the update that follows see the same
-        // ties.
+        // ties. (The update is its own pass here whatever Step order says;
+        // the bits are the same.)
         const ExactSum dissipated = explicit_operator->advance(
           previous_step, state.dt, state.f, state.v, state.d);
         if (integrator.damping_coefficient() > 0)

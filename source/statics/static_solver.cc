@@ -470,7 +470,8 @@ namespace GrainFrac
     constexpr unsigned int W = simd_width, P = InterfaceSet::points_per_face;
     DamageCheck            check;
     const auto             damage = law.damage_at(interfaces, displacement);
-    require(!law.has_damage() || !damage.empty(),
+    // (An empty set, as extrinsic insertion starts, has nothing to say.)
+    require(!law.has_damage() || !damage.empty() || interfaces.n_batches() == 0,
             "Pre-stress: the interface law `" + law.name +
               "' damages interfaces but does not say how much a state would "
               "(InterfaceLaw::damage_at()), which the static solve needs to "

@@ -11,8 +11,7 @@ namespace GrainFrac
                      const BoundaryConditions *loads,
                      const double              consistent_fraction)
   {
-    assembly          = &grain_assembly;
-    assembly_for_ties = &grain_assembly;
+    assembly = &grain_assembly;
     exchanged_mass.clear();
     mass_exchanged      = false;
     const auto &layout  = grain_assembly.layout();
@@ -88,7 +87,7 @@ namespace GrainFrac
         }
     if (loads != nullptr)
       loads->constrain_inverse_mass(inverse_lumped_mass);
-    assembly_for_ties->mark_prescribed_ties(inverse_lumped_mass);
+    assembly->mark_prescribed_ties(inverse_lumped_mass);
   }
 
   void

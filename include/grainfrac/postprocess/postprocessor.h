@@ -101,6 +101,15 @@ namespace GrainFrac
 
     using Registry = PluginRegistry<Postprocessor>;
 
+    /**
+     * Refuses, naming Postprocess/@p name, a run that inserts interfaces
+     * (SimulatorAccess::inserts_interfaces()): for a postprocessor that keeps
+     * per-face data of the interface set as it starts.
+     */
+    void
+    require_interfaces_from_the_start(const SimulatorAccess &simulator,
+                                      const std::string     &name);
+
     /** The smallest and the largest coordinates of the whole mesh (m), its
      * bounding box; collective. */
     std::pair<dealii::Point<3>, dealii::Point<3>>

@@ -107,9 +107,8 @@ namespace GrainFrac
            unsigned int end_batch = CentralDifference::all_batches) const;
 
   private:
-    const GrainAssembly *assembly = nullptr;
-    // The same assembly, whose ties' prescribed marks follow the masses.
-    GrainAssembly *assembly_for_ties = nullptr;
+    // Not const: the ties' prescribed marks follow the masses.
+    GrainAssembly *assembly = nullptr;
     AlignedDoubles inverse_lumped_mass;
     // The lumped mass with the ghost copies' from their owners, for
     // retie_parted_groups() (filled on its first call).
